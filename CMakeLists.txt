@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.20)
+project(terrell VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TERRELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TERRELL_TESTS "Build the test suite" ON)
+
+# Every dependency comes from Debian 12 (see README.md and ../shared/debian12-notes.md).
+find_package(embree 3 CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)   # Debian ships it as a shared library
+find_package(TBB CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+# OpenColorIO's CMake config is broken on Debian 12 (it points at /include): use pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+
+if(TERRELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+file(GLOB TERRELL_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/core/*.cpp ${CMAKE_SOURCE_DIR}/core/*/*.cpp
+  ${CMAKE_SOURCE_DIR}/spectral/*.cpp ${CMAKE_SOURCE_DIR}/io/*.cpp)
+# Colour matching and wavelength sampling stand alone, so the table optimiser below does not
+# have to be rebuilt (and the table recomputed) whenever the renderer changes.
+set(TERRELL_CIE_SOURCES ${CMAKE_SOURCE_DIR}/spectral/cie.cpp ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
+list(REMOVE_ITEM TERRELL_SOURCES ${TERRELL_CIE_SOURCES})
+add_library(terrell_cie STATIC ${TERRELL_CIE_SOURCES})
+target_include_directories(terrell_cie PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(terrell_cie PUBLIC
+  TERRELL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  TERRELL_GENERATED_DIR="${CMAKE_BINARY_DIR}/data")
+
+add_library(terrell_lib STATIC ${TERRELL_SOURCES})
+target_link_libraries(terrell_lib PUBLIC terrell_cie
+  embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PNG::PNG PkgConfig::OCIO)
+
+# The Jakob & Hanika 2019 RGB -> spectrum coefficient table, computed by our own optimiser
+# at build time (~20 s on 2 cores) instead of shipping a 9 MB binary in the repository.
+add_executable(rgb2spec_opt apps/rgb2spec_opt.cpp)
+target_link_libraries(rgb2spec_opt PRIVATE terrell_cie TBB::tbb)
+set(TERRELL_RGB2SPEC_TABLE ${CMAKE_BINARY_DIR}/data/rgb2spec_srgb.bin)
+add_custom_command(OUTPUT ${TERRELL_RGB2SPEC_TABLE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/data
+  COMMAND rgb2spec_opt ${TERRELL_RGB2SPEC_TABLE}
+  DEPENDS rgb2spec_opt
+  COMMENT "Optimising the RGB -> spectrum sigmoid table")
+add_custom_target(rgb2spec_table ALL DEPENDS ${TERRELL_RGB2SPEC_TABLE})
+
+file(GLOB TERRELL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
+add_executable(terrell apps/terrell.cpp ${TERRELL_CLI_SOURCES})
+target_link_libraries(terrell PRIVATE terrell_lib)
+add_dependencies(terrell rgb2spec_table)
+
+if(TERRELL_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  file(GLOB TERRELL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(terrell_tests ${TERRELL_TEST_SOURCES})
+  target_link_libraries(terrell_tests PRIVATE terrell_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(terrell_tests PRIVATE
+    TERRELL_CLI="$<TARGET_FILE:terrell>"
+    TERRELL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    TERRELL_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+  add_dependencies(terrell_tests rgb2spec_table terrell)
+  gtest_discover_tests(terrell_tests
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,206 @@
+// terrell render: scene -> EXR (+ PNG preview).
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "apps/cli/commands.h"
+#include "apps/cli/options.h"
+#include "apps/cli/progress.h"
+#include "apps/cli/scene_setup.h"
+#include "core/renderer.h"
+#include "core/scene.h"
+#include "io/exr_writer.h"
+#include "io/gltf_loader.h"
+#include "io/image_output.h"
+#include "spectral/rgb2spec.h"
+
+namespace terrell::cli {
+
+const char* const kRenderHelp =
+    "usage: terrell render SCENE.gltf|.glb [options]\n"
+    "\n"
+    "Renders the scene with a spectral path tracer and writes an OpenEXR image whose RGB is\n"
+    "converted from CIE XYZ by OpenColorIO. Bodies with extras.velocity (or --velocity) are\n"
+    "treated as moving at that fraction of c (see README.md, 'Physics').\n"
+    "\n"
+    "output:\n"
+    "  -o, --output FILE.exr    EXR to write (default: SCENE's name with .exr, in the current folder)\n"
+    "  --preview FILE.png       also write an 8-bit sRGB preview through the OCIO display\n"
+    "  --half                   store R, G, B as half floats (AOVs stay 32-bit)\n"
+    "  --colorspace NAME        OCIO colour space of the EXR's RGB (default 'Linear Rec.709 (sRGB)';\n"
+    "                           also 'ACEScg', 'ACES2065-1', 'CIE-XYZ-D65')\n"
+    "  --ocio-config FILE       OpenColorIO config (default: $OCIO, else data/ocio/config.ocio)\n"
+    "  --aov LIST               extra channels, comma separated: alpha (A), depth (Z, world\n"
+    "                           look-back distance of the first hit), normal (normal.XYZ), object\n"
+    "                           (object.id, glTF node index or -1), doppler (doppler.D = nu_camera /\n"
+    "                           nu_rest of the first hit), time (time.T, world emission time)\n"
+    "\n"
+    "image and sampling:\n"
+    "  --width W, --height H    image size (default 640 wide, height from the camera's aspect)\n"
+    "  --spp N                  samples per pixel (default 64)\n"
+    "  --wavelengths N          wavelengths per path, 1..16 (default 4, hero + companions)\n"
+    "  --max-depth N            bounces per path, 1 = direct light only (default 8)\n"
+    "  --seed N                 random seed; same seed and options -> identical image (default 0)\n"
+    "  --threads N              worker threads (default: all cores)\n"
+    "\n"
+    "scene:\n"
+    "  --camera NAME            camera node to render (default: the scene's, else the first)\n"
+    "  --time T                 camera time t_c in scene units of length (c = 1; default 0)\n"
+    "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
+    "\n"
+    "  -q, --quiet              no progress bar and no summary\n"
+    "  -h, --help               this text\n"
+    "\n"
+    "Exit status: 0 on success, 1 for a bad scene, option or file (one line on stderr says which).\n";
+
+namespace {
+
+struct RenderOptions {
+    std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
+    AovSet aovs;
+    bool half = false, quiet = false;
+    int width = 0, height = 0, threads = 0;
+    double time = 0;
+    LoadOptions load;
+    RenderSettings settings;
+};
+
+RenderOptions parse(const std::vector<std::string>& argv) {
+    RenderOptions o;
+    o.settings.spp = 64;
+    Args a(argv);
+    while (!a.done()) {
+        std::string arg = a.next();
+        if (arg == "-h" || arg == "--help") {
+            std::fputs(kRenderHelp, stdout);
+            std::exit(0);
+        } else if (arg == "-o" || arg == "--output") o.output = a.value(arg);
+        else if (arg == "--preview") o.preview = a.value(arg);
+        else if (arg == "--half") o.half = true;
+        else if (arg == "--colorspace") o.colorspace = a.value(arg);
+        else if (arg == "--ocio-config") o.ocioConfig = a.value(arg);
+        else if (arg == "--aov") o.aovs = AovSet::parse(a.value(arg));
+        else if (arg == "--width") o.width = parseInt(arg, a.value(arg), 1, 16384);
+        else if (arg == "--height") o.height = parseInt(arg, a.value(arg), 1, 16384);
+        else if (arg == "--spp") o.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
+        else if (arg == "--wavelengths")
+            o.settings.wavelengths = parseInt(arg, a.value(arg), 1, kMaxWavelengths);
+        else if (arg == "--max-depth")
+            o.settings.integrator.maxDepth = parseInt(arg, a.value(arg), 1, 1000);
+        else if (arg == "--seed") o.settings.seed = parseSeed(arg, a.value(arg));
+        else if (arg == "--threads") o.threads = parseInt(arg, a.value(arg), 1, 1024);
+        else if (arg == "--camera") o.camera = a.value(arg);
+        else if (arg == "--time") o.time = parseDouble(arg, a.value(arg));
+        else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
+        else if (arg == "-q" || arg == "--quiet") o.quiet = true;
+        else if (!arg.empty() && arg[0] == '-')
+            throw InputError(arg + ": unknown option (see 'terrell help render')");
+        else if (o.scene.empty()) o.scene = arg;
+        else throw InputError("'" + arg + "': only one scene per render");
+    }
+    if (o.scene.empty()) throw InputError("render: no scene given (see 'terrell help render')");
+    if (o.output.empty())
+        o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
+    auto ext = [](const std::string& p) { return std::filesystem::path(p).extension().string(); };
+    if (ext(o.output) != ".exr") throw InputError("--output: '" + o.output + "': must end in .exr");
+    if (!o.preview.empty() && ext(o.preview) != ".png")
+        throw InputError("--preview: '" + o.preview + "': must end in .png");
+    return o;
+}
+
+std::string formatVec(const Vec3& v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v.x << "," << v.y << "," << v.z;
+    return s.str();
+}
+
+}  // namespace
+
+int renderCommand(const std::vector<std::string>& argv) {
+    RenderOptions o = parse(argv);
+    std::unique_ptr<tbb::global_control> threads;
+    if (o.threads > 0)
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        size_t(o.threads));
+
+    // Everything that can fail on input fails before the render starts.
+    checkWritable(o.output);
+    if (!o.preview.empty()) checkWritable(o.preview);
+    ColorPipeline colour(o.ocioConfig);
+    colour.requireColorspace(o.colorspace);
+    preloadRgb2SpecTable();
+    SceneDesc desc = loadGltf(o.scene, o.load);
+    if (!o.quiet)
+        for (const auto& w : desc.warnings) std::fprintf(stderr, "terrell: warning: %s\n", w.c_str());
+    CameraDesc camDesc = chooseCamera(desc, o.camera, o.quiet);
+    resolveResolution(camDesc, &o.width, &o.height);
+
+    auto t0 = std::chrono::steady_clock::now();
+    Scene scene(std::move(desc));
+    double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Camera camera(camDesc, o.width, o.height, o.time);
+    Film film(o.width, o.height, o.aovs);
+
+    RenderStats stats;
+    {
+        ProgressBar bar("render", o.quiet);
+        stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); });
+    }
+
+    ImageOutput out;
+    out.exrPath = o.output;
+    out.pngPath = o.preview;
+    out.colorspace = o.colorspace;
+    out.halfFloat = o.half;
+    out.strings["terrell:scene"] = o.scene;
+    out.strings["terrell:model"] = "lorentz";
+    out.strings["terrell:camera"] = camDesc.name;
+    out.strings["terrell:aovs"] = o.aovs.names();
+    out.strings["terrell:ocioConfig"] = colour.configPath();
+    out.strings["terrell:seed"] = std::to_string(o.settings.seed);
+    out.ints["terrell:spp"] = stats.sppCompleted;
+    out.ints["terrell:wavelengths"] = o.settings.wavelengths;
+    out.ints["terrell:maxDepth"] = o.settings.integrator.maxDepth;
+    out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
+    out.doubles["terrell:renderSeconds"] = stats.seconds;
+    out.doubles["terrell:cameraTime"] = o.time;
+    out.ints["terrell:velocityGroups"] = int(scene.groups().size());
+    for (size_t g = 0; g < scene.groups().size(); ++g) {
+        const Boost& b = scene.groups()[g].boost();
+        out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
+        out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
+    }
+    writeImages(film, colour, out);
+
+    if (!o.quiet) {
+        double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
+        double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
+        std::fprintf(stderr,
+                     "Rendered %s (%zu triangles, %zu velocity group%s, %zu lights) from camera '%s' "
+                     "at %d x %d, %d spp, %d wavelengths, max depth %d, in %.2f s (scene build %.2f s): "
+                     "%.2f M BVH queries/s, %.3f M samples/s. Wrote %s (%s%s)%s%s.",
+                     o.scene.c_str(), scene.triangleCount(), scene.groups().size(),
+                     scene.groups().size() == 1 ? "" : "s", scene.lights().size(),
+                     camDesc.name.c_str(), o.width, o.height, stats.sppCompleted,
+                     o.settings.wavelengths, o.settings.integrator.maxDepth, stats.seconds,
+                     buildSeconds, mrays, msamples, o.output.c_str(), o.colorspace.c_str(),
+                     o.half ? ", half" : "", o.preview.empty() ? "" : " and ",
+                     o.preview.c_str());
+        if (stats.nonFiniteSamples)
+            std::fprintf(stderr, " %llu non-finite samples were dropped.",
+                         (unsigned long long)stats.nonFiniteSamples);
+        for (const auto& s : allSpectrumLookupStats())
+            if (s.outside)
+                std::fprintf(stderr, " %s: %.1f%% of lookups outside its data.", s.name.c_str(),
+                             100.0 * double(s.outside) / double(std::max(1ULL, s.lookups)));
+        std::fprintf(stderr, "\n");
+    }
+    return 0;
+}
+
+}  // namespace terrell::cli

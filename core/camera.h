@@ -1,0 +1,31 @@
+// Pinhole perspective or orthographic camera, at rest in the world frame (physics.md 1).
+#pragma once
+#include "core/lorentz.h"
+#include "core/scene_desc.h"
+
+namespace terrell {
+
+// A camera ray as the null line of physics.md 4.1: origin event (t_c, o), look direction d.
+struct CameraRay {
+    Event origin;
+    Vec3 direction;
+};
+
+class Camera {
+public:
+    Camera() = default;
+    Camera(const CameraDesc& desc, int width, int height, double time);
+
+    // (px, py) in raster space: [0, width) × [0, height), y down.
+    CameraRay generateRay(double px, double py) const;
+    const CameraDesc& desc() const { return desc_; }
+    double time() const { return time_; }
+
+private:
+    CameraDesc desc_;
+    int width_ = 1, height_ = 1;
+    double time_ = 0;
+    double halfW_ = 1, halfH_ = 1;  // image-plane half extents at distance 1 (or ortho mags)
+};
+
+}  // namespace terrell

@@ -1,0 +1,59 @@
+#include "core/lorentz.h"
+
+#include <cmath>
+
+namespace terrell {
+
+Boost::Boost(const Vec3& beta) : beta_(beta) {
+    double b2 = lengthSquared(beta);
+    identity_ = b2 == 0.0;
+    betaLength_ = std::sqrt(b2);
+    // 1 − β² as (1 − |β|)(1 + |β|): exact to the last bit as |β| → 1.
+    double oneMinusB2 = (1.0 - betaLength_) * (1.0 + betaLength_);
+    gamma_ = 1.0 / std::sqrt(oneMinusB2);
+    gammaMinusOne_ = b2 * gamma_ * gamma_ / (1.0 + gamma_);
+    coeff_ = gamma_ * gamma_ / (1.0 + gamma_);
+}
+
+Boost Boost::inverse() const { return Boost(-beta_); }
+
+Event Boost::toRest(const Event& e) const {
+    if (identity_) return e;
+    double bx = dot(beta_, e.x);
+    return {gamma_ * (e.t - bx), e.x + beta_ * (coeff_ * bx - gamma_ * e.t)};
+}
+
+Event Boost::toWorld(const Event& e) const {
+    if (identity_) return e;
+    double bx = dot(beta_, e.x);
+    return {gamma_ * (e.t + bx), e.x + beta_ * (coeff_ * bx + gamma_ * e.t)};
+}
+
+FrameChange Boost::transformLook(const Vec3& d, const Vec3& beta, double betaLength, double gamma,
+                                 double coeff) {
+    double bd = dot(beta, d);
+    Vec3 k = d + beta * (coeff * bd + gamma);
+    // 1 + β·d cancels when d is nearly −β̂ and |β| → 1. With u = β̂, |d| = 1:
+    // 1 + β·d = (1 − |β|) + |β| (1 + u·d) = 1/(γ²(1+|β|)) + |β| |d + u|²/2, a sum of
+    // non-negative terms (physics.md 3: "compute 1 − β·d stably").
+    Vec3 u = beta / betaLength;
+    double onePlusBd = 1.0 / (gamma * gamma * (1.0 + betaLength)) +
+                       0.5 * betaLength * lengthSquared(d + u);
+    return {normalize(k), gamma * onePlusBd};
+}
+
+FrameChange Boost::lookToRest(const Vec3& d) const {
+    if (identity_) return {d, 1.0};
+    return transformLook(d, beta_, betaLength_, gamma_, coeff_);
+}
+
+FrameChange Boost::lookToWorld(const Vec3& w) const {
+    if (identity_) return {w, 1.0};
+    return transformLook(w, -beta_, betaLength_, gamma_, coeff_);
+}
+
+double dopplerFactor(const Vec3& beta, const Vec3& worldLook) {
+    return 1.0 / Boost(beta).lookToRest(worldLook).rho;
+}
+
+}  // namespace terrell

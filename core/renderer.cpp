@@ -1,0 +1,97 @@
+#include "core/renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <mutex>
+
+namespace terrell {
+
+namespace {
+constexpr int kTile = 16;
+
+struct Counters {
+    uint64_t samples = 0, rays = 0, nonFinite = 0;
+};
+}  // namespace
+
+RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                   Film& film, const ProgressCallback& progress, const std::atomic<bool>* cancel) {
+    auto start = std::chrono::steady_clock::now();
+    PathIntegrator integrator(scene, settings.integrator);
+    const int w = film.width(), h = film.height();
+    const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
+    const int tiles = tilesX * tilesY;
+    tbb::enumerable_thread_specific<Counters> counters;
+    RenderStats stats;
+
+    // Passes of 1, 1, 2, 4, ... samples (at most 32): early feedback, cheap interruption.
+    std::vector<int> passes;
+    for (int done = 0, size = 1; done < settings.spp; done += passes.back()) {
+        passes.push_back(std::min(size, settings.spp - done));
+        if (done > 0) size = std::min(size * 2, 32);
+    }
+    std::atomic<long> tilesDone{0};
+    const long totalTiles = long(tiles) * long(passes.size());
+    std::mutex progressMutex;
+    auto lastReport = std::chrono::steady_clock::now();
+
+    int firstSample = 0;
+    for (int passSpp : passes) {
+        if (cancel && cancel->load()) break;
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
+            Counters& c = counters.local();
+            for (int tile = r.begin(); tile != r.end(); ++tile) {
+                if (cancel && cancel->load()) return;
+                int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+                for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+                    for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+                        uint64_t pixel = uint64_t(y) * w + x;
+                        for (int s = firstSample; s < firstSample + passSpp; ++s) {
+                            Sampler sampler(settings.seed, pixel, uint64_t(s));
+                            // The hero wavelength is stratified over the pixel's samples: with
+                            // the n companions that makes n·spp strata of the visible range,
+                            // which removes most of the colour noise of smooth spectra.
+                            double uLambda = (s + sampler.get1D()) / settings.spp;
+                            SampledWavelengths lambda =
+                                SampledWavelengths::sampleVisible(uLambda, settings.wavelengths);
+                            double px = x + sampler.get1D(), py = y + sampler.get1D();
+                            PathSample ps = integrator.trace(camera.generateRay(px, py), lambda, sampler);
+                            XYZ xyz = cie::toXYZ(ps.radiance, lambda);
+                            if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
+                                ++c.nonFinite;
+                                xyz = {};
+                            }
+                            film.addSample(x, y, xyz, ps.first);
+                            ++c.samples;
+                            c.rays += uint64_t(ps.rays);
+                        }
+                    }
+                long done = ++tilesDone;
+                if (progress) {
+                    std::lock_guard<std::mutex> lock(progressMutex);
+                    auto now = std::chrono::steady_clock::now();
+                    if (now - lastReport > std::chrono::milliseconds(100) || done == totalTiles) {
+                        lastReport = now;
+                        progress(double(done) / double(totalTiles));
+                    }
+                }
+            }
+        });
+        if (cancel && cancel->load()) break;
+        firstSample += passSpp;
+        stats.sppCompleted = firstSample;
+    }
+    for (const Counters& c : counters) {
+        stats.cameraSamples += c.samples;
+        stats.rays += c.rays;
+        stats.nonFiniteSamples += c.nonFinite;
+    }
+    stats.cancelled = cancel && cancel->load();
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+}
+
+}  // namespace terrell

@@ -1,0 +1,37 @@
+// Drives the integrator over the image: passes of samples, each pass over 16×16 tiles in
+// parallel (oneTBB). A pass is the unit of progress and of interruption.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+
+#include "core/camera.h"
+#include "core/film.h"
+#include "core/integrator.h"
+
+namespace terrell {
+
+struct RenderSettings {
+    int spp = 16;
+    int wavelengths = 4;
+    uint64_t seed = 0;
+    IntegratorSettings integrator;
+};
+
+struct RenderStats {
+    double seconds = 0;
+    int sppCompleted = 0;          // passes finished for every pixel
+    uint64_t cameraSamples = 0;
+    uint64_t rays = 0;             // BVH queries, primary + secondary + shadow, per group
+    uint64_t nonFiniteSamples = 0; // NaN/Inf estimates: counted, written as zero
+    bool cancelled = false;
+};
+
+// fraction in [0,1]; called from worker threads, serialised, at most every few ms.
+using ProgressCallback = std::function<void(double fraction)>;
+
+RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                   Film& film, const ProgressCallback& progress = {},
+                   const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace terrell

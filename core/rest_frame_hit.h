@@ -1,0 +1,34 @@
+// A surface hit expressed where it is shaded: in the rest frame of the body that was hit
+// (physics.md 4.4 step 2). Directions are rest-frame unit vectors.
+#pragma once
+#include "core/intersect.h"
+#include "core/material.h"
+
+namespace terrell {
+
+struct RestFrameHit {
+    int group = -1, mesh = -1, prim = -1;
+    Event event;              // world event of the hit: (t − s, x + s d)
+    double s = 0;             // world look-back distance from the ray origin
+    Vec3 p;                   // rest-frame position
+    ShadingGeometry geometry; // normals, uv, tangent
+    Vec3 wo;                  // rest-frame direction towards the previous vertex
+    FrameChange entered;      // the incoming ray's frame change world -> rest (ρ = a)
+
+    // Rest-frame origin for a ray leaving towards wi, pushed off the surface on wi's side.
+    Vec3 spawnPoint(const Vec3& wi, double eps) const {
+        return p + geometry.ng * (dot(wi, geometry.ng) > 0 ? eps : -eps);
+    }
+    WorldRay spawn(const Vec3& worldDir, const Vec3& restDir, double eps) const {
+        return {event, worldDir, group, spawnPoint(restDir, eps)};
+    }
+};
+
+// Builds the rest-frame hit from a light-cone hit of `ray` (geometry interpolation).
+RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const ConeHit& hit);
+
+// Geometric normal of a triangle in its rest frame, oriented by the vertex normals when the
+// mesh has them (so the outside of a glass body does not depend on the winding order).
+Vec3 triangleNormal(const RestMesh& mesh, int prim);
+
+}  // namespace terrell

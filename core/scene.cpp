@@ -1,0 +1,141 @@
+#include "core/scene.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/texture.h"
+
+namespace terrell {
+
+namespace {
+void embreeError(void*, RTCError code, const char* message) {
+    // Reported by throwing from the build calls below; keep the last message for the text.
+    (void)code;
+    (void)message;
+}
+
+double triangleArea(const RestMesh& m, int prim) {
+    Vec3 a = m.vertex(m.indices[3 * prim]), b = m.vertex(m.indices[3 * prim + 1]),
+         c = m.vertex(m.indices[3 * prim + 2]);
+    return 0.5 * length(cross(b - a, c - a));
+}
+}  // namespace
+
+Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+
+    // Colour textures are decoded from sRGB once; which ones are colour is the materials' say.
+    std::vector<bool> isColour(desc_.textures.size(), false);
+    for (const auto& m : desc_.materials) {
+        for (const TextureRef* r : {&m.baseColorTexture, &m.emissiveTexture})
+            if (r->texture >= 0 && r->texture < int(isColour.size())) isColour[r->texture] = true;
+    }
+    colourTextures_ = desc_.textures;
+    for (size_t i = 0; i < colourTextures_.size(); ++i) {
+        if (!isColour[i]) continue;
+        TextureDesc& t = colourTextures_[i];
+        for (size_t k = 0; k < t.texels.size(); ++k)
+            if (t.channels < 4 || k % 4 != 3) t.texels[k] = float(srgbToLinear(t.texels[k]));
+    }
+    materials_.reserve(desc_.materials.size() + 1);
+    for (const auto& m : desc_.materials)
+        materials_.emplace_back(m, colourTextures_, desc_.textures);
+    materials_.emplace_back(MaterialDesc{}, colourTextures_, desc_.textures);  // glTF default
+
+    // One group per distinct β (physics.md 1): exact equality, as the scene states it.
+    Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
+    for (size_t mi = 0; mi < desc_.meshes.size(); ++mi) {
+        MeshDesc& d = desc_.meshes[mi];
+        int g = -1;
+        for (size_t k = 0; k < groups_.size(); ++k) {
+            const Vec3& b = groups_[k].boost().beta();
+            if (b.x == d.velocity.x && b.y == d.velocity.y && b.z == d.velocity.z) g = int(k);
+        }
+        if (g < 0) {
+            groups_.emplace_back(device_, d.velocity);
+            g = int(groups_.size()) - 1;
+        }
+        RestMesh m;
+        m.node = d.node;
+        m.material = d.material;
+        m.group = g;
+        Vec3 shift = groups_[g].restShift(d.pivot);
+        m.positions = std::move(d.positions);
+        for (size_t k = 0; k + 2 < m.positions.size(); k += 3) {
+            Vec3 p(m.positions[k], m.positions[k + 1], m.positions[k + 2]);
+            for (int c = 0; c < 3; ++c) {
+                lo[c] = std::min(lo[c], p[c]);
+                hi[c] = std::max(hi[c], p[c]);
+            }
+            p += shift;
+            m.positions[k] = float(p.x);
+            m.positions[k + 1] = float(p.y);
+            m.positions[k + 2] = float(p.z);
+        }
+        m.normals = std::move(d.normals);
+        m.tangents = std::move(d.tangents);
+        m.uvs = std::move(d.uvs);
+        m.indices = std::move(d.indices);
+        triangleCount_ += m.indices.size() / 3;
+        meshes_.push_back(std::move(m));
+        groups_[g].addMesh(device_, meshes_.back(), int(mi));
+    }
+    desc_.meshes.clear();  // moved into meshes_
+    for (auto& g : groups_) g.commit();
+    if (!meshes_.empty()) {
+        center_ = (lo + hi) * 0.5;
+        radius_ = std::max(1e-3, 0.5 * length(hi - lo));
+    }
+
+    // Lights, with power estimates for next-event estimation.
+    std::vector<double> power;
+    for (size_t i = 0; i < desc_.lights.size(); ++i) {
+        const LightDesc& l = desc_.lights[i];
+        double lum = l.spectrum.luminance();
+        double p = 0;
+        switch (l.kind) {
+        case LightKind::Point: p = 4 * kPi * lum; break;
+        case LightKind::Spot:
+            p = 2 * kPi * (1 - std::cos(0.5 * (l.innerConeAngle + l.outerConeAngle))) * lum;
+            break;
+        case LightKind::Directional: p = kPi * radius_ * radius_ * lum; break;
+        }
+        lights_.push_back({LightType::Punctual, int(i)});
+        power.push_back(p);
+    }
+    for (size_t mi = 0; mi < meshes_.size(); ++mi) {
+        RestMesh& m = meshes_[mi];
+        const Material& mat = materialOf(m);
+        if (!mat.isEmissive()) continue;
+        m.firstLight = int(lights_.size());
+        double sides = mat.emitsFromBack() ? 2 : 1;
+        for (int t = 0; t < m.triangleCount(); ++t) {
+            double area = triangleArea(m, t);
+            lights_.push_back({LightType::Triangle, int(triangleLights_.size())});
+            triangleLights_.push_back({int(mi), t, area});
+            power.push_back(sides * kPi * area * mat.emittedLuminance());
+        }
+    }
+    if (desc_.hasEnvironment && !desc_.environment.isBlack()) {
+        environmentLight_ = int(lights_.size());
+        lights_.push_back({LightType::Environment, 0});
+        power.push_back(4 * kPi * kPi * radius_ * radius_ * desc_.environment.luminance());
+    }
+    lightDistribution_ = Distribution1D(power);
+}
+
+Scene::~Scene() {
+    groups_.clear();
+    if (device_) rtcReleaseDevice(device_);
+}
+
+bool Scene::hasMotion() const {
+    for (const auto& g : groups_)
+        if (!g.boost().isIdentity()) return true;
+    return false;
+}
+
+}  // namespace terrell

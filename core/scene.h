@@ -1,0 +1,65 @@
+// The render-time scene: velocity groups with their Embree scenes, materials, lights.
+// Built once from a SceneDesc; immutable and shared by all render threads afterwards.
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <string>
+#include <vector>
+
+#include "core/lights.h"
+#include "core/material.h"
+#include "core/velocity_group.h"
+
+namespace terrell {
+
+class Scene {
+public:
+    explicit Scene(SceneDesc desc);
+    ~Scene();
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    const SceneDesc& desc() const { return desc_; }
+    const std::vector<VelocityGroup>& groups() const { return groups_; }
+    const std::vector<RestMesh>& meshes() const { return meshes_; }
+    const Material& material(int index) const {
+        return index >= 0 ? materials_[index] : materials_.back();  // last = glTF default
+    }
+    const Material& materialOf(const RestMesh& m) const { return material(m.material); }
+
+    const std::vector<LightDesc>& punctualLights() const { return desc_.lights; }
+    const std::vector<TriangleLight>& triangleLights() const { return triangleLights_; }
+    const std::vector<LightRef>& lights() const { return lights_; }
+    const Distribution1D& lightDistribution() const { return lightDistribution_; }
+    // Probability that next-event estimation picks the given light.
+    double lightProbability(size_t lightIndex) const {
+        return lightDistribution_.probability(lightIndex);
+    }
+    int environmentLightIndex() const { return environmentLight_; }
+
+    bool hasEnvironment() const { return desc_.hasEnvironment; }
+    const Spectrum& environment() const { return desc_.environment; }
+
+    // World-frame bounds at t = 0 (rest shapes at their pivots), for power heuristics.
+    Vec3 boundsCenter() const { return center_; }
+    double boundsRadius() const { return radius_; }
+    size_t triangleCount() const { return triangleCount_; }
+    bool hasMotion() const;
+
+private:
+    SceneDesc desc_;
+    RTCDevice device_ = nullptr;
+    std::vector<RestMesh> meshes_;
+    std::vector<VelocityGroup> groups_;
+    std::vector<TextureDesc> colourTextures_;
+    std::vector<Material> materials_;
+    std::vector<TriangleLight> triangleLights_;
+    std::vector<LightRef> lights_;
+    Distribution1D lightDistribution_;
+    int environmentLight_ = -1;
+    Vec3 center_;
+    double radius_ = 1;
+    size_t triangleCount_ = 0;
+};
+
+}  // namespace terrell

@@ -1,0 +1,122 @@
+// SceneDesc: everything io/gltf_loader reads from a glTF file, flattened to world axes and
+// free of tinygltf types. core/ builds the render-time Scene (Embree, lights) from it.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/vecmath.h"
+#include "spectral/spectrum.h"
+
+namespace terrell {
+
+struct TextureDesc {
+    std::string name;       // file name or "image N", for messages
+    int width = 0, height = 0;
+    int channels = 0;       // 1..4
+    std::vector<float> texels;  // width*height*channels, as stored (sRGB decoding is the user's)
+    bool wrapRepeatS = true, wrapRepeatT = true;   // glTF REPEAT (default) vs CLAMP_TO_EDGE
+    bool mirrorS = false, mirrorT = false;         // MIRRORED_REPEAT
+    bool nearest = false;   // magFilter NEAREST
+};
+
+struct TextureRef {
+    int texture = -1;  // index into SceneDesc::textures, -1 = none
+    int texCoord = 0;  // only TEXCOORD_0 is loaded; others are a warning
+};
+
+enum class BsdfKind { Gltf, Lambert, Mirror, Glass };
+
+struct MaterialDesc {
+    std::string name;
+    BsdfKind bsdf = BsdfKind::Gltf;
+
+    // Spectral albedo from extras.terrell.reflectance; when set it replaces baseColor.
+    bool hasSpectralReflectance = false;
+    Spectrum reflectance;
+    double baseColor[4] = {1, 1, 1, 1};   // linear Rec.709 + alpha (glTF baseColorFactor)
+    TextureRef baseColorTexture;          // sRGB-encoded
+
+    double metallic = 1.0, roughness = 1.0;  // glTF defaults
+    TextureRef metallicRoughnessTexture;     // B = metallic, G = roughness (linear)
+
+    // Emission: extras.terrell.emission (rest-frame spectral radiance) when set, otherwise
+    // emissiveFactor × KHR_materials_emissive_strength upsampled as an illuminant.
+    bool hasSpectralEmission = false;
+    Spectrum emission;
+    double emissiveFactor[3] = {0, 0, 0};
+    double emissiveStrength = 1.0;
+    TextureRef emissiveTexture;           // sRGB-encoded
+
+    Spectrum ior = Spectrum::constant(1.5);  // glass (default BK7) or KHR_materials_ior
+    double transmission = 0.0;            // KHR_materials_transmission factor
+    TextureRef normalTexture;
+    double normalScale = 1.0;
+    bool doubleSided = false;
+
+    bool isEmissive() const;
+};
+
+// One glTF primitive (mode TRIANGLES) under one node, in world axes: the node's world matrix
+// applied, so positions are the rest-frame shape placed at its pivot event (physics.md 2).
+struct MeshDesc {
+    int node = -1;            // glTF node index (the `object` AOV)
+    std::string nodeName;
+    int material = -1;        // into SceneDesc::materials; -1 = glTF default material
+    Vec3 velocity;            // β in world axes, |β| < 1 (inherited or from --velocity)
+    Vec3 pivot;               // translation of the node's world matrix
+    std::vector<float> positions;   // xyz per vertex, world axes
+    std::vector<float> normals;     // xyz per vertex, or empty (flat shading)
+    std::vector<float> tangents;    // xyzw per vertex, or empty
+    std::vector<float> uvs;         // uv per vertex (TEXCOORD_0), or empty
+    std::vector<uint32_t> indices;  // 3 per triangle
+};
+
+enum class LightKind { Point, Spot, Directional };
+
+// KHR_lights_punctual, at rest in the world frame (a light under a moving node is an error).
+struct LightDesc {
+    std::string name;
+    int node = -1;
+    LightKind kind = LightKind::Point;
+    Vec3 position;            // world
+    Vec3 direction{0, 0, -1};  // world, the direction light travels (node's -Z)
+    // Intensity W·sr⁻¹·nm⁻¹ (point, spot) or irradiance W·m⁻²·nm⁻¹ (directional):
+    // extras.terrell.spectrum, else color × intensity upsampled as an illuminant.
+    Spectrum spectrum;
+    double innerConeAngle = 0.0, outerConeAngle = kPi / 4;  // spot, radians
+    double range = 0.0;       // 0 = infinite
+};
+
+struct CameraDesc {
+    std::string name;         // node name (falls back to the camera's own name)
+    int node = -1;
+    Vec3 position;            // world
+    Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, from the node matrix
+    bool perspective = true;
+    double yfov = 0.8;        // radians
+    double aspectRatio = 0;   // 0 = take it from the image size
+    double xmag = 1, ymag = 1;  // orthographic half extents
+};
+
+struct SceneDesc {
+    std::string path;         // the file loaded, for messages
+    std::vector<MeshDesc> meshes;
+    std::vector<MaterialDesc> materials;
+    std::vector<TextureDesc> textures;
+    std::vector<LightDesc> lights;
+    std::vector<CameraDesc> cameras;
+    bool hasEnvironment = false;
+    Spectrum environment;     // uniform sky radiance, world frame
+    std::string defaultCamera;  // scenes[i].extras.terrell.camera
+    std::vector<std::string> warnings;  // unknown keys, ignored features
+};
+
+struct LoadOptions {
+    // --velocity NAME=bx,by,bz: sets node NAME and the children that inherit from it.
+    std::map<std::string, Vec3> velocityOverrides;
+    bool allowExternalFiles = false;  // buffer/image URIs outside the scene's folder
+};
+
+}  // namespace terrell

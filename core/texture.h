@@ -1,0 +1,52 @@
+// Bilinear texture lookup with glTF wrap modes. Colour textures are decoded from sRGB once,
+// at scene build, so lookups are linear.
+#pragma once
+#include <array>
+#include <cmath>
+
+#include "core/scene_desc.h"
+
+namespace terrell {
+
+inline double srgbToLinear(double v) {
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+inline int wrapTexel(int i, int n, bool repeat, bool mirror) {
+    if (mirror) {
+        int period = 2 * n;
+        i = ((i % period) + period) % period;
+        return i < n ? i : period - 1 - i;
+    }
+    if (repeat) return ((i % n) + n) % n;
+    return std::clamp(i, 0, n - 1);
+}
+
+// RGBA at (u, v); missing channels read as glTF expects (grey replicated, alpha 1).
+inline std::array<double, 4> sampleTexture(const TextureDesc& t, double u, double v) {
+    std::array<double, 4> out{0, 0, 0, 1};
+    if (t.width <= 0 || t.height <= 0) return out;
+    auto fetch = [&](int x, int y, std::array<double, 4>& acc, double w) {
+        x = wrapTexel(x, t.width, t.wrapRepeatS, t.mirrorS);
+        y = wrapTexel(y, t.height, t.wrapRepeatT, t.mirrorT);
+        const float* p = &t.texels[(size_t(y) * t.width + x) * t.channels];
+        double c[4] = {p[0], t.channels > 1 ? p[1] : p[0], t.channels > 2 ? p[2] : p[0],
+                       t.channels > 3 ? p[3] : (t.channels == 2 ? p[1] : 1.0)};
+        for (int k = 0; k < 4; ++k) acc[k] += w * c[k];
+    };
+    double x = u * t.width - 0.5, y = v * t.height - 0.5;
+    out = {0, 0, 0, 0};
+    if (t.nearest) {
+        fetch(int(std::floor(x + 0.5)), int(std::floor(y + 0.5)), out, 1.0);
+        return out;
+    }
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    double fx = x - x0, fy = y - y0;
+    fetch(x0, y0, out, (1 - fx) * (1 - fy));
+    fetch(x0 + 1, y0, out, fx * (1 - fy));
+    fetch(x0, y0 + 1, out, (1 - fx) * fy);
+    fetch(x0 + 1, y0 + 1, out, fx * fy);
+    return out;
+}
+
+}  // namespace terrell

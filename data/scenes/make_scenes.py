@@ -1,0 +1,343 @@
+#!/usr/bin/env python3
+"""Builds the shipped scenes and the loader's test data with gltf_builder.py.
+
+    python3 data/scenes/make_scenes.py        (from anywhere; paths are relative to the repo)
+
+Writes
+    data/scenes/default.gltf              newcomer's static scene (lambert, mirror, glass, gold,
+                                          blackbody area light, sky, camera "Camera")
+    tests/data/furnace_lambert.gltf       closed lambert sphere (0.8) in a uniform sky of 1
+    tests/data/furnace_mirror.gltf        the same sphere as a perfect mirror
+    tests/data/cornell.gltf               tiny Cornell-like box: emissive ceiling quad + point light
+    tests/data/loader_hierarchy.gltf/.glb loader tests: hierarchy, velocities, materials, extras
+    tests/data/bad/*                      one malformed file per loader error case
+"""
+
+import copy
+import json
+import math
+import os
+import struct
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, cylinder, half_torus, look_at, plane,  # noqa: E402
+                          quad, quat_axis_angle, uv_sphere)
+
+REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
+TEST_DATA = os.path.join(REPO, "tests", "data")
+
+
+def lambert(b, name, rgb=None, value=None):
+    refl = {"rgb": list(rgb)} if rgb is not None else value
+    return b.add_material(name, base_color=tuple(rgb or (value, value, value)) + (1,),
+                          terrell={"bsdf": "lambert", "reflectance": refl})
+
+
+# ---------------------------------------------------------------------------------------
+
+def default_scene():
+    b = GltfBuilder()
+    ground = lambert(b, "Ground", rgb=(0.6, 0.6, 0.58))
+    red = lambert(b, "RedPaint", rgb=(0.75, 0.12, 0.1))
+    blue = lambert(b, "BluePaint", rgb=(0.1, 0.25, 0.7))
+    mirror = b.add_material("Mirror", base_color=(0.95, 0.95, 0.95, 1), metallic=1.0,
+                            roughness=0.0, terrell={"bsdf": "mirror", "reflectance": 0.95})
+    glass = b.add_material("Glass", roughness=0.0, transmission=1.0, ior=1.5168,
+                           terrell={"bsdf": "glass", "ior": "BK7"})
+    gold = b.add_material("Gold", base_color=(1.0, 0.766, 0.336, 1), metallic=1.0,
+                          roughness=0.25)
+    lamp = b.add_material("AreaLight", base_color=(0, 0, 0, 1), emissive=(1.0, 0.85, 0.7),
+                          emissive_strength=15.0,
+                          terrell={"bsdf": "lambert", "reflectance": 0.0,
+                                   "emission": {"blackbody": 4500, "scale": 15.0}})
+
+    r = 0.6
+    sphere = uv_sphere(r, 64, 32)
+    nodes = [
+        b.add_node("Ground", mesh=b.add_mesh("Ground", plane(30, 30), ground)),
+        b.add_node("RedSphere", mesh=b.add_mesh("RedSphere", sphere, red),
+                   translation=[-2.1, r, 0.0]),
+        b.add_node("MirrorSphere", mesh=b.add_mesh("MirrorSphere", sphere, mirror),
+                   translation=[-0.7, r, -0.4]),
+        b.add_node("GlassSphere", mesh=b.add_mesh("GlassSphere", sphere, glass),
+                   translation=[0.7, r, 0.3]),
+        b.add_node("GoldSphere", mesh=b.add_mesh("GoldSphere", sphere, gold),
+                   translation=[2.1, r, -0.2]),
+        b.add_node("BlueBox", mesh=b.add_mesh("BlueBox", box((0.8, 0.8, 0.8)), blue),
+                   translation=[0.0, 0.4, -2.0],
+                   rotation=quat_axis_angle((0, 1, 0), math.radians(30))),
+        b.add_node("AreaLight", mesh=b.add_mesh("AreaLight", plane(2, 2, facing_down=True), lamp),
+                   translation=[0.5, 4.5, 1.5]),
+    ]
+    cam = b.add_camera("Camera", yfov=0.55, aspect=1.5)
+    nodes.append(b.add_node("Camera", camera=cam, **look_at((0, 1.8, 6.5), (0, 0.5, 0))))
+    b.set_scene(nodes, camera="Camera",
+                environment={"rgb": [0.55, 0.65, 0.85], "scale": 0.4})
+    return b
+
+
+def furnace(bsdf):
+    b = GltfBuilder()
+    terrell = {"bsdf": bsdf, "reflectance": 0.8 if bsdf == "lambert" else 1.0}
+    m = b.add_material("Furnace" + bsdf.capitalize(), base_color=(0.8, 0.8, 0.8, 1),
+                       terrell=terrell)
+    b.add_node("Sphere", mesh=b.add_mesh("Sphere", uv_sphere(1.0, 64, 32), m))
+    # Distance 2.6: the sphere subtends 22.6° of the 24° half field of view.
+    cam = b.add_camera("Camera", yfov=math.radians(48), aspect=1.0)
+    b.add_node("Camera", camera=cam, translation=[0, 0, 2.6])
+    b.set_scene(camera="Camera", environment=1.0)
+    return b
+
+
+def cornell():
+    b = GltfBuilder()
+    white = lambert(b, "White", value=0.75)
+    red = lambert(b, "Red", rgb=(0.63, 0.065, 0.05))
+    green = lambert(b, "Green", rgb=(0.14, 0.45, 0.091))
+    lamp = b.add_material("Lamp", base_color=(0, 0, 0, 1),
+                          terrell={"bsdf": "lambert", "reflectance": 0.0,
+                                   "emission": {"blackbody": 6500, "scale": 12.0}})
+    walls = [
+        ("Floor", quad((-1, 0, 1), (2, 0, 0), (0, 0, -2)), white),
+        ("Ceiling", quad((-1, 2, -1), (2, 0, 0), (0, 0, 2)), white),
+        ("Back", quad((-1, 0, -1), (2, 0, 0), (0, 2, 0)), white),
+        ("Left", quad((-1, 0, 1), (0, 0, -2), (0, 2, 0)), red),
+        ("Right", quad((1, 0, -1), (0, 0, 2), (0, 2, 0)), green),
+        ("CeilingLight", quad((-0.25, 1.98, -0.25), (0.5, 0, 0), (0, 0, 0.5)), lamp),
+    ]
+    for name, geo, mat in walls:
+        b.add_node(name, mesh=b.add_mesh(name, geo, mat))
+    b.add_node("TallBox", mesh=b.add_mesh("TallBox", box((0.6, 1.2, 0.6)), white),
+               translation=[-0.35, 0.6, -0.3],
+               rotation=quat_axis_angle((0, 1, 0), math.radians(20)))
+    b.add_node("ShortBox", mesh=b.add_mesh("ShortBox", box((0.6, 0.6, 0.6)), white),
+               translation=[0.4, 0.3, 0.3],
+               rotation=quat_axis_angle((0, 1, 0), math.radians(-20)))
+    light = b.add_light("Bulb", "point", color=(1.0, 0.9, 0.8), intensity=0.5)
+    b.add_node("Bulb", light=light, translation=[0.0, 1.6, 0.4])
+    cam = b.add_camera("Camera", yfov=0.7, aspect=1.0)
+    b.add_node("Camera", camera=cam, **look_at((0, 1, 3.6), (0, 1, 0)))
+    b.set_scene(camera="Camera", environment=0.0)
+    return b
+
+
+# ---------------------------------------------------------------------------------------
+# loader test data
+
+S2 = 1 / math.sqrt(2)
+TRI = {"positions": [(0, 0, 0), (1, 0, 0), (0, 1, 0)],
+       "normals": [(S2, 0, S2)] * 3, "uvs": [(0, 0), (1, 0), (0, 1)], "indices": [0, 1, 2]}
+
+
+def loader_hierarchy():
+    """Known values for tests/test_loader.cpp (keep in sync)."""
+    b = GltfBuilder()
+    paint = b.add_material("Paint", terrell={"bsdf": "lambert",
+                                             "reflectance": {"table": [[400, 0.2], [700, 0.8]]}})
+    lamp = b.add_material("Lamp", terrell={"emission": {"blackbody": 5000, "scale": 2}})
+    glass = b.add_material("Glass", terrell={"bsdf": "glass"})
+    mirror = b.add_material("Mirror", terrell={"bsdf": "mirror", "reflectance": 0.9,
+                                               "ior": 1.7, "sparkle": 1})
+    plain = b.add_material("Plain", base_color=(0.5, 0.25, 0.125, 1), metallic=0.3,
+                           roughness=0.4, emissive=(1, 0.5, 0), emissive_strength=3.0,
+                           ior=1.4, transmission=0.5, double_sided=True)
+    tri = b.add_mesh("Tri", TRI, paint)
+    tri_lamp = b.add_mesh("TriLamp", TRI, lamp)
+    tri_glass = b.add_mesh("TriGlass", TRI, glass)
+    tri_mirror = b.add_mesh("TriMirror", TRI, mirror)
+    tri_plain = b.add_mesh("TriPlain", TRI, plain)
+
+    wheel = b.add_node("Wheel", mesh=tri_lamp, translation=[0, 1, 0],
+                       rotation=quat_axis_angle((0, 0, 1), math.pi / 2), scale=[2, 2, 2])
+    pennant = b.add_node("Pennant", mesh=tri_glass)
+    flag = b.add_node("Flag", mesh=tri_mirror, velocity=[0, 0.3, 0], children=[pennant])
+    car = b.add_node("Car", mesh=tri, translation=[1, 2, 3], velocity=[0.5, 0, 0],
+                     children=[wheel, flag])
+    static = b.add_node("Static", mesh=tri_plain,
+                        matrix=[2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -5, 1],
+                        extras={"colour": "red"})
+    mirrored = b.add_node("Mirrored", mesh=tri, scale=[-1, 1, 1])
+    cam = b.add_camera("MainCam", yfov=0.7, aspect=1.5)
+    camera = b.add_node("Camera", camera=cam, translation=[0, 1, 5])
+    ortho = b.add_node(None, camera=b.add_camera("OrthoCam", ortho=(2, 1)),
+                       translation=[0, 10, 0],
+                       rotation=quat_axis_angle((1, 0, 0), -math.pi / 2))
+    point = b.add_node("Lamp", light=b.add_light("PointLight", "point", color=(1, 1, 1),
+                                                 intensity=5.0, range_=10.0),
+                       translation=[0, 3, 0])
+    spot = b.add_node("Spot", light=b.add_light("SpotLight", "spot", intensity=2.0, inner=0.2,
+                                                outer=0.5, spectrum={"blackbody": 3000}),
+                      translation=[2, 3, 0], rotation=quat_axis_angle((1, 0, 0), -math.pi / 2))
+    b.set_scene([car, static, mirrored, camera, ortho, point, spot], camera="Camera",
+                environment={"blackbody": 6000, "scale": 0.25}, extras={"note": "x"})
+    b.gltf["scenes"][0]["extras"]["terrell"]["bogus"] = 1
+    return b
+
+
+def png_rgb(width, height, pixels):
+    """Uncompressed-filter PNG (8-bit RGB) from a flat list of (r, g, b) tuples."""
+    import zlib
+    raw = b"".join(b"\0" + bytes(c for px in pixels[y * width:(y + 1) * width] for c in px)
+                   for y in range(height))
+
+    def chunk(tag, data):
+        return (struct.pack(">I", len(data)) + tag + data +
+                struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def loader_texture(uri=None):
+    """A 2x2 RGB texture (data: URI unless `uri`) with a CLAMP/NEAREST sampler."""
+    import base64
+    b = GltfBuilder()
+    m = b.add_material("Textured")
+    b.add_node("Quad", mesh=b.add_mesh("Quad", TRI, m))
+    b.set_scene()
+    g = b.to_dict()
+    png = png_rgb(2, 2, [(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)])
+    g["images"] = [{"uri": uri or "data:image/png;base64," + base64.b64encode(png).decode()}]
+    g["samplers"] = [{"magFilter": 9728, "wrapS": 33071, "wrapT": 33648}]
+    g["textures"] = [{"source": 0, "sampler": 0}]
+    g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
+    return g
+
+
+def loader_sparse():
+    """POSITION without bufferView (zeros) plus a sparse substitution of vertices 1 and 2."""
+    b = GltfBuilder()
+    idx = b.add_accessor([1, 2], "SCALAR", UNSIGNED_SHORT, target=None)
+    val = b.add_accessor([(1, 0, 0), (0, 1, 0)], "VEC3", target=None)
+    g = b.to_dict()
+    g["accessors"] = [{"componentType": FLOAT, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0],
+                       "sparse": {"count": 2,
+                                  "indices": {"bufferView": g["accessors"][idx]["bufferView"],
+                                              "componentType": UNSIGNED_SHORT},
+                                  "values": {"bufferView": g["accessors"][val]["bufferView"]}}}]
+    g["meshes"] = [{"name": "Sparse", "primitives": [{"attributes": {"POSITION": 0}}]}]
+    g["nodes"] = [{"name": "Sparse", "mesh": 0}]
+    g["scenes"] = [{"nodes": [0]}]
+    return g
+
+
+def tiny(velocity=None, material_terrell=None, light=False, camera=True):
+    """One triangle under node "Car"; optional extras for the bad-file cases."""
+    b = GltfBuilder()
+    mat = b.add_material("Paint", terrell=material_terrell) if material_terrell else None
+    b.add_node("Car", mesh=b.add_mesh("Tri", TRI, mat), velocity=velocity)
+    if light:
+        lamp = b.add_node("Headlight", light=b.add_light("Headlight", "point"),
+                          translation=[0, 0, 1])
+        b.add_child(0, lamp)
+    if camera:
+        b.add_node("Camera", camera=b.add_camera("Camera"), translation=[0, 0, 3])
+    b.set_scene()
+    return b
+
+
+def write_json(path, g):
+    with open(path, "w") as f:
+        json.dump(g, f, separators=(",", ":"))
+        f.write("\n")
+
+
+def bad_files(out):
+    os.makedirs(out, exist_ok=True)
+    for f in os.listdir(out):
+        os.remove(os.path.join(out, f))
+
+    def mutate(name, fn, base=None):
+        g = (base or tiny()).to_dict()
+        fn(g)
+        write_json(os.path.join(out, name), g)
+
+    mutate("missing_buffer.gltf", lambda g: g["buffers"][0].update(uri="missing.bin"))
+    mutate("external_buffer.gltf", lambda g: g["buffers"][0].update(uri="../x.bin"))
+    mutate("absolute_buffer.gltf", lambda g: g["buffers"][0].update(uri="/etc/hostname"))
+    mutate("network_buffer.gltf",
+           lambda g: g["buffers"][0].update(uri="https://example.com/x.bin"))
+    mutate("accessor_past_end.gltf", lambda g: g["accessors"][0].update(count=1000))
+    mutate("bufferview_past_end.gltf", lambda g: g["bufferViews"][0].update(byteLength=4096))
+
+    def bad_index(g):
+        # indices are the last bufferView (3 × uint16): rewrite them as 0, 1, 7
+        import base64
+        buf = bytearray(base64.b64decode(g["buffers"][0]["uri"].split(",", 1)[1]))
+        view = g["bufferViews"][g["accessors"][3]["bufferView"]]
+        struct.pack_into("<3H", buf, view["byteOffset"], 0, 1, 7)
+        g["buffers"][0]["uri"] = ("data:application/octet-stream;base64," +
+                                  base64.b64encode(bytes(buf)).decode())
+    mutate("index_out_of_range.gltf", bad_index)
+
+    def nan_position(g):
+        import base64
+        buf = bytearray(base64.b64decode(g["buffers"][0]["uri"].split(",", 1)[1]))
+        struct.pack_into("<f", buf, 4 * 4, float("nan"))  # vertex 1, y
+        g["buffers"][0]["uri"] = ("data:application/octet-stream;base64," +
+                                  base64.b64encode(bytes(buf)).decode())
+    mutate("nan_position.gltf", nan_position)
+
+    write_json(os.path.join(out, "beta_one.gltf"), tiny(velocity=[1, 0, 0]).to_dict())
+    write_json(os.path.join(out, "beta_large.gltf"), tiny(velocity=[0.6, 0.6, 0.6]).to_dict())
+    write_json(os.path.join(out, "velocity_short.gltf"), tiny(velocity=[0.1, 0.2]).to_dict())
+    write_json(os.path.join(out, "velocity_nan_string.gltf"),
+               tiny(velocity=["NaN", 0, 0]).to_dict())
+    # JSON has no infinity: 1e999 overflows to inf in the parser.
+    g = tiny(velocity=[0.5, 0, 0]).to_dict()
+    text = json.dumps(g, separators=(",", ":")).replace('"velocity":[0.5,0,0]',
+                                                         '"velocity":[1e999,0,0]')
+    with open(os.path.join(out, "velocity_inf.gltf"), "w") as f:
+        f.write(text + "\n")
+    write_json(os.path.join(out, "unknown_bsdf.gltf"),
+               tiny(material_terrell={"bsdf": "plastic"}).to_dict())
+    write_json(os.path.join(out, "negative_temperature.gltf"),
+               tiny(material_terrell={"emission": {"blackbody": -100}}).to_dict())
+    write_json(os.path.join(out, "bad_rgb.gltf"),
+               tiny(material_terrell={"reflectance": {"rgb": [0.5, -0.2, 0.1]}}).to_dict())
+    write_json(os.path.join(out, "rgb_short.gltf"),
+               tiny(material_terrell={"reflectance": {"rgb": [0.5, 0.2]}}).to_dict())
+    write_json(os.path.join(out, "table_descending.gltf"),
+               tiny(material_terrell={"reflectance": {"table": [[700, 0.5], [400, 0.2]]}}).to_dict())
+    write_json(os.path.join(out, "spectrum_file_outside.gltf"),
+               tiny(material_terrell={"reflectance": {"file": "../secret.csv"}}).to_dict())
+    write_json(os.path.join(out, "light_on_moving_node.gltf"),
+               tiny(velocity=[0.5, 0, 0], light=True).to_dict())
+
+    def unknown_camera(g):
+        g["scenes"][0]["extras"] = {"terrell": {"camera": "Nope"}}
+    mutate("unknown_camera.gltf", unknown_camera)
+
+    # deeper than the loader's nesting limit (a stack-overflow guard)
+    text = json.dumps(tiny(velocity=[0.5, 0, 0]).to_dict(), separators=(",", ":"))
+    text = text.replace('"velocity":[0.5,0,0]', '"velocity":[0.5,0,0],"deep":' + "[" * 300 + "]" * 300)
+    with open(os.path.join(out, "deep_nesting.gltf"), "w") as f:
+        f.write(text + "\n")
+
+    glb = tiny().to_glb()
+    with open(os.path.join(out, "truncated.glb"), "wb") as f:
+        f.write(glb[: len(glb) // 2])
+    with open(os.path.join(out, "not_gltf.gltf"), "w") as f:
+        f.write("This is not a glTF file.\n")
+    open(os.path.join(out, "empty.gltf"), "w").close()
+    write_json(os.path.join(out, "missing_image.gltf"), loader_texture(uri="nothere.png"))
+
+
+def main():
+    os.makedirs(TEST_DATA, exist_ok=True)
+    default_scene().write(os.path.join(HERE, "default.gltf"))
+    furnace("lambert").write(os.path.join(TEST_DATA, "furnace_lambert.gltf"))
+    furnace("mirror").write(os.path.join(TEST_DATA, "furnace_mirror.gltf"))
+    cornell().write(os.path.join(TEST_DATA, "cornell.gltf"))
+    h = loader_hierarchy()
+    h.write(os.path.join(TEST_DATA, "loader_hierarchy.gltf"))
+    h.write_glb(os.path.join(TEST_DATA, "loader_hierarchy.glb"))
+    write_json(os.path.join(TEST_DATA, "loader_texture.gltf"), loader_texture())
+    write_json(os.path.join(TEST_DATA, "loader_sparse.gltf"), loader_sparse())
+    bad_files(os.path.join(TEST_DATA, "bad"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,35 @@
+// The only place colour leaves the spectral world: XYZ (CIE-XYZ-D65, physics.md 8) handed to
+// OpenColorIO, which converts to the output space and to the display for the PNG preview.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace terrell {
+
+class ColorPipeline {
+public:
+    // configPath empty: $OCIO if set and non-empty, else dataPath("ocio/config.ocio"). Throws
+    // InputError naming the file (and OCIO's message) when the config cannot be read.
+    // Thread-safe after construction: processors are built once per destination and cached.
+    explicit ColorPipeline(const std::string& configPath = "");
+    ~ColorPipeline();
+
+    const std::string& configPath() const;
+    bool hasColorspace(const std::string& name) const;
+    std::vector<std::string> colorspaces() const;
+    // Throws InputError "--colorspace: NAME: unknown in CONFIG (known: ...)".
+    void requireColorspace(const std::string& name) const;
+
+    // In place, interleaved RGB triples: XYZ (CIE-XYZ-D65) -> colour space `dst`.
+    void xyzTo(const std::string& dst, float* rgb, size_t pixelCount) const;
+    // In place: XYZ -> the config's sRGB display, default view (display-referred, 0..1 for
+    // the PNG preview; values above 1 are the caller's to clip).
+    void xyzToDisplay(float* rgb, size_t pixelCount) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace terrell

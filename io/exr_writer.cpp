@@ -1,0 +1,299 @@
+// EXR (OpenEXR 3 C++ API) and PNG (libpng) output. Both are written to a temporary file in
+// the target folder and renamed into place, so a reader never sees a half-written image and a
+// failed write leaves nothing behind.
+#include "io/exr_writer.h"
+
+#include <ImfChannelList.h>
+#include <ImfChromaticities.h>
+#include <ImfCompression.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIntAttribute.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <half.h>
+#include <png.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace terrell {
+
+namespace {
+
+std::string oneLine(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+}
+
+struct SplitPath {
+    std::string dir;   // "." when the path has no folder part
+    std::string name;  // file name
+};
+
+SplitPath splitPath(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    if (slash == std::string::npos) return {".", path};
+    return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
+}
+
+// Empty when `path` can be the target of an atomic write, else the reason it cannot.
+std::string targetProblem(const std::string& path) {
+    if (path.empty()) return "empty file name";
+    const SplitPath sp = splitPath(path);
+    if (sp.name.empty() || sp.name == "." || sp.name == "..") return "not a file name";
+    struct stat st {};
+    if (::stat(sp.dir.c_str(), &st) != 0)
+        return "folder " + sp.dir + " " +
+               (errno == ENOENT ? std::string("does not exist") : std::strerror(errno));
+    if (!S_ISDIR(st.st_mode)) return sp.dir + " is not a folder";
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return "is a folder";
+    return "";
+}
+
+// "<dir>/.<name>.tmp-<pid>-<random>": same folder (so rename is atomic), hidden, unique.
+std::string tempPathFor(const std::string& path) {
+    const SplitPath sp = splitPath(path);
+    std::random_device rd;
+    const unsigned long long r = (static_cast<unsigned long long>(rd()) << 32) ^ rd();
+    std::ostringstream s;
+    s << (sp.dir == "/" ? "" : sp.dir) << "/." << sp.name << ".tmp-" << ::getpid() << "-"
+      << std::hex << r;
+    return s.str();
+}
+
+// Renames tmp onto path; on failure removes tmp and returns the reason.
+std::string commit(const std::string& tmp, const std::string& path) {
+    if (std::rename(tmp.c_str(), path.c_str()) == 0) return "";
+    const std::string reason = std::string("cannot rename into place: ") + std::strerror(errno);
+    std::remove(tmp.c_str());
+    return reason;
+}
+
+bool isColourChannel(const std::string& name) { return name == "R" || name == "G" || name == "B"; }
+
+// The standard `chromaticities` attribute for the colour spaces terrell writes (primaries and
+// the chromaticity of RGB = (1,1,1)). Returns false for an unknown space.
+bool chromaticitiesFor(const std::string& space, Imf::Chromaticities& c) {
+    using V = Imath::V2f;
+    const V d65(0.3127f, 0.3290f), aces(0.32168f, 0.33767f);
+    if (space == "Linear Rec.709 (sRGB)") {  // ITU-R BT.709
+        c = Imf::Chromaticities(V(0.640f, 0.330f), V(0.300f, 0.600f), V(0.150f, 0.060f), d65);
+    } else if (space == "ACEScg") {  // AP1, SMPTE S-2014-004
+        c = Imf::Chromaticities(V(0.713f, 0.293f), V(0.165f, 0.830f), V(0.128f, 0.044f), aces);
+    } else if (space == "ACES2065-1") {  // AP0, SMPTE ST 2065-1
+        c = Imf::Chromaticities(V(0.7347f, 0.2653f), V(0.0f, 1.0f), V(0.0001f, -0.0770f), aces);
+    } else if (space == "CIE-XYZ-D65") {
+        // XYZ itself: the "primaries" are the XYZ axes and RGB = (1,1,1) is illuminant E. The
+        // D65 in the name is where the neutral axis sits, not the chromaticity of (1,1,1).
+        c = Imf::Chromaticities(V(1.0f, 0.0f), V(0.0f, 1.0f), V(0.0f, 0.0f),
+                                V(1.0f / 3.0f, 1.0f / 3.0f));
+    } else {
+        return false;
+    }
+    return true;
+}
+
+[[noreturn]] void exrFail(const std::string& path, const std::string& reason) {
+    throw InputError(path + ": cannot write EXR: " + oneLine(reason));
+}
+
+[[noreturn]] void pngFail(const std::string& path, const std::string& reason) {
+    throw InputError(path + ": cannot write PNG: " + oneLine(reason));
+}
+
+// ---- libpng, kept free of C++ objects with destructors because of setjmp/longjmp ----
+
+struct PngErrorState {
+    char message[256];
+};
+
+extern "C" void pngError(png_structp png, png_const_charp msg) {
+    auto* st = static_cast<PngErrorState*>(png_get_error_ptr(png));
+    std::snprintf(st->message, sizeof st->message, "%s", msg ? msg : "libpng error");
+    png_longjmp(png, 1);
+}
+
+extern "C" void pngWarning(png_structp, png_const_charp) {}
+
+// Writes 8-bit RGB rows to `fp`; returns false with `err` filled on failure.
+bool pngWriteRows(FILE* fp, int width, int height, png_bytep* rows, PngErrorState* err) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, pngError, pngWarning);
+    if (!png) {
+        std::snprintf(err->message, sizeof err->message, "out of memory");
+        return false;
+    }
+    png_infop info = png_create_info_struct(png);
+    if (!info) {
+        png_destroy_write_struct(&png, nullptr);
+        std::snprintf(err->message, sizeof err->message, "out of memory");
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    png_init_io(png, fp);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    // Tag as sRGB (also writes the matching gAMA and cHRM chunks).
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    png_write_image(png, rows);
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+}  // namespace
+
+void checkWritable(const std::string& path) {
+    const std::string problem = targetProblem(path);
+    if (!problem.empty()) throw InputError(path + ": cannot write output: " + problem);
+    const std::string tmp = tempPathFor(path);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        const int e = errno;
+        throw InputError(path + ": cannot write output: cannot create a file in " +
+                         splitPath(path).dir + ": " + std::strerror(e));
+    }
+    ::close(fd);
+    ::unlink(tmp.c_str());
+}
+
+void writeExr(const std::string& path, const ExrImage& image) {
+    // Validate before touching the file system.
+    if (image.width <= 0 || image.height <= 0) {
+        std::ostringstream s;
+        s << "invalid size " << image.width << "x" << image.height;
+        exrFail(path, s.str());
+    }
+    if (image.channels.empty()) exrFail(path, "no channels");
+    const size_t pixelCount = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+    std::set<std::string> seen;
+    for (const ExrChannel& ch : image.channels) {
+        if (ch.name.empty()) exrFail(path, "channel with an empty name");
+        if (!seen.insert(ch.name).second) exrFail(path, "duplicate channel '" + ch.name + "'");
+        if (ch.pixels.size() != pixelCount) {
+            std::ostringstream s;
+            s << "channel '" << ch.name << "' has " << ch.pixels.size() << " values, expected "
+              << pixelCount;
+            exrFail(path, s.str());
+        }
+    }
+    const std::string problem = targetProblem(path);
+    if (!problem.empty()) exrFail(path, problem);
+
+    // Half copies of R, G, B when asked; everything else is written from the caller's floats.
+    std::vector<std::vector<half>> halves;
+    halves.reserve(image.channels.size());
+
+    const std::string tmp = tempPathFor(path);
+    try {
+        Imf::Header header(image.width, image.height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        for (const auto& [key, value] : image.strings)
+            header.insert(key, Imf::StringAttribute(value));
+        for (const auto& [key, value] : image.doubles)
+            header.insert(key, Imf::DoubleAttribute(value));
+        for (const auto& [key, value] : image.ints) header.insert(key, Imf::IntAttribute(value));
+        auto cs = image.strings.find("oiio:ColorSpace");
+        Imf::Chromaticities chroma;
+        if (cs != image.strings.end() && !Imf::hasChromaticities(header) &&
+            chromaticitiesFor(cs->second, chroma))
+            Imf::addChromaticities(header, chroma);
+
+        Imf::FrameBuffer fb;
+        const size_t rowFloats = static_cast<size_t>(image.width);
+        for (const ExrChannel& ch : image.channels) {
+            if (image.halfFloat && isColourChannel(ch.name)) {
+                std::vector<half>& h = halves.emplace_back(pixelCount);
+                for (size_t i = 0; i < pixelCount; ++i) h[i] = half(ch.pixels[i]);
+                header.channels().insert(ch.name, Imf::Channel(Imf::HALF));
+                fb.insert(ch.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(h.data()),
+                                              sizeof(half), sizeof(half) * rowFloats));
+            } else {
+                header.channels().insert(ch.name, Imf::Channel(Imf::FLOAT));
+                // OpenEXR only reads through the pointer when writing.
+                char* base = reinterpret_cast<char*>(const_cast<float*>(ch.pixels.data()));
+                fb.insert(ch.name,
+                          Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * rowFloats));
+            }
+        }
+
+        {
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(fb);
+            file.writePixels(image.height);
+        }  // closed (and flushed) here
+    } catch (const std::exception& e) {
+        std::remove(tmp.c_str());
+        exrFail(path, e.what());
+    } catch (...) {
+        std::remove(tmp.c_str());
+        exrFail(path, "unknown error");
+    }
+    const std::string reason = commit(tmp, path);
+    if (!reason.empty()) exrFail(path, reason);
+}
+
+void writePng(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+    if (width <= 0 || height <= 0) {
+        std::ostringstream s;
+        s << "invalid size " << width << "x" << height;
+        pngFail(path, s.str());
+    }
+    const size_t count = static_cast<size_t>(width) * static_cast<size_t>(height) * 3;
+    if (rgb.size() != count) {
+        std::ostringstream s;
+        s << "got " << rgb.size() << " values, expected " << count << " (" << width << "x"
+          << height << " RGB)";
+        pngFail(path, s.str());
+    }
+    const std::string problem = targetProblem(path);
+    if (!problem.empty()) pngFail(path, problem);
+
+    std::vector<unsigned char> bytes(count);
+    for (size_t i = 0; i < count; ++i) {
+        float v = rgb[i];
+        if (!(v > 0.0f)) v = 0.0f;  // NaN and negatives
+        if (v > 1.0f) v = 1.0f;
+        bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
+    }
+    std::vector<png_bytep> rows(static_cast<size_t>(height));
+    for (int y = 0; y < height; ++y)
+        rows[static_cast<size_t>(y)] = bytes.data() + static_cast<size_t>(y) * width * 3;
+
+    const std::string tmp = tempPathFor(path);
+    FILE* fp = std::fopen(tmp.c_str(), "wb");
+    if (!fp) pngFail(path, "cannot create " + tmp + ": " + std::strerror(errno));
+    PngErrorState err{};
+    const bool ok = pngWriteRows(fp, width, height, rows.data(), &err);
+    const bool closed = std::fclose(fp) == 0;
+    if (!ok || !closed) {
+        const int e = errno;
+        std::remove(tmp.c_str());
+        pngFail(path, ok ? std::string("cannot close file: ") + std::strerror(e) : err.message);
+    }
+    const std::string reason = commit(tmp, path);
+    if (!reason.empty()) pngFail(path, reason);
+}
+
+}  // namespace terrell

@@ -1,0 +1,1566 @@
+// glTF 2.0 scene loader (scene-format.md): tinygltf parses the JSON / GLB container and
+// decodes images; everything else — accessors, transforms, extras — is validated here before
+// it is used, so a malformed or hostile file ends in one InputError line, never a crash.
+//
+// Message shape: "FILE: JSON.path: value: reason" (io/gltf_loader.h).
+#include "io/gltf_loader.h"
+
+#include <sys/stat.h>
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace terrell {
+namespace {
+
+using tinygltf::Value;
+
+// Hostile-input limits. Accessors backed by a bufferView are bounded by the buffer itself;
+// these cap what a small file could otherwise make us allocate.
+constexpr size_t kMaxSceneFileBytes = size_t(2) << 30;       // .gltf / .glb
+constexpr size_t kMaxZeroAccessorElements = size_t(1) << 24;  // accessor without bufferView
+constexpr size_t kMaxSceneVertices = size_t(1) << 28;  // vertices + indices, all MeshDescs
+constexpr long long kMaxImageTexels = 1LL << 27;              // width × height per image
+constexpr int kMaxImageSide = 32768;
+constexpr size_t kMaxJsonDepth = 256;
+
+// ---------------------------------------------------------------------------------------
+// Formatting for messages
+
+std::string fmtNum(double x) {
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    char buf[64];
+    if (x == std::floor(x) && std::fabs(x) < 1e15)
+        std::snprintf(buf, sizeof buf, "%.0f", x);
+    else
+        std::snprintf(buf, sizeof buf, "%.9g", x);
+    return buf;
+}
+
+void appendJson(std::string& out, const Value& v, int depth) {
+    if (out.size() > 120) return;
+    if (v.IsNumber()) {
+        out += fmtNum(v.GetNumberAsDouble());
+    } else if (v.IsBool()) {
+        out += v.Get<bool>() ? "true" : "false";
+    } else if (v.IsString()) {
+        out += '"';
+        for (char c : v.Get<std::string>()) {
+            if (c == '"' || c == '\\') out += '\\';
+            out += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
+        }
+        out += '"';
+    } else if (v.IsArray()) {
+        out += '[';
+        for (size_t i = 0; i < v.ArrayLen(); ++i) {
+            if (i) out += ',';
+            if (depth > 4 || out.size() > 120) { out += "..."; break; }
+            appendJson(out, v.Get(int(i)), depth + 1);
+        }
+        out += ']';
+    } else if (v.IsObject()) {
+        out += '{';
+        bool first = true;
+        for (const auto& kv : v.Get<Value::Object>()) {
+            if (!first) out += ',';
+            first = false;
+            if (depth > 4 || out.size() > 120) { out += "..."; break; }
+            out += '"' + kv.first + "\":";
+            appendJson(out, kv.second, depth + 1);
+        }
+        out += '}';
+    } else if (v.IsBinary()) {
+        out += "<binary>";
+    } else {
+        out += "null";
+    }
+}
+
+std::string toJson(const Value& v) {
+    std::string s;
+    appendJson(s, v, 0);
+    if (s.size() > 120) s = s.substr(0, 117) + "...";
+    return s;
+}
+
+std::string vecJson(const Vec3& v) {
+    return "[" + fmtNum(v.x) + "," + fmtNum(v.y) + "," + fmtNum(v.z) + "]";
+}
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+std::string indexed(const char* array, size_t i, const std::string& name) {
+    std::string s = std::string(array) + "[" + std::to_string(i) + "]";
+    if (!name.empty()) s += "(" + name + ")";
+    return s;
+}
+
+// tinygltf's multi-line error text -> one line.
+std::string oneLine(const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        size_t a = line.find_first_not_of(" \t\r");
+        if (a == std::string::npos) continue;
+        size_t b = line.find_last_not_of(" \t\r");
+        if (!out.empty()) out += "; ";
+        out += line.substr(a, b - a + 1);
+    }
+    return out;
+}
+
+// Deepest [ / { nesting of a JSON text (brackets inside strings skipped). The JSON parser and
+// tinygltf's conversion of extras recurse per level: a hostile 100000-deep array would
+// overflow the stack, so depth is checked before parsing.
+size_t jsonDepth(const unsigned char* p, size_t n) {
+    size_t depth = 0, deepest = 0;
+    bool inString = false, escape = false;
+    for (size_t i = 0; i < n; ++i) {
+        const unsigned char c = p[i];
+        if (inString) {
+            if (escape) escape = false;
+            else if (c == '\\') escape = true;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
+// ---------------------------------------------------------------------------------------
+// External-file policy
+
+// URIs that leave the scene's folder: absolute paths, ".." components, scheme://.
+bool leavesSceneFolder(const std::string& uri) {
+    if (uri.empty()) return false;
+    if (uri[0] == '/' || uri[0] == '\\') return true;
+    if (uri.size() > 1 && uri[1] == ':') return true;  // C:\...
+    if (uri.find("://") != std::string::npos) return true;
+    size_t start = 0;
+    while (start <= uri.size()) {
+        size_t end = uri.find_first_of("/\\", start);
+        if (end == std::string::npos) end = uri.size();
+        if (uri.compare(start, end - start, "..") == 0 && end - start == 2) return true;
+        start = end + 1;
+    }
+    return false;
+}
+
+bool isRegularFile(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+struct FsContext {
+    std::string prefix;  // scene folder with a trailing '/'
+    bool allowExternal = false;
+    std::vector<std::string> refused;  // URIs refused by the policy
+};
+
+// tinygltf asks for JoinPath(folder, uri) and then, as a fallback, for JoinPath(".", uri) in
+// the working directory; we answer only the former, and apply the external-file rule.
+std::string fsExpand(const std::string& joined, void* user) {
+    auto* c = static_cast<FsContext*>(user);
+    if (joined.compare(0, c->prefix.size(), c->prefix) != 0) return std::string();
+    std::string rel = joined.substr(c->prefix.size());
+    if (leavesSceneFolder(rel)) {
+        if (!c->allowExternal) {
+            if (std::find(c->refused.begin(), c->refused.end(), rel) == c->refused.end())
+                c->refused.push_back(rel);
+            return std::string();
+        }
+        if (rel[0] == '/') return rel;
+    }
+    return joined;
+}
+
+bool fsExists(const std::string& path, void*) { return !path.empty() && isRegularFile(path); }
+
+bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+            void* user) {
+    return tinygltf::ReadWholeFile(out, err, path, user);
+}
+
+bool fsWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "writing is not supported";
+    return false;
+}
+
+// ---------------------------------------------------------------------------------------
+// Images: size check before stb allocates, bufferView range check tinygltf skips.
+
+// Same layout as tinygltf::LoadImageDataOption (declared only inside the library's
+// implementation section): the default loader reads its user data as that struct.
+struct StbImageOption {
+    bool preserve_channels = false;
+};
+
+struct ImageContext {
+    StbImageOption option;                 // preserve_channels: keep 1..4 channels
+    const tinygltf::Model* model = nullptr;
+    std::string error;                     // first failure, already formatted
+};
+
+uint32_t be32(const unsigned char* p) {
+    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3];
+}
+
+// Width and height from a PNG or JPEG header; false when the format is not recognised.
+bool probeImageSize(const unsigned char* b, size_t n, long long* w, long long* h) {
+    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (n >= 24 && std::memcmp(b, png, 8) == 0) {
+        *w = be32(b + 16);
+        *h = be32(b + 20);
+        return true;
+    }
+    if (n >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
+        size_t i = 2;
+        while (i + 9 < n) {
+            if (b[i] != 0xFF) { ++i; continue; }
+            unsigned char m = b[i + 1];
+            if (m == 0xFF) { ++i; continue; }
+            if (m == 0xD8 || m == 0x01 || (m >= 0xD0 && m <= 0xD7)) { i += 2; continue; }
+            size_t len = (size_t(b[i + 2]) << 8) | b[i + 3];
+            if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+                *h = (static_cast<long long>(b[i + 5]) << 8) | b[i + 6];
+                *w = (static_cast<long long>(b[i + 7]) << 8) | b[i + 8];
+                return true;
+            }
+            if (len < 2) return false;
+            i += 2 + len;
+        }
+    }
+    return false;
+}
+
+bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err,
+                      std::string* warn, int reqW, int reqH, const unsigned char* bytes,
+                      int size, void* user) {
+    auto* c = static_cast<ImageContext*>(user);
+    std::string what = indexed("images", size_t(index),
+                               image->uri.empty() ? image->name : image->uri);
+    if (image->bufferView >= 0 && c->model) {
+        const auto& m = *c->model;
+        bool ok = size_t(image->bufferView) < m.bufferViews.size();
+        if (ok) {
+            const auto& bv = m.bufferViews[size_t(image->bufferView)];
+            ok = bv.buffer >= 0 && size_t(bv.buffer) < m.buffers.size();
+            if (ok) {
+                size_t bsize = m.buffers[size_t(bv.buffer)].data.size();
+                ok = bv.byteOffset <= bsize && bv.byteLength <= bsize - bv.byteOffset;
+            }
+        }
+        if (!ok) {
+            if (c->error.empty())
+                c->error = what + ".bufferView: " + std::to_string(image->bufferView) +
+                           ": bufferView is missing or lies outside its buffer";
+            return false;
+        }
+    }
+    if (!bytes || size <= 0) {
+        if (c->error.empty()) c->error = what + ": image data is empty";
+        return false;
+    }
+    long long w = 0, h = 0;
+    if (probeImageSize(bytes, size_t(size), &w, &h) &&
+        (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide ||
+         w * h > kMaxImageTexels)) {
+        if (c->error.empty())
+            c->error = what + ": " + std::to_string(w) + "x" + std::to_string(h) +
+                       ": image size out of range (at most " +
+                       std::to_string(kMaxImageSide) + " per side)";
+        return false;
+    }
+    std::string localErr;
+    bool ok = tinygltf::LoadImageData(image, index, &localErr, warn, reqW, reqH, bytes, size,
+                                      &c->option);
+    if (!ok && c->error.empty())
+        c->error = what + ": cannot decode image (" + oneLine(localErr) + ")";
+    if (err && !localErr.empty()) *err += localErr;
+    return ok;
+}
+
+// ---------------------------------------------------------------------------------------
+
+class Loader {
+public:
+    Loader(const std::string& path, const LoadOptions& options, SceneDesc& out)
+        : file_(path), options_(options), out_(out) {
+        size_t slash = path.find_last_of('/');
+        dir_ = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+        if (dir_.empty()) dir_ = "/";
+    }
+
+    void run();
+
+private:
+    [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+        throw InputError(file_ + ": " + where + ": " + what);
+    }
+    void warn(const std::string& where, const std::string& what) {
+        out_.warnings.push_back(file_ + ": " + where + ": " + what);
+    }
+
+    void parseFile();
+    void checkExtensions();
+    void loadMaterials();
+    MaterialDesc loadMaterial(size_t i);
+    TextureRef textureRef(int index, int texCoord, const Value::Object* extensions,
+                          const std::string& path);
+    int loadTexture(int index, const std::string& path);
+    void walkScene();
+    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity);
+    void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
+                  const std::string& path);
+    void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
+    void loadSceneExtras(int sceneIndex);
+
+    Mat4 localMatrix(size_t nodeIndex) const;
+    bool nodeVelocity(size_t nodeIndex, Vec3* beta);
+    Vec3 checkBeta(const Value& v, const std::string& path) const;
+
+    struct AccessorData {
+        int components = 0;
+        size_t count = 0;
+        std::vector<double> values;  // count × components, normalisation applied
+    };
+    AccessorData readAccessor(int index, const std::string& user, bool indices);
+    const unsigned char* viewRange(int view, size_t byteOffset, size_t elemSize, size_t count,
+                                   size_t* stride, bool packed, const std::string& what);
+
+    Spectrum spectrum(const Value& v, const std::string& path, SpectrumRole role);
+    Spectrum spectrumKind(const Value& v, const std::string& path, SpectrumRole role);
+    std::string resolveDataFile(const std::string& rel, const std::string& path) const;
+    double number(const Value& v, const std::string& path, double lo, double hi,
+                  bool loOpen = false) const;
+
+    std::string nodePath(size_t i) const {
+        return indexed("nodes", i, i < model_.nodes.size() ? model_.nodes[i].name : "");
+    }
+
+    std::string file_, dir_;
+    const LoadOptions& options_;
+    SceneDesc& out_;
+    tinygltf::Model model_;
+    std::vector<int> textureMap_;  // glTF texture -> SceneDesc::textures, -1 = not loaded
+    size_t totalVertices_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------
+// Container
+
+void Loader::parseFile() {
+    struct stat st;
+    if (::stat(file_.c_str(), &st) != 0) throw InputError(file_ + ": cannot open the file");
+    if (!S_ISREG(st.st_mode)) throw InputError(file_ + ": not a regular file");
+    if (st.st_size == 0) throw InputError(file_ + ": empty file, not a glTF scene");
+    if (size_t(st.st_size) > kMaxSceneFileBytes)
+        throw InputError(file_ + ": file too large (" + std::to_string(st.st_size) +
+                         " bytes)");
+    std::vector<unsigned char> bytes(static_cast<size_t>(st.st_size));
+    {
+        std::ifstream in(file_, std::ios::binary);
+        if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+            throw InputError(file_ + ": cannot read the file");
+    }
+
+    const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    if (!glb) {
+        size_t i = 0;
+        if (bytes.size() >= 3 && bytes[0] == 0xEF && bytes[1] == 0xBB && bytes[2] == 0xBF)
+            i = 3;  // UTF-8 BOM
+        while (i < bytes.size() && std::isspace(bytes[i])) ++i;
+        if (i == bytes.size()) throw InputError(file_ + ": empty file, not a glTF scene");
+        if (bytes[i] != '{')
+            throw InputError(file_ + ": not a glTF file (neither a JSON object nor GLB)");
+    }
+
+    {
+        const unsigned char* json = bytes.data();
+        size_t jsonSize = bytes.size();
+        if (glb && bytes.size() >= 20) {
+            uint32_t chunk0 = uint32_t(bytes[12]) | (uint32_t(bytes[13]) << 8) |
+                              (uint32_t(bytes[14]) << 16) | (uint32_t(bytes[15]) << 24);
+            json = bytes.data() + 20;
+            jsonSize = std::min<size_t>(chunk0, bytes.size() - 20);
+        }
+        if (jsonDepth(json, jsonSize) > kMaxJsonDepth)
+            throw InputError(file_ + ": JSON nested deeper than " +
+                             std::to_string(kMaxJsonDepth) + " levels");
+    }
+
+    FsContext fs;
+    fs.prefix = dir_.back() == '/' ? dir_ : dir_ + "/";
+    fs.allowExternal = options_.allowExternalFiles;
+    ImageContext images;
+    images.option.preserve_channels = true;
+    images.model = &model_;
+
+    tinygltf::TinyGLTF gltf;
+    gltf.SetFsCallbacks({&fsExists, &fsExpand, &fsRead, &fsWrite, &fs});
+    gltf.SetImageLoader(&loadImageChecked, &images);
+
+    std::string err, warn;
+    bool ok = false;
+    try {
+        if (glb)
+            ok = gltf.LoadBinaryFromMemory(&model_, &err, &warn, bytes.data(),
+                                           static_cast<unsigned int>(bytes.size()), dir_);
+        else
+            ok = gltf.LoadASCIIFromString(&model_, &err, &warn,
+                                          reinterpret_cast<const char*>(bytes.data()),
+                                          static_cast<unsigned int>(bytes.size()), dir_);
+    } catch (const std::bad_alloc&) {
+        throw InputError(file_ + ": out of memory while parsing");
+    } catch (const std::exception& e) {
+        ok = false;
+        err += std::string("parser exception: ") + e.what();
+    }
+
+    if (!fs.refused.empty())
+        throw InputError(file_ + ": " + quoted(fs.refused.front()) +
+                         ": refusing a file outside the scene's folder (absolute path, '..' "
+                         "or a network URI); pass --allow-external-files to permit it");
+    if (!images.error.empty()) throw InputError(file_ + ": " + images.error);
+    if (!ok) {
+        std::string reason = oneLine(err);
+        if (reason.empty()) reason = "cannot parse the file";
+        if (reason.find("File not found") != std::string::npos ||
+            reason.find("File size mismatch") != std::string::npos ||
+            reason.find("File read error") != std::string::npos ||
+            reason.find("File is empty") != std::string::npos)
+            throw InputError(file_ + ": " + indexed("buffers", model_.buffers.size(), "") +
+                             ".uri: " + reason);
+        // nlohmann's "[json.exception.parse_error.101] parse error at line 1, ..." -> the text.
+        if (reason.compare(0, 16, "[json.exception.") == 0) {
+            size_t close = reason.find("] ");
+            if (close != std::string::npos) reason = "JSON: " + reason.substr(close + 2);
+            if (reason.find("number overflow") != std::string::npos)
+                reason += " (JSON has no infinity)";
+        }
+        throw InputError(file_ + ": " + (glb ? "invalid GLB: " : "invalid glTF: ") + reason);
+    }
+    if (!err.empty()) out_.warnings.push_back(file_ + ": " + oneLine(err));
+    std::istringstream w(warn);
+    std::string line;
+    while (std::getline(w, line))
+        if (line.find_first_not_of(" \t\r") != std::string::npos)
+            out_.warnings.push_back(file_ + ": " + line);
+}
+
+void Loader::checkExtensions() {
+    static const std::set<std::string> supported = {
+        "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior",
+        "KHR_materials_transmission", "KHR_mesh_quantization"};
+    for (size_t i = 0; i < model_.extensionsRequired.size(); ++i)
+        if (!supported.count(model_.extensionsRequired[i]))
+            fail("extensionsRequired[" + std::to_string(i) + "]",
+                 quoted(model_.extensionsRequired[i]) + ": extension not supported");
+    for (size_t i = 0; i < model_.extensionsUsed.size(); ++i)
+        if (!supported.count(model_.extensionsUsed[i]))
+            warn("extensionsUsed[" + std::to_string(i) + "]",
+                 quoted(model_.extensionsUsed[i]) + ": extension not supported, ignored");
+}
+
+// ---------------------------------------------------------------------------------------
+// Accessors
+
+int componentBytes(int ct) {
+    switch (ct) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
+    }
+}
+
+int typeComponents(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        case TINYGLTF_TYPE_MAT2: return 4;
+        case TINYGLTF_TYPE_MAT3: return 9;
+        case TINYGLTF_TYPE_MAT4: return 16;
+        default: return 0;
+    }
+}
+
+double readComponent(const unsigned char* p, int ct, bool normalized) {
+    switch (ct) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            int8_t v; std::memcpy(&v, p, 1);
+            return normalized ? std::max(v / 127.0, -1.0) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+            uint8_t v = *p;
+            return normalized ? v / 255.0 : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t v; std::memcpy(&v, p, 2);
+            return normalized ? std::max(v / 32767.0, -1.0) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t v; std::memcpy(&v, p, 2);
+            return normalized ? v / 65535.0 : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t v; std::memcpy(&v, p, 4);
+            return v;
+        }
+        default: {
+            float v; std::memcpy(&v, p, 4);
+            return v;
+        }
+    }
+}
+
+// Checks that `count` elements of `elemSize` bytes at `byteOffset` with the view's stride (or
+// tightly packed) lie inside the bufferView and its buffer; returns the first element.
+const unsigned char* Loader::viewRange(int view, size_t byteOffset, size_t elemSize,
+                                       size_t count, size_t* stride, bool packed,
+                                       const std::string& what) {
+    if (view < 0 || size_t(view) >= model_.bufferViews.size())
+        fail(what + ".bufferView", std::to_string(view) + ": no such bufferView");
+    const auto& bv = model_.bufferViews[size_t(view)];
+    const std::string bvPath = indexed("bufferViews", size_t(view), bv.name);
+    if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size())
+        fail(bvPath + ".buffer", std::to_string(bv.buffer) + ": no such buffer");
+    const auto& buf = model_.buffers[size_t(bv.buffer)];
+    if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
+        fail(bvPath, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
+                         std::to_string(bv.byteLength) + " exceeds " +
+                         indexed("buffers", size_t(bv.buffer), buf.name) + " of " +
+                         std::to_string(buf.data.size()) + " bytes");
+    size_t s = elemSize;
+    if (!packed && bv.byteStride != 0) {
+        if (bv.byteStride < elemSize || bv.byteStride > 252)
+            fail(bvPath + ".byteStride", std::to_string(bv.byteStride) +
+                                             ": must be between the element size (" +
+                                             std::to_string(elemSize) + ") and 252");
+        s = bv.byteStride;
+    }
+    *stride = s;
+    const size_t len = bv.byteLength;
+    if (count == 0) return buf.data.data() + bv.byteOffset;
+    if (byteOffset > len || elemSize > len - byteOffset ||
+        (count - 1) > (len - byteOffset - elemSize) / s)
+        fail(what, "count " + std::to_string(count) + " × stride " + std::to_string(s) +
+                       " from byteOffset " + std::to_string(byteOffset) + " runs past the end of " +
+                       bvPath + " (byteLength " + std::to_string(len) + ")");
+    return buf.data.data() + bv.byteOffset + byteOffset;
+}
+
+Loader::AccessorData Loader::readAccessor(int index, const std::string& user, bool indices) {
+    if (index < 0 || size_t(index) >= model_.accessors.size())
+        fail(user, std::to_string(index) + ": no such accessor");
+    const auto& a = model_.accessors[size_t(index)];
+    const std::string path = indexed("accessors", size_t(index), a.name);
+
+    const int cb = componentBytes(a.componentType);
+    const int nc = typeComponents(a.type);
+    if (cb == 0) fail(path + ".componentType", std::to_string(a.componentType) + ": invalid");
+    if (nc == 0) fail(path + ".type", std::to_string(a.type) + ": invalid");
+    if (a.count == 0) fail(path + ".count", "0: must be at least 1");
+    if (indices) {
+        if (nc != 1) fail(path + ".type", "indices must be SCALAR (used by " + user + ")");
+        if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            fail(path + ".componentType", std::to_string(a.componentType) +
+                                              ": indices must be unsigned byte, short or int");
+    } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+        fail(path + ".componentType", "5125: unsigned int is not valid for a vertex attribute");
+    }
+    const bool normalized = a.normalized && a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
+    if (a.normalized && a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
+        fail(path + ".normalized", "true: not allowed for float components");
+
+    const size_t elemSize = size_t(cb) * size_t(nc);
+    AccessorData d;
+    d.components = nc;
+    d.count = a.count;
+    if (a.bufferView < 0) {
+        // All zeros (then usually sparse): nothing bounds count but our limit.
+        if (a.count > kMaxZeroAccessorElements)
+            fail(path + ".count", std::to_string(a.count) +
+                                      ": too large for an accessor without bufferView");
+        d.values.assign(a.count * size_t(nc), 0.0);
+    } else {
+        size_t stride = 0;
+        const unsigned char* p =
+            viewRange(a.bufferView, a.byteOffset, elemSize, a.count, &stride, false, path);
+        if (totalVertices_ + a.count > kMaxSceneVertices)
+            fail(path + ".count", std::to_string(a.count) + ": scene too large");
+        d.values.resize(a.count * size_t(nc));
+        for (size_t i = 0; i < a.count; ++i, p += stride)
+            for (int c = 0; c < nc; ++c)
+                d.values[i * size_t(nc) + size_t(c)] =
+                    readComponent(p + size_t(c) * size_t(cb), a.componentType, normalized);
+    }
+
+    if (a.sparse.isSparse) {
+        const std::string sp = path + ".sparse";
+        const int sc = a.sparse.count;
+        if (sc < 1 || size_t(sc) > a.count)
+            fail(sp + ".count", std::to_string(sc) + ": must be in 1.." + std::to_string(a.count));
+        const int ict = a.sparse.indices.componentType;
+        if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            fail(sp + ".indices.componentType", std::to_string(ict) + ": invalid");
+        if (a.sparse.indices.byteOffset < 0)
+            fail(sp + ".indices.byteOffset", std::to_string(a.sparse.indices.byteOffset));
+        if (a.sparse.values.byteOffset < 0)
+            fail(sp + ".values.byteOffset", std::to_string(a.sparse.values.byteOffset));
+        size_t istride = 0, vstride = 0;
+        const unsigned char* ip =
+            viewRange(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset),
+                      size_t(componentBytes(ict)), size_t(sc), &istride, true, sp + ".indices");
+        const unsigned char* vp =
+            viewRange(a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), elemSize,
+                      size_t(sc), &vstride, true, sp + ".values");
+        long long prev = -1;
+        for (int k = 0; k < sc; ++k) {
+            const double target = readComponent(ip + size_t(k) * istride, ict, false);
+            if (target >= double(a.count) || (long long)target <= prev)
+                fail(sp + ".indices", "element " + std::to_string(k) + " = " + fmtNum(target) +
+                                          ": indices must increase and be < count " +
+                                          std::to_string(a.count));
+            prev = (long long)target;
+            for (int c = 0; c < nc; ++c)
+                d.values[size_t(target) * size_t(nc) + size_t(c)] = readComponent(
+                    vp + size_t(k) * vstride + size_t(c) * size_t(cb), a.componentType,
+                    normalized);
+        }
+    }
+
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
+        for (size_t i = 0; i < d.values.size(); ++i)
+            if (!std::isfinite(d.values[i]))
+                fail(path, "element " + std::to_string(i / size_t(nc)) + " component " +
+                               std::to_string(i % size_t(nc)) + " is " + fmtNum(d.values[i]) +
+                               ": values must be finite");
+    return d;
+}
+
+// ---------------------------------------------------------------------------------------
+// Values
+
+double Loader::number(const Value& v, const std::string& path, double lo, double hi,
+                      bool loOpen) const {
+    if (!v.IsNumber()) fail(path, toJson(v) + ": must be a number");
+    double x = v.GetNumberAsDouble();
+    if (!std::isfinite(x)) fail(path, fmtNum(x) + ": must be finite");
+    if (x < lo || (loOpen && x == lo) || x > hi) {
+        std::string range = std::string(loOpen ? "> " : ">= ") + fmtNum(lo);
+        if (std::isfinite(hi)) range += " and <= " + fmtNum(hi);
+        fail(path, fmtNum(x) + ": must be " + range);
+    }
+    return x;
+}
+
+std::string Loader::resolveDataFile(const std::string& rel, const std::string& path) const {
+    if (rel.empty()) fail(path, "\"\": empty file name");
+    if (leavesSceneFolder(rel) && !options_.allowExternalFiles)
+        fail(path, quoted(rel) + ": refusing a file outside the scene's folder (absolute "
+                                 "path, '..' or a network URI); pass --allow-external-files "
+                                 "to permit it");
+    std::string full = rel[0] == '/' ? rel : dir_ + "/" + rel;
+    if (!isRegularFile(full)) fail(path, quoted(rel) + ": file not found (looked for " + full + ")");
+    return full;
+}
+
+// One spectrum value (scene-format.md "Spectrum values"); `path` names it in messages and
+// becomes the spectrum's name for the out-of-range lookup report.
+Spectrum Loader::spectrum(const Value& v, const std::string& path, SpectrumRole role) {
+    Spectrum s;
+    try {
+        s = spectrumKind(v, path, role);
+    } catch (const InputError& e) {
+        // Ours already name the file; the spectral library's do not.
+        if (std::string(e.what()).compare(0, file_.size() + 2, file_ + ": ") == 0) throw;
+        fail(path, toJson(v) + ": " + e.what());
+    } catch (const std::exception& e) {
+        fail(path, toJson(v) + ": " + e.what());
+    }
+    s.setName(path);
+    return s;
+}
+
+Spectrum Loader::spectrumKind(const Value& v, const std::string& path, SpectrumRole role) {
+    const bool ior = role == SpectrumRole::Unitless;
+    if (v.IsNumber()) {
+        double x = number(v, path, 0.0, std::numeric_limits<double>::infinity(), ior);
+        return Spectrum::constant(x);
+    }
+    if (v.IsString() && ior) {
+        std::string n = v.Get<std::string>();
+        for (char& ch : n) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+        if (n == "BK7" || n == "N-BK7") return Spectrum::sellmeierBK7();
+        fail(path, toJson(v) + ": unknown glass (\"BK7\" or a spectrum value)");
+    }
+    if (!v.IsObject())
+        fail(path, toJson(v) + ": a spectrum is a number or an object with one of "
+                               "blackbody, rgb, cie, table, file");
+
+    static const char* kinds[] = {"blackbody", "rgb", "cie", "table", "file"};
+    std::string kind;
+    for (const auto& kv : v.Get<Value::Object>()) {
+        bool known = kv.first == "scale";
+        for (const char* k : kinds)
+            if (kv.first == k) {
+                if (!kind.empty())
+                    fail(path, toJson(v) + ": both \"" + kind + "\" and \"" + k + "\" given");
+                kind = k;
+                known = true;
+            }
+        if (!known) warn(path + "." + kv.first, "unknown key, ignored");
+    }
+    if (kind.empty())
+        fail(path, toJson(v) + ": needs one of blackbody, rgb, cie, table, file");
+
+    double scale = 1.0;
+    if (v.Has("scale"))
+        scale = number(v.Get("scale"), path + ".scale", 0.0,
+                       std::numeric_limits<double>::infinity());
+    const Value& x = v.Get(kind);
+    const std::string kp = path + "." + kind;
+    Spectrum s;
+    if (kind == "blackbody") {
+        double t = number(x, kp, 0.0, std::numeric_limits<double>::infinity(), true);
+        if (ior) fail(kp, fmtNum(t) + ": a blackbody is not an index of refraction");
+        return Spectrum::blackbody(t, scale);
+    } else if (kind == "rgb") {
+        if (!x.IsArray() || x.ArrayLen() != 3)
+            fail(kp, toJson(x) + ": must be [r, g, b]");
+        double c[3];
+        for (int i = 0; i < 3; ++i) {
+            const Value& ci = x.Get(i);
+            if (!ci.IsNumber() || !std::isfinite(ci.GetNumberAsDouble()) ||
+                ci.GetNumberAsDouble() < 0)
+                fail(kp, toJson(x) + ": r, g, b must be finite numbers >= 0");
+            c[i] = ci.GetNumberAsDouble();
+        }
+        if (ior) fail(kp, toJson(x) + ": rgb is not an index of refraction");
+        if (role == SpectrumRole::Reflectance) {
+            if (c[0] > 1 || c[1] > 1 || c[2] > 1)
+                warn(kp, toJson(x) + ": reflectance above 1 clamped to 1");
+            s = Spectrum::rgbReflectance(c[0], c[1], c[2]);
+        } else {
+            s = (c[0] > 0 || c[1] > 0 || c[2] > 0) ? Spectrum::rgbIlluminant(c[0], c[1], c[2])
+                                                  : Spectrum();
+        }
+    } else if (kind == "cie") {
+        if (!x.IsString()) fail(kp, toJson(x) + ": must be the name of a CIE illuminant");
+        try {
+            s = Spectrum::cieIlluminant(x.Get<std::string>());
+        } catch (const std::exception& e) {
+            fail(kp, toJson(x) + ": " + e.what());
+        }
+    } else if (kind == "table") {
+        if (!x.IsArray() || x.ArrayLen() < 2)
+            fail(kp, toJson(x) + ": must be [[nm, value], ...] with at least two rows");
+        std::vector<double> nm, val;
+        for (size_t i = 0; i < x.ArrayLen(); ++i) {
+            const Value& row = x.Get(int(i));
+            const std::string rp = kp + "[" + std::to_string(i) + "]";
+            if (!row.IsArray() || row.ArrayLen() != 2 || !row.Get(0).IsNumber() ||
+                !row.Get(1).IsNumber())
+                fail(rp, toJson(row) + ": must be [nm, value]");
+            double l = row.Get(0).GetNumberAsDouble(), y = row.Get(1).GetNumberAsDouble();
+            if (!std::isfinite(l) || l <= 0) fail(rp, toJson(row) + ": nm must be finite and > 0");
+            if (!nm.empty() && l <= nm.back())
+                fail(rp, toJson(row) + ": wavelengths must be strictly ascending");
+            if (!std::isfinite(y) || (y < 0 && !ior) || (ior && y <= 0))
+                fail(rp, toJson(row) + (ior ? ": value must be finite and > 0"
+                                            : ": value must be finite and >= 0"));
+            nm.push_back(l);
+            val.push_back(y);
+        }
+        s = Spectrum::table(std::move(nm), std::move(val), role, path);
+    } else {  // file
+        if (!x.IsString()) fail(kp, toJson(x) + ": must be a file name");
+        std::string full = resolveDataFile(x.Get<std::string>(), kp);
+        try {
+            s = Spectrum::fromCsv(full, role, path);
+        } catch (const std::exception& e) {
+            fail(kp, toJson(x) + ": " + e.what());
+        }
+    }
+    return scale == 1.0 ? s : s.scaled(scale);
+}
+
+Vec3 Loader::checkBeta(const Value& v, const std::string& path) const {
+    const std::string shown = toJson(v);
+    if (!v.IsArray() || v.ArrayLen() != 3)
+        fail(path, shown + ": must be [bx, by, bz] (three numbers, units of c)");
+    Vec3 b;
+    for (int i = 0; i < 3; ++i) {
+        const Value& c = v.Get(i);
+        if (!c.IsNumber()) fail(path, shown + ": components must be numbers");
+        b[i] = c.GetNumberAsDouble();
+        if (!std::isfinite(b[i])) fail(path, shown + ": components must be finite");
+    }
+    if (!(dot(b, b) < 1.0)) fail(path, shown + ": |beta| must be < 1");
+    return b;
+}
+
+// ---------------------------------------------------------------------------------------
+// Materials and textures
+
+int Loader::loadTexture(int index, const std::string& path) {
+    if (index < 0 || size_t(index) >= model_.textures.size())
+        fail(path + ".index", std::to_string(index) + ": no such texture");
+    if (textureMap_[size_t(index)] >= 0) return textureMap_[size_t(index)];
+    const auto& t = model_.textures[size_t(index)];
+    const std::string tp = indexed("textures", size_t(index), t.name);
+    if (t.source < 0 || size_t(t.source) >= model_.images.size())
+        fail(tp + ".source", std::to_string(t.source) + ": no such image");
+    const auto& img = model_.images[size_t(t.source)];
+    const std::string label = !img.uri.empty() && img.uri.compare(0, 5, "data:") != 0
+                                  ? img.uri
+                                  : (!img.name.empty() ? img.name
+                                                       : "image " + std::to_string(t.source));
+    const std::string ip = indexed("images", size_t(t.source), label);
+    if (img.image.empty())
+        fail(ip, (img.uri.empty() ? std::string("image") : quoted(img.uri)) +
+                     ": missing or unreadable image file");
+    const int bytesPer = img.bits == 8 ? 1 : img.bits == 16 ? 2 : img.bits == 32 ? 4 : 0;
+    if (bytesPer == 0 || img.component < 1 || img.component > 4 || img.width <= 0 ||
+        img.height <= 0 ||
+        size_t(img.width) * size_t(img.height) * size_t(img.component) * size_t(bytesPer) !=
+            img.image.size())
+        fail(ip, "decoded image has an unexpected layout (" + std::to_string(img.width) + "x" +
+                     std::to_string(img.height) + ", " + std::to_string(img.component) +
+                     " channels, " + std::to_string(img.bits) + " bits)");
+
+    TextureDesc d;
+    d.name = label;
+    d.width = img.width;
+    d.height = img.height;
+    d.channels = img.component;
+    const size_t n = size_t(img.width) * size_t(img.height) * size_t(img.component);
+    d.texels.resize(n);
+    const unsigned char* p = img.image.data();
+    for (size_t i = 0; i < n; ++i) {
+        if (bytesPer == 1) {
+            d.texels[i] = p[i] / 255.0f;
+        } else if (bytesPer == 2) {
+            uint16_t v; std::memcpy(&v, p + 2 * i, 2);
+            d.texels[i] = v / 65535.0f;
+        } else {
+            float v; std::memcpy(&v, p + 4 * i, 4);
+            d.texels[i] = std::isfinite(v) ? v : 0.0f;
+        }
+    }
+    if (t.sampler >= 0) {
+        if (size_t(t.sampler) >= model_.samplers.size())
+            fail(tp + ".sampler", std::to_string(t.sampler) + ": no such sampler");
+        const auto& s = model_.samplers[size_t(t.sampler)];
+        d.wrapRepeatS = s.wrapS != TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        d.wrapRepeatT = s.wrapT != TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        d.mirrorS = s.wrapS == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+        d.mirrorT = s.wrapT == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+        d.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+    out_.textures.push_back(std::move(d));
+    textureMap_[size_t(index)] = int(out_.textures.size() - 1);
+    return textureMap_[size_t(index)];
+}
+
+TextureRef Loader::textureRef(int index, int texCoord, const Value::Object* extensions,
+                              const std::string& path) {
+    TextureRef r;
+    if (index < 0) return r;
+    r.texture = loadTexture(index, path);
+    r.texCoord = texCoord;
+    if (texCoord != 0)
+        warn(path + ".texCoord", std::to_string(texCoord) +
+                                     ": only TEXCOORD_0 is loaded; the texture uses it instead");
+    if (extensions)
+        for (const auto& kv : *extensions)
+            warn(path + ".extensions." + kv.first, "extension not supported, ignored");
+    return r;
+}
+
+MaterialDesc Loader::loadMaterial(size_t i) {
+    const auto& m = model_.materials[i];
+    const std::string mp = indexed("materials", i, m.name);
+    MaterialDesc d;
+    d.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+
+    const auto& pbr = m.pbrMetallicRoughness;
+    const std::string pp = mp + ".pbrMetallicRoughness";
+    if (pbr.baseColorFactor.size() != 4)
+        fail(pp + ".baseColorFactor", "must have 4 numbers");
+    for (int c = 0; c < 4; ++c) {
+        double x = pbr.baseColorFactor[size_t(c)];
+        if (!std::isfinite(x) || x < 0)
+            fail(pp + ".baseColorFactor", fmtNum(x) + ": must be finite and >= 0");
+        d.baseColor[c] = std::min(x, 1.0);
+    }
+    d.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                    &pbr.baseColorTexture.extensions, pp + ".baseColorTexture");
+    d.metallic = pbr.metallicFactor;
+    d.roughness = pbr.roughnessFactor;
+    if (!std::isfinite(d.metallic) || d.metallic < 0 || d.metallic > 1)
+        fail(pp + ".metallicFactor", fmtNum(d.metallic) + ": must be in [0, 1]");
+    if (!std::isfinite(d.roughness) || d.roughness < 0 || d.roughness > 1)
+        fail(pp + ".roughnessFactor", fmtNum(d.roughness) + ": must be in [0, 1]");
+    d.metallicRoughnessTexture =
+        textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                   &pbr.metallicRoughnessTexture.extensions, pp + ".metallicRoughnessTexture");
+
+    if (!m.emissiveFactor.empty()) {
+        if (m.emissiveFactor.size() != 3) fail(mp + ".emissiveFactor", "must have 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+            double x = m.emissiveFactor[size_t(c)];
+            if (!std::isfinite(x) || x < 0)
+                fail(mp + ".emissiveFactor", fmtNum(x) + ": must be finite and >= 0");
+            d.emissiveFactor[c] = x;
+        }
+    }
+    d.emissiveTexture = textureRef(m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                                   &m.emissiveTexture.extensions, mp + ".emissiveTexture");
+    d.normalTexture = textureRef(m.normalTexture.index, m.normalTexture.texCoord,
+                                 &m.normalTexture.extensions, mp + ".normalTexture");
+    d.normalScale = m.normalTexture.scale;
+    if (!std::isfinite(d.normalScale)) fail(mp + ".normalTexture.scale", fmtNum(d.normalScale));
+    d.doubleSided = m.doubleSided;
+    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
+        warn(mp + ".alphaMode", quoted(m.alphaMode) + ": not supported, rendered OPAQUE");
+
+    bool hasKhrIor = false;
+    for (const auto& kv : m.extensions) {
+        const std::string ep = mp + ".extensions." + kv.first;
+        const Value& e = kv.second;
+        if (kv.first == "KHR_materials_emissive_strength") {
+            if (e.IsObject() && e.Has("emissiveStrength"))
+                d.emissiveStrength = number(e.Get("emissiveStrength"), ep + ".emissiveStrength",
+                                            0, std::numeric_limits<double>::infinity());
+        } else if (kv.first == "KHR_materials_ior") {
+            double ior = 1.5;
+            if (e.IsObject() && e.Has("ior"))
+                ior = number(e.Get("ior"), ep + ".ior", 0,
+                             std::numeric_limits<double>::infinity());
+            if (ior != 0 && ior < 1) fail(ep + ".ior", fmtNum(ior) + ": must be >= 1 (or 0)");
+            // ior 0 is the extension's "infinitely reflective" limit: keep a very large index.
+            d.ior = Spectrum::constant(ior == 0 ? 1e6 : ior);
+            hasKhrIor = true;
+        } else if (kv.first == "KHR_materials_transmission") {
+            if (e.IsObject() && e.Has("transmissionFactor"))
+                d.transmission = number(e.Get("transmissionFactor"),
+                                        ep + ".transmissionFactor", 0, 1);
+            if (e.IsObject() && e.Has("transmissionTexture"))
+                warn(ep + ".transmissionTexture", "not supported, the factor alone is used");
+        } else {
+            warn(ep, "extension not supported, ignored");
+        }
+    }
+
+    // extras.terrell
+    bool hasIor = false;
+    if (m.extras.IsObject()) {
+        for (const auto& kv : m.extras.Get<Value::Object>()) {
+            if (kv.first != "terrell") warn(mp + ".extras." + kv.first, "unknown key, ignored");
+        }
+        if (m.extras.Has("terrell")) {
+            const Value& t = m.extras.Get("terrell");
+            const std::string tp = mp + ".extras.terrell";
+            if (!t.IsObject()) fail(tp, toJson(t) + ": must be an object");
+            for (const auto& kv : t.Get<Value::Object>()) {
+                const std::string kp = tp + "." + kv.first;
+                if (kv.first == "bsdf") {
+                    if (!kv.second.IsString())
+                        fail(kp, toJson(kv.second) +
+                                     ": must be \"gltf\", \"lambert\", \"mirror\" or \"glass\"");
+                    const std::string& b = kv.second.Get<std::string>();
+                    if (b == "gltf") d.bsdf = BsdfKind::Gltf;
+                    else if (b == "lambert") d.bsdf = BsdfKind::Lambert;
+                    else if (b == "mirror") d.bsdf = BsdfKind::Mirror;
+                    else if (b == "glass") d.bsdf = BsdfKind::Glass;
+                    else
+                        fail(kp, quoted(b) + ": unknown bsdf (\"gltf\", \"lambert\", "
+                                             "\"mirror\" or \"glass\")");
+                } else if (kv.first == "reflectance") {
+                    d.reflectance = spectrum(kv.second, kp, SpectrumRole::Reflectance);
+                    d.hasSpectralReflectance = true;
+                } else if (kv.first == "emission") {
+                    d.emission = spectrum(kv.second, kp, SpectrumRole::Emission);
+                    d.hasSpectralEmission = true;
+                } else if (kv.first == "ior") {
+                    d.ior = spectrum(kv.second, kp, SpectrumRole::Unitless);
+                    hasIor = true;
+                } else {
+                    warn(kp, "unknown key, ignored");
+                }
+            }
+        }
+    } else if (!m.extras.IsBool() && m.extras.Type() != 0) {
+        warn(mp + ".extras", toJson(m.extras) + ": not an object, ignored");
+    }
+    // IOR precedence: extras.terrell.ior, then KHR_materials_ior, then BK7 for glass.
+    if (!hasIor && !hasKhrIor && d.bsdf == BsdfKind::Glass) {
+        d.ior = Spectrum::sellmeierBK7();
+        d.ior.setName(mp + " ior (BK7)");
+    }
+    return d;
+}
+
+void Loader::loadMaterials() {
+    textureMap_.assign(model_.textures.size(), -1);
+    out_.materials.reserve(model_.materials.size());
+    for (size_t i = 0; i < model_.materials.size(); ++i) out_.materials.push_back(loadMaterial(i));
+}
+
+// ---------------------------------------------------------------------------------------
+// Nodes
+
+Mat4 Loader::localMatrix(size_t i) const {
+    const auto& n = model_.nodes[i];
+    const std::string np = nodePath(i);
+    auto finite = [&](const std::vector<double>& v, const char* key) {
+        for (double x : v)
+            if (!std::isfinite(x)) fail(np + "." + key, fmtNum(x) + ": must be finite");
+    };
+    Mat4 m;
+    if (!n.matrix.empty()) {
+        if (n.matrix.size() != 16) fail(np + ".matrix", "must have 16 numbers");
+        finite(n.matrix, "matrix");
+        for (int k = 0; k < 16; ++k) m.m[k] = n.matrix[size_t(k)];
+        return m;
+    }
+    Vec3 t(0, 0, 0), s(1, 1, 1);
+    double q[4] = {0, 0, 0, 1};
+    if (!n.translation.empty()) {
+        if (n.translation.size() != 3) fail(np + ".translation", "must have 3 numbers");
+        finite(n.translation, "translation");
+        t = {n.translation[0], n.translation[1], n.translation[2]};
+    }
+    if (!n.scale.empty()) {
+        if (n.scale.size() != 3) fail(np + ".scale", "must have 3 numbers");
+        finite(n.scale, "scale");
+        s = {n.scale[0], n.scale[1], n.scale[2]};
+    }
+    if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4) fail(np + ".rotation", "must have 4 numbers (x, y, z, w)");
+        finite(n.rotation, "rotation");
+        double len = std::sqrt(n.rotation[0] * n.rotation[0] + n.rotation[1] * n.rotation[1] +
+                               n.rotation[2] * n.rotation[2] + n.rotation[3] * n.rotation[3]);
+        if (!(len > 1e-12)) fail(np + ".rotation", "zero quaternion");
+        for (int k = 0; k < 4; ++k) q[k] = n.rotation[size_t(k)] / len;
+    }
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) m(row, col) = r[row][col] * s[col];
+        m(row, 3) = t[row];
+    }
+    return m;
+}
+
+// The node's own velocity (override or extras.velocity); false when it inherits.
+bool Loader::nodeVelocity(size_t i, Vec3* beta) {
+    const auto& n = model_.nodes[i];
+    const std::string np = nodePath(i);
+    bool own = false;
+    if (n.extras.IsObject()) {
+        for (const auto& kv : n.extras.Get<Value::Object>()) {
+            if (kv.first == "velocity") {
+                *beta = checkBeta(kv.second, np + ".extras.velocity");
+                own = true;
+            } else {
+                warn(np + ".extras." + kv.first, "unknown key, ignored");
+            }
+        }
+    }
+    auto o = options_.velocityOverrides.find(n.name);
+    if (!n.name.empty() && o != options_.velocityOverrides.end()) {
+        *beta = o->second;
+        own = true;
+    }
+    return own;
+}
+
+void Loader::walkScene() {
+    const size_t nn = model_.nodes.size();
+    for (size_t i = 0; i < nn; ++i)
+        for (size_t k = 0; k < model_.nodes[i].children.size(); ++k) {
+            int c = model_.nodes[i].children[k];
+            if (c < 0 || size_t(c) >= nn)
+                fail(nodePath(i) + ".children[" + std::to_string(k) + "]",
+                     std::to_string(c) + ": no such node");
+        }
+
+    std::vector<int> roots;
+    int sceneIndex = -1;
+    if (!model_.scenes.empty()) {
+        sceneIndex = model_.defaultScene;
+        if (sceneIndex < 0) sceneIndex = 0;
+        if (size_t(sceneIndex) >= model_.scenes.size())
+            fail("scene", std::to_string(sceneIndex) + ": no such scene");
+        const auto& sc = model_.scenes[size_t(sceneIndex)];
+        for (size_t k = 0; k < sc.nodes.size(); ++k) {
+            int r = sc.nodes[k];
+            if (r < 0 || size_t(r) >= nn)
+                fail(indexed("scenes", size_t(sceneIndex), sc.name) + ".nodes[" +
+                         std::to_string(k) + "]",
+                     std::to_string(r) + ": no such node");
+            roots.push_back(r);
+        }
+    } else {
+        std::vector<char> isChild(nn, 0);
+        for (const auto& n : model_.nodes)
+            for (int c : n.children) isChild[size_t(c)] = 1;
+        for (size_t i = 0; i < nn; ++i)
+            if (!isChild[i]) roots.push_back(int(i));
+    }
+
+    struct Item {
+        int node;
+        Mat4 parent;
+        Vec3 velocity;
+    };
+    std::vector<Item> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Mat4(), Vec3()});
+    std::vector<char> visited(nn, 0);
+    while (!stack.empty()) {
+        Item item = stack.back();
+        stack.pop_back();
+        const size_t i = size_t(item.node);
+        if (visited[i])
+            fail(nodePath(i), "node reached twice (a cycle, or more than one parent)");
+        visited[i] = 1;
+        const auto& n = model_.nodes[i];
+        const Mat4 world = item.parent * localMatrix(i);
+        Vec3 beta = item.velocity;
+        nodeVelocity(i, &beta);
+
+        if (n.mesh >= 0) addMesh(int(i), world, beta);
+        else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
+        if (n.camera >= 0) addCamera(int(i), world, beta);
+        auto le = n.extensions.find("KHR_lights_punctual");
+        if (le != n.extensions.end()) {
+            const std::string lp = nodePath(i) + ".extensions.KHR_lights_punctual";
+            const Value& v = le->second;
+            if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
+                fail(lp, toJson(v) + ": must be {\"light\": index}");
+            addLight(int(i), v.Get("light").GetNumberAsInt(), world, beta, lp);
+        }
+        for (const auto& kv : n.extensions)
+            if (kv.first != "KHR_lights_punctual")
+                warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
+        if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
+        for (auto c = n.children.rbegin(); c != n.children.rend(); ++c)
+            stack.push_back({*c, world, beta});
+    }
+
+    if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
+}
+
+void Loader::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity) {
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    if (size_t(node.mesh) >= model_.meshes.size())
+        fail(nodePath(size_t(nodeIndex)) + ".mesh", std::to_string(node.mesh) + ": no such mesh");
+    const auto& mesh = model_.meshes[size_t(node.mesh)];
+    const std::string mp = indexed("meshes", size_t(node.mesh), mesh.name);
+
+    // Normals by the cofactor matrix (det · inverse-transpose): valid even for a singular
+    // matrix; the sign of det restores the orientation. A mirroring matrix (det < 0) flips
+    // the winding, so triangles are re-ordered to stay counter-clockwise (glTF 3.7.2.1).
+    double a[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) a[r][c] = world(r, c);
+    double cof[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            cof[r][c] = a[(r + 1) % 3][(c + 1) % 3] * a[(r + 2) % 3][(c + 2) % 3] -
+                        a[(r + 1) % 3][(c + 2) % 3] * a[(r + 2) % 3][(c + 1) % 3];
+    const double det = a[0][0] * cof[0][0] + a[0][1] * cof[0][1] + a[0][2] * cof[0][2];
+    const double sign = det < 0 ? -1.0 : 1.0;
+
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const auto& prim = mesh.primitives[p];
+        const std::string pp = mp + ".primitives[" + std::to_string(p) + "]";
+        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES) {
+            warn(pp + ".mode", std::to_string(mode) + ": only TRIANGLES (4) is rendered, skipped");
+            continue;
+        }
+        if (!prim.targets.empty()) warn(pp + ".targets", "morph targets are not supported");
+        if (prim.material < -1 || prim.material >= int(model_.materials.size()))
+            fail(pp + ".material", std::to_string(prim.material) + ": no such material");
+        auto attr = [&](const char* name) {
+            auto it = prim.attributes.find(name);
+            return it == prim.attributes.end() ? -1 : it->second;
+        };
+        for (const auto& kv : prim.attributes)
+            if (kv.first == "COLOR_0") warn(pp + ".attributes.COLOR_0", "vertex colours are ignored");
+        const int posIndex = attr("POSITION");
+        if (posIndex < 0) fail(pp + ".attributes", "POSITION is missing");
+
+        MeshDesc d;
+        d.node = nodeIndex;
+        d.nodeName = node.name;
+        d.material = prim.material;
+        d.velocity = velocity;
+        d.pivot = world.translation();
+
+        AccessorData pos = readAccessor(posIndex, pp + ".attributes.POSITION", false);
+        if (pos.components != 3) fail(indexed("accessors", size_t(posIndex), model_.accessors[size_t(posIndex)].name) + ".type", "POSITION must be VEC3");
+        const size_t nv = pos.count;
+        if (nv > size_t(std::numeric_limits<uint32_t>::max()))
+            fail(pp + ".attributes.POSITION", "too many vertices");
+        if (totalVertices_ + nv > kMaxSceneVertices)
+            fail(pp, "scene too large (more than " + std::to_string(kMaxSceneVertices) +
+                         " vertices in all)");
+        totalVertices_ += nv;
+        auto checkCount = [&](int acc, const AccessorData& ad, const char* name, int comps) {
+            const std::string ap = indexed("accessors", size_t(acc), model_.accessors[size_t(acc)].name);
+            if (ad.components != comps)
+                fail(ap + ".type", std::string(name) + " must have " + std::to_string(comps) +
+                                       " components");
+            if (ad.count != nv)
+                fail(ap + ".count", std::to_string(ad.count) + ": " + name +
+                                        " must have as many elements as POSITION (" +
+                                        std::to_string(nv) + ")");
+        };
+
+        d.positions.resize(nv * 3);
+        for (size_t v = 0; v < nv; ++v) {
+            Vec3 w = world.point({pos.values[3 * v], pos.values[3 * v + 1], pos.values[3 * v + 2]});
+            if (!isFinite(w) || std::fabs(w.x) > 3e38 || std::fabs(w.y) > 3e38 ||
+                std::fabs(w.z) > 3e38)
+                fail(pp + ".attributes.POSITION",
+                     "vertex " + std::to_string(v) + " is not finite in world space");
+            d.positions[3 * v] = float(w.x);
+            d.positions[3 * v + 1] = float(w.y);
+            d.positions[3 * v + 2] = float(w.z);
+        }
+
+        const int nIndex = attr("NORMAL");
+        if (nIndex >= 0) {
+            AccessorData nor = readAccessor(nIndex, pp + ".attributes.NORMAL", false);
+            checkCount(nIndex, nor, "NORMAL", 3);
+            d.normals.resize(nv * 3);
+            bool degenerate = false;
+            for (size_t v = 0; v < nv && !degenerate; ++v) {
+                const double* n = &nor.values[3 * v];
+                Vec3 w(sign * (cof[0][0] * n[0] + cof[0][1] * n[1] + cof[0][2] * n[2]),
+                       sign * (cof[1][0] * n[0] + cof[1][1] * n[1] + cof[1][2] * n[2]),
+                       sign * (cof[2][0] * n[0] + cof[2][1] * n[1] + cof[2][2] * n[2]));
+                double len = length(w);
+                if (!(len > 0) || !std::isfinite(len)) {
+                    degenerate = true;
+                    break;
+                }
+                w = w / len;
+                d.normals[3 * v] = float(w.x);
+                d.normals[3 * v + 1] = float(w.y);
+                d.normals[3 * v + 2] = float(w.z);
+            }
+            if (degenerate) {
+                warn(pp + ".attributes.NORMAL", "zero-length normal; flat shading used");
+                d.normals.clear();
+            }
+        }
+
+        const int tIndex = attr("TANGENT");
+        if (tIndex >= 0 && !d.normals.empty()) {
+            AccessorData tan = readAccessor(tIndex, pp + ".attributes.TANGENT", false);
+            checkCount(tIndex, tan, "TANGENT", 4);
+            d.tangents.resize(nv * 4);
+            for (size_t v = 0; v < nv; ++v) {
+                const double* t = &tan.values[4 * v];
+                Vec3 w = world.vector({t[0], t[1], t[2]});
+                double len = length(w);
+                if (len > 0 && std::isfinite(len)) w = w / len;
+                d.tangents[4 * v] = float(w.x);
+                d.tangents[4 * v + 1] = float(w.y);
+                d.tangents[4 * v + 2] = float(w.z);
+                d.tangents[4 * v + 3] = float((t[3] < 0 ? -1.0 : 1.0) * sign);
+            }
+        }
+
+        const int uvIndex = attr("TEXCOORD_0");
+        if (uvIndex >= 0) {
+            AccessorData uv = readAccessor(uvIndex, pp + ".attributes.TEXCOORD_0", false);
+            checkCount(uvIndex, uv, "TEXCOORD_0", 2);
+            d.uvs.assign(uv.values.begin(), uv.values.end());
+        }
+
+        if (prim.indices >= 0) {
+            AccessorData idx = readAccessor(prim.indices, pp + ".indices", true);
+            const std::string ap = indexed("accessors", size_t(prim.indices),
+                                           model_.accessors[size_t(prim.indices)].name);
+            if (idx.count % 3 != 0)
+                fail(ap + ".count", std::to_string(idx.count) +
+                                        ": triangle indices must be a multiple of 3");
+            if (totalVertices_ + idx.count > kMaxSceneVertices)
+                fail(pp, "scene too large (more than " + std::to_string(kMaxSceneVertices) +
+                             " vertices and indices in all)");
+            totalVertices_ += idx.count;
+            d.indices.resize(idx.count);
+            for (size_t k = 0; k < idx.count; ++k) {
+                double v = idx.values[k];
+                if (v >= double(nv))
+                    fail(ap, "index " + fmtNum(v) + " at element " + std::to_string(k) +
+                                 " is out of range (" + std::to_string(nv) + " vertices)");
+                d.indices[k] = uint32_t(v);
+            }
+        } else {
+            if (nv % 3 != 0)
+                fail(pp + ".attributes.POSITION",
+                     std::to_string(nv) + " vertices: without indices the count must be a "
+                                          "multiple of 3");
+            d.indices.resize(nv);
+            for (size_t k = 0; k < nv; ++k) d.indices[k] = uint32_t(k);
+        }
+        if (det < 0)
+            for (size_t k = 0; k + 2 < d.indices.size(); k += 3) std::swap(d.indices[k + 1], d.indices[k + 2]);
+        if (d.indices.empty()) continue;
+        out_.meshes.push_back(std::move(d));
+    }
+    if (mesh.extras.IsObject())
+        for (const auto& kv : mesh.extras.Get<Value::Object>())
+            if (kv.first == "velocity" || kv.first == "terrell")
+                warn(mp + ".extras." + kv.first,
+                     "ignored here: velocity belongs on the node, terrell on the material");
+}
+
+// KHR_lights_punctual intensity: glTF gives candela (point, spot) or lux (directional).
+// We take `intensity` as the luminance scale of the RGB illuminant, the same convention by
+// which emissive RGB becomes spectral radiance: spectrum = intensity · rgbIlluminant(color),
+// whose luminance (∫ s ȳ dλ / ∫ ȳ dλ) is intensity · Y(color), in W·sr⁻¹·nm⁻¹ (point, spot)
+// or W·m⁻²·nm⁻¹ (directional). No 683 lm/W factor: a white light of intensity 1 at 1 m
+// lights a white Lambertian surface to radiance 1/π, i.e. Y = 1/π on the renderer's scale.
+// extras.terrell.spectrum replaces color × intensity with an absolute spectrum.
+void Loader::addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
+                      const std::string& path) {
+    if (lightIndex < 0 || size_t(lightIndex) >= model_.lights.size())
+        fail(path + ".light", std::to_string(lightIndex) + ": no such light");
+    const auto& l = model_.lights[size_t(lightIndex)];
+    const std::string lp = "extensions.KHR_lights_punctual." +
+                           indexed("lights", size_t(lightIndex), l.name);
+    if (lengthSquared(velocity) > 0)
+        fail(path, "light " + std::to_string(lightIndex) + (l.name.empty() ? "" : "(" + l.name + ")") +
+                       " under a node moving with " + vecJson(velocity) +
+                       ": punctual lights are at rest in the world frame; use an emissive mesh "
+                       "instead (it may move)");
+    LightDesc d;
+    d.node = nodeIndex;
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    d.name = !node.name.empty() ? node.name : (!l.name.empty() ? l.name : "light " + std::to_string(lightIndex));
+    if (l.type == "point") d.kind = LightKind::Point;
+    else if (l.type == "spot") d.kind = LightKind::Spot;
+    else if (l.type == "directional") d.kind = LightKind::Directional;
+    else fail(lp + ".type", quoted(l.type) + ": must be \"point\", \"spot\" or \"directional\"");
+    d.position = world.translation();
+    Vec3 dir = world.vector({0, 0, -1});
+    if (!(length(dir) > 0) || !isFinite(dir)) {
+        if (d.kind != LightKind::Point) fail(path, "degenerate node matrix: no light direction");
+        dir = {0, 0, -1};
+    }
+    d.direction = normalize(dir);
+
+    double color[3] = {1, 1, 1};
+    if (!l.color.empty()) {
+        if (l.color.size() != 3) fail(lp + ".color", "must have 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+            color[c] = l.color[size_t(c)];
+            if (!std::isfinite(color[c]) || color[c] < 0)
+                fail(lp + ".color", fmtNum(color[c]) + ": must be finite and >= 0");
+        }
+    }
+    if (!std::isfinite(l.intensity) || l.intensity < 0)
+        fail(lp + ".intensity", fmtNum(l.intensity) + ": must be finite and >= 0");
+    if (!std::isfinite(l.range) || l.range < 0)
+        fail(lp + ".range", fmtNum(l.range) + ": must be finite and >= 0");
+    d.range = l.range;
+    if (d.kind == LightKind::Spot) {
+        d.innerConeAngle = l.spot.innerConeAngle;
+        d.outerConeAngle = l.spot.outerConeAngle;
+        if (!std::isfinite(d.outerConeAngle) || d.outerConeAngle <= 0 ||
+            d.outerConeAngle > kPi / 2 + 1e-9)
+            fail(lp + ".spot.outerConeAngle", fmtNum(d.outerConeAngle) + ": must be in (0, pi/2]");
+        if (!std::isfinite(d.innerConeAngle) || d.innerConeAngle < 0 ||
+            d.innerConeAngle >= d.outerConeAngle)
+            fail(lp + ".spot.innerConeAngle",
+                 fmtNum(d.innerConeAngle) + ": must be in [0, outerConeAngle)");
+    }
+
+    bool hasSpectrum = false;
+    if (l.extras.IsObject()) {
+        for (const auto& kv : l.extras.Get<Value::Object>())
+            if (kv.first != "terrell") warn(lp + ".extras." + kv.first, "unknown key, ignored");
+        if (l.extras.Has("terrell")) {
+            const Value& t = l.extras.Get("terrell");
+            if (!t.IsObject()) fail(lp + ".extras.terrell", toJson(t) + ": must be an object");
+            for (const auto& kv : t.Get<Value::Object>()) {
+                if (kv.first == "spectrum") {
+                    d.spectrum = spectrum(kv.second, lp + ".extras.terrell.spectrum",
+                                          SpectrumRole::Emission);
+                    hasSpectrum = true;
+                } else {
+                    warn(lp + ".extras.terrell." + kv.first, "unknown key, ignored");
+                }
+            }
+        }
+    }
+    if (!hasSpectrum) {
+        if (l.intensity > 0 && (color[0] > 0 || color[1] > 0 || color[2] > 0)) {
+            d.spectrum = Spectrum::rgbIlluminant(color[0], color[1], color[2]).scaled(l.intensity);
+        } else {
+            d.spectrum = Spectrum();
+            warn(lp, "zero intensity, the light emits nothing");
+        }
+        d.spectrum.setName(lp);
+    }
+    out_.lights.push_back(std::move(d));
+}
+
+void Loader::addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity) {
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    const std::string np = nodePath(size_t(nodeIndex));
+    if (size_t(node.camera) >= model_.cameras.size())
+        fail(np + ".camera", std::to_string(node.camera) + ": no such camera");
+    const auto& c = model_.cameras[size_t(node.camera)];
+    const std::string cp = indexed("cameras", size_t(node.camera), c.name);
+    if (lengthSquared(velocity) > 0)
+        warn(np, "camera under a node moving with " + vecJson(velocity) +
+                     ": the camera defines the world frame and is at rest; velocity ignored");
+    CameraDesc d;
+    d.node = nodeIndex;
+    d.name = !node.name.empty() ? node.name
+             : !c.name.empty()  ? c.name
+                                : "camera " + std::to_string(out_.cameras.size());
+    d.position = world.translation();
+    Vec3 f = world.vector({0, 0, -1}), u = world.vector({0, 1, 0});
+    if (!(length(f) > 0) || !isFinite(f)) fail(np, "degenerate camera matrix");
+    f = normalize(f);
+    u = u - f * dot(u, f);
+    if (!(length(u) > 1e-12) || !isFinite(u)) fail(np, "degenerate camera matrix");
+    u = normalize(u);
+    d.forward = f;
+    d.up = u;
+    d.right = cross(f, u);
+    if (c.type == "perspective") {
+        d.perspective = true;
+        d.yfov = c.perspective.yfov;
+        if (!std::isfinite(d.yfov) || d.yfov <= 0 || d.yfov >= kPi)
+            fail(cp + ".perspective.yfov", fmtNum(d.yfov) + ": must be in (0, pi)");
+        d.aspectRatio = c.perspective.aspectRatio;
+        if (!std::isfinite(d.aspectRatio) || d.aspectRatio < 0)
+            fail(cp + ".perspective.aspectRatio", fmtNum(d.aspectRatio) + ": must be > 0");
+    } else if (c.type == "orthographic") {
+        d.perspective = false;
+        d.xmag = std::fabs(c.orthographic.xmag);
+        d.ymag = std::fabs(c.orthographic.ymag);
+        if (!std::isfinite(d.xmag) || d.xmag == 0)
+            fail(cp + ".orthographic.xmag", fmtNum(c.orthographic.xmag) + ": must be non-zero");
+        if (!std::isfinite(d.ymag) || d.ymag == 0)
+            fail(cp + ".orthographic.ymag", fmtNum(c.orthographic.ymag) + ": must be non-zero");
+    } else {
+        fail(cp + ".type", quoted(c.type) + ": must be \"perspective\" or \"orthographic\"");
+    }
+    out_.cameras.push_back(std::move(d));
+}
+
+void Loader::loadSceneExtras(int sceneIndex) {
+    const auto& sc = model_.scenes[size_t(sceneIndex)];
+    const std::string sp = indexed("scenes", size_t(sceneIndex), sc.name);
+    if (!sc.extras.IsObject()) return;
+    for (const auto& kv : sc.extras.Get<Value::Object>())
+        if (kv.first != "terrell") warn(sp + ".extras." + kv.first, "unknown key, ignored");
+    if (!sc.extras.Has("terrell")) return;
+    const Value& t = sc.extras.Get("terrell");
+    const std::string tp = sp + ".extras.terrell";
+    if (!t.IsObject()) fail(tp, toJson(t) + ": must be an object");
+    for (const auto& kv : t.Get<Value::Object>()) {
+        const std::string kp = tp + "." + kv.first;
+        if (kv.first == "environment") {
+            out_.environment = spectrum(kv.second, kp, SpectrumRole::Emission);
+            out_.hasEnvironment = true;
+        } else if (kv.first == "camera") {
+            if (!kv.second.IsString()) fail(kp, toJson(kv.second) + ": must be a camera name");
+            const std::string& name = kv.second.Get<std::string>();
+            std::string names;
+            bool found = false;
+            for (const auto& c : out_.cameras) {
+                if (c.name == name) found = true;
+                names += (names.empty() ? "" : ", ") + quoted(c.name);
+            }
+            if (!found)
+                fail(kp, quoted(name) + ": no camera of that name in the scene (cameras: " +
+                             (names.empty() ? std::string("none") : names) + ")");
+            out_.defaultCamera = name;
+        } else {
+            warn(kp, "unknown key, ignored");
+        }
+    }
+}
+
+void Loader::run() {
+    out_.path = file_;
+    parseFile();
+    checkExtensions();
+
+    // --velocity overrides: validated and matched to at least one node.
+    for (const auto& o : options_.velocityOverrides) {
+        const std::string op = "--velocity " + o.first;
+        const Vec3& b = o.second;
+        if (!isFinite(b)) fail(op, vecJson(b) + ": components must be finite");
+        if (!(dot(b, b) < 1.0)) fail(op, vecJson(b) + ": |beta| must be < 1");
+        bool found = false;
+        for (const auto& n : model_.nodes) found = found || (!o.first.empty() && n.name == o.first);
+        if (!found) fail(op, quoted(o.first) + ": no node of that name");
+    }
+
+    loadMaterials();
+    walkScene();
+}
+
+}  // namespace
+
+SceneDesc loadGltf(const std::string& path, const LoadOptions& options) {
+    SceneDesc scene;
+    try {
+        Loader loader(path, options, scene);
+        loader.run();
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw InputError(path + ": out of memory while loading the scene");
+    } catch (const std::exception& e) {
+        throw InputError(path + ": " + e.what());
+    }
+    return scene;
+}
+
+}  // namespace terrell

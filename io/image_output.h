@@ -1,0 +1,24 @@
+// Film -> files: RGB through OpenColorIO (never a hand-written matrix), AOV channels, metadata,
+// and the display-referred PNG preview.
+#pragma once
+#include <map>
+#include <string>
+
+#include "core/film.h"
+#include "io/color_pipeline.h"
+
+namespace terrell {
+
+struct ImageOutput {
+    std::string exrPath;          // empty: no EXR
+    std::string pngPath;          // empty: no preview
+    std::string colorspace = "Linear Rec.709 (sRGB)";
+    bool halfFloat = false;
+    std::map<std::string, std::string> strings;  // metadata
+    std::map<std::string, double> doubles;
+    std::map<std::string, int> ints;
+};
+
+void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutput& out);
+
+}  // namespace terrell

@@ -1,0 +1,15 @@
+// RGB -> SampledSpectrum at render time, for textured colours where a Spectrum object per
+// hit would be wasteful. Same spectra as Spectrum::rgbReflectance / rgbIlluminant.
+#pragma once
+#include "spectral/wavelengths.h"
+
+namespace terrell {
+
+// Linear Rec.709 reflectance, channels clamped to [0, 1].
+SampledSpectrum sampleRgbReflectance(double r, double g, double b, const SampledWavelengths& l);
+// Linear Rec.709 emission: sigmoid(rgb / 2m) · 2m · D65 with luminance 1.
+SampledSpectrum sampleRgbIlluminant(double r, double g, double b, const SampledWavelengths& l);
+// CIE D65 scaled so that its luminance ∫ D65 ȳ / ∫ ȳ is 1.
+double d65UnitLuminance(double lambda);
+
+}  // namespace terrell

@@ -1,0 +1,548 @@
+// Spectrum kinds (spectrum.h). One shared, immutable Impl per distinct spectrum; sample()
+// switches once on the kind and loops over the wavelengths: no virtual call, no lock. Table
+// lookups are counted with relaxed atomics kept on their own cache line.
+#include "spectral/spectrum.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <mutex>
+
+#include "core/data_path.h"
+#include "core/error.h"
+#include "spectral/cie.h"
+#include "spectral/rgb2spec.h"
+
+namespace terrell {
+namespace {
+
+// ---- piecewise-linear table data --------------------------------------------------------
+
+struct TableData {
+    std::vector<double> nm, v;
+    bool uniform = false;  // equally spaced nodes: O(1) lookup
+    double invStep = 0;
+    bool zeroOutside = false;  // emission
+    double maxValue = 0, minValue = 0;
+
+    // Value at λ; `outside` set when λ is outside [nm.front(), nm.back()].
+    double eval(double lambda, bool& outside) const {
+        const std::size_t n = nm.size();
+        if (!(lambda >= nm.front() && lambda <= nm.back())) {  // NaN counts as outside
+            outside = true;
+            if (zeroOutside) return 0.0;
+            return lambda < nm.front() ? v.front() : v.back();
+        }
+        outside = false;
+        if (n == 1) return v[0];
+        std::size_t i;
+        if (uniform) {
+            i = std::min(std::size_t((lambda - nm.front()) * invStep), n - 2);
+            // Guard the rounding of the index at node boundaries.
+            if (lambda < nm[i] && i > 0) --i;
+            else if (lambda > nm[i + 1] && i + 2 < n) ++i;
+        } else {
+            i = std::size_t(std::upper_bound(nm.begin(), nm.end(), lambda) - nm.begin());
+            i = std::min(std::max<std::size_t>(i, 1), n - 1) - 1;
+        }
+        const double f = (lambda - nm[i]) / (nm[i + 1] - nm[i]);
+        return v[i] + f * (v[i + 1] - v[i]);
+    }
+};
+
+std::shared_ptr<const TableData> makeTable(std::vector<double> nm, std::vector<double> values,
+                                           bool zeroOutside, const std::string& what) {
+    if (nm.size() != values.size())
+        throw InputError(what + ": " + std::to_string(nm.size()) + " wavelengths but " +
+                         std::to_string(values.size()) + " values");
+    if (nm.empty()) throw InputError(what + ": empty table");
+    for (std::size_t i = 0; i < nm.size(); ++i) {
+        if (!std::isfinite(nm[i]) || !(nm[i] > 0))
+            throw InputError(what + ": wavelength " + std::to_string(nm[i]) + " nm is not > 0");
+        if (!std::isfinite(values[i]))
+            throw InputError(what + ": value at " + std::to_string(nm[i]) + " nm is not finite");
+        if (i > 0 && !(nm[i] > nm[i - 1]))
+            throw InputError(what + ": wavelengths must be strictly ascending (" +
+                             std::to_string(nm[i - 1]) + " then " + std::to_string(nm[i]) + " nm)");
+    }
+    auto t = std::make_shared<TableData>();
+    t->zeroOutside = zeroOutside;
+    t->maxValue = *std::max_element(values.begin(), values.end());
+    t->minValue = *std::min_element(values.begin(), values.end());
+    if (zeroOutside) {
+        t->maxValue = std::max(t->maxValue, 0.0);
+        t->minValue = std::min(t->minValue, 0.0);
+    }
+    if (nm.size() >= 2) {
+        const double step = (nm.back() - nm.front()) / double(nm.size() - 1);
+        bool uniform = true;
+        for (std::size_t i = 0; i < nm.size() && uniform; ++i)
+            uniform = std::abs(nm[i] - (nm.front() + step * double(i))) <= 1e-9 * step;
+        t->uniform = uniform;
+        t->invStep = 1.0 / step;
+    }
+    t->nm = std::move(nm);
+    t->v = std::move(values);
+    return t;
+}
+
+// ---- blackbody -----------------------------------------------------------------------------
+
+constexpr double kSecondRadiation = 1.438776877503933e7;  // c₂ = h c / k_B (SI 2019 exact), nm·K
+constexpr double kWien = 2.8977719e6;               // b, nm·K: λ_peak = b / T
+constexpr double kXPeak = kSecondRadiation / kWien;  // c₂ / (λ_peak T) ≈ 4.965114
+
+struct PeakConstants {
+    double expm1 = std::expm1(kXPeak), logExpm1 = std::log(std::expm1(kXPeak));
+};
+const PeakConstants& peak() {
+    static const PeakConstants p;
+    return p;
+}
+
+// B(λ, T) / B(λ_peak, T) = (λ_peak/λ)⁵ (e^{x_p} − 1)/(e^{c₂/(λT)} − 1): a function of λT alone.
+inline double blackbodyNormalised(double lambda, double kelvin, const PeakConstants& p) {
+    if (!(lambda > 0) || !(kelvin > 0)) return 0.0;
+    const double u = lambda * kelvin;
+    if (!(u < std::numeric_limits<double>::infinity())) return 0.0;
+    const double x = kSecondRadiation / u;
+    const double r = kWien / u;  // λ_peak / λ
+    if (x > 600.0)               // e^x would overflow: work in logs (the result underflows to 0)
+        return std::exp(5.0 * std::log(r) + p.logExpm1 - x - std::log1p(-std::exp(-x)));
+    const double r2 = r * r;
+    return r2 * r2 * r * (p.expm1 / std::expm1(x));
+}
+
+// ---- BK7 -----------------------------------------------------------------------------------
+
+constexpr double kBk7Min = 300.0, kBk7Max = 2500.0;
+inline double sellmeierBk7(double lambdaNm) {
+    const double nm = lambdaNm > kBk7Max ? kBk7Max : lambdaNm >= kBk7Min ? lambdaNm : kBk7Min;
+    const double l = nm * 1e-3;  // μm
+    const double l2 = l * l;
+    const double n2 = 1.0 + 1.03961212 * l2 / (l2 - 0.00600069867) +
+                      0.231792344 * l2 / (l2 - 0.0200179144) + 1.01046945 * l2 / (l2 - 103.560653);
+    return std::sqrt(n2);
+}
+
+// Supremum over λ > 0 of the sigmoid polynomial.
+double sigmoidSup(const SigmoidCoefficients& c) {
+    if (c.c0 > 0 || (c.c0 == 0 && c.c1 > 0)) return 1.0;  // x → +∞ as λ → ∞
+    if (c.c0 == 0) return sigmoid(c.c2);                   // non-increasing from λ = 0
+    const double vertex = -c.c1 / (2 * c.c0);              // c0 < 0: maximum of x
+    return vertex > 0 ? evalSigmoidPolynomial(c, vertex) : sigmoid(c.c2);
+}
+
+// CIE D65 on its data range, normalised to luminance 1 (physics.md 8) for rgbIlluminant.
+struct D65Normalised {
+    std::shared_ptr<const TableData> table;
+};
+const D65Normalised& d65Normalised() {
+    static const D65Normalised d = [] {
+        std::vector<double> nm, v;
+        for (int l = 300; l <= 830; ++l) {
+            nm.push_back(l);
+            v.push_back(cie::d65(l));
+        }
+        double y = 0;
+        for (int l = int(kLambdaMin); l <= int(kLambdaMax); ++l) y += cie::d65(l) * cie::yBar(l);
+        const double k = cie::yIntegral() / y;
+        for (double& x : v) x *= k;
+        return D65Normalised{makeTable(std::move(nm), std::move(v), true, "CIE D65")};
+    }();
+    return d;
+}
+
+// ---- counters and registry -----------------------------------------------------------------
+
+struct LookupCounters {
+    alignas(64) mutable std::atomic<unsigned long long> lookups{0};
+    mutable std::atomic<unsigned long long> outside{0};
+    alignas(64) mutable std::mutex nameMutex;
+    mutable std::string name;  // guarded by nameMutex
+    bool counted = false;
+
+    SpectrumLookupStats stats() const {
+        SpectrumLookupStats s;
+        {
+            std::lock_guard<std::mutex> lock(nameMutex);
+            s.name = name;
+        }
+        s.lookups = lookups.load(std::memory_order_relaxed);
+        s.outside = outside.load(std::memory_order_relaxed);
+        return s;
+    }
+};
+
+struct Registry {
+    std::mutex mutex;
+    std::vector<std::weak_ptr<const LookupCounters>> entries;
+};
+Registry& registry() {
+    static Registry r;
+    return r;
+}
+
+void registerCounters(const std::shared_ptr<const LookupCounters>& c) {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.entries.erase(std::remove_if(r.entries.begin(), r.entries.end(),
+                                   [](const std::weak_ptr<const LookupCounters>& w) { return w.expired(); }),
+                    r.entries.end());
+    r.entries.push_back(c);
+}
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+}
+
+bool parseNumber(const std::string& s, double& out) {
+    const std::string t = trim(s);
+    if (t.empty()) return false;
+    char* end = nullptr;
+    errno = 0;
+    out = std::strtod(t.c_str(), &end);
+    return end == t.c_str() + t.size() && errno != ERANGE && std::isfinite(out);
+}
+
+enum class SpectrumKind { Constant, Blackbody, Sigmoid, Illuminant, Table, Sellmeier };
+
+}  // namespace
+
+// ---- Impl ------------------------------------------------------------------------------------
+
+struct Spectrum::Impl : LookupCounters {
+    SpectrumKind kind = SpectrumKind::Constant;
+    SpectrumRole role = SpectrumRole::Unitless;
+    double value = 0;             // Constant
+    double kelvin = 0;            // Blackbody
+    SigmoidCoefficients coeffs;   // Sigmoid, Illuminant
+    double illuminantScale = 0;   // Illuminant: 2m
+    std::shared_ptr<const TableData> table;  // Table; Illuminant: D65 normalised to Y = 1
+
+    // Value at λ without counting; `out` reports a lookup outside the data range.
+    double eval(double lambda, bool& out) const {
+        out = false;
+        switch (kind) {
+        case SpectrumKind::Constant: return value;
+        case SpectrumKind::Blackbody: return blackbodyNormalised(lambda, kelvin, peak());
+        case SpectrumKind::Sigmoid: return evalSigmoidPolynomial(coeffs, lambda);
+        case SpectrumKind::Illuminant:
+            return illuminantScale * evalSigmoidPolynomial(coeffs, lambda) * table->eval(lambda, out);
+        case SpectrumKind::Table: return table->eval(lambda, out);
+        case SpectrumKind::Sellmeier:
+            out = !(lambda >= kBk7Min && lambda <= kBk7Max);
+            return sellmeierBk7(lambda);
+        }
+        return 0.0;
+    }
+};
+
+namespace {
+// Called as newImpl<Impl>(...) from Spectrum's members, where the private Impl is accessible.
+template <class ImplT>
+std::shared_ptr<ImplT> newImpl(SpectrumKind kind, std::string name, bool counted) {
+    auto impl = std::make_shared<ImplT>();
+    impl->kind = kind;
+    impl->name = std::move(name);
+    impl->counted = counted;
+    return impl;
+}
+}  // namespace
+
+Spectrum::Spectrum() = default;
+
+Spectrum Spectrum::constant(double value) {
+    auto impl = newImpl<Impl>(SpectrumKind::Constant, "", false);
+    impl->value = value;
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    return s;
+}
+
+Spectrum Spectrum::blackbody(double kelvin, double scale) {
+    if (!(kelvin > 0) || !std::isfinite(kelvin)) return constant(0.0).scaled(scale);
+    char name[64];
+    std::snprintf(name, sizeof name, "blackbody %g K", kelvin);
+    auto impl = newImpl<Impl>(SpectrumKind::Blackbody, name, false);
+    impl->kelvin = kelvin;
+    impl->role = SpectrumRole::Emission;
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    s.scale_ = scale;
+    return s;
+}
+
+Spectrum Spectrum::rgbReflectance(double r, double g, double b) {
+    auto clamp01 = [](double x) { return std::isnan(x) ? 0.0 : std::min(std::max(x, 0.0), 1.0); };
+    r = clamp01(r);
+    g = clamp01(g);
+    b = clamp01(b);
+    if (r == g && g == b) return constant(r);  // the sigmoid of a grey is exactly constant
+    auto impl = newImpl<Impl>(SpectrumKind::Sigmoid, "", false);
+    impl->coeffs = rgbToSigmoid(r, g, b);
+    impl->role = SpectrumRole::Reflectance;
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    return s;
+}
+
+Spectrum Spectrum::rgbIlluminant(double r, double g, double b) {
+    auto pos = [](double x) { return std::isnan(x) ? 0.0 : std::max(x, 0.0); };
+    r = pos(r);
+    g = pos(g);
+    b = pos(b);
+    const double m = std::max(r, std::max(g, b));
+    if (!(m > 0)) return constant(0.0);
+    if (!std::isfinite(m)) throw InputError("rgb emission (" + std::to_string(r) + ", " +
+                                            std::to_string(g) + ", " + std::to_string(b) +
+                                            ") is not finite");
+    auto impl = newImpl<Impl>(SpectrumKind::Illuminant, "rgb illuminant", true);
+    impl->illuminantScale = 2 * m;
+    impl->coeffs = rgbToSigmoid(r / (2 * m), g / (2 * m), b / (2 * m));
+    impl->table = d65Normalised().table;
+    impl->role = SpectrumRole::Emission;
+    registerCounters(impl);
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    return s;
+}
+
+Spectrum Spectrum::cieIlluminant(const std::string& name) {
+    std::string upper;
+    for (char c : name) upper += char(std::toupper(static_cast<unsigned char>(c)));
+    if (upper != "D65")
+        throw InputError("unknown CIE illuminant '" + name + "' (shipped: D65)");
+    std::vector<double> nm, v;
+    for (int l = 300; l <= 830; ++l) {
+        nm.push_back(l);
+        v.push_back(cie::d65(l));
+    }
+    const double at560 = cie::d65(560.0);
+    if (!(at560 > 0)) throw InputError("CIE D65 table has no positive value at 560 nm");
+    for (double& x : v) x /= at560;
+    return table(std::move(nm), std::move(v), SpectrumRole::Emission, "CIE D65");
+}
+
+Spectrum Spectrum::table(std::vector<double> nm, std::vector<double> values, SpectrumRole role,
+                         std::string name) {
+    auto data = makeTable(std::move(nm), std::move(values), role == SpectrumRole::Emission,
+                          "spectrum table" + (name.empty() ? std::string() : " '" + name + "'"));
+    auto impl = newImpl<Impl>(SpectrumKind::Table, std::move(name), true);
+    impl->table = std::move(data);
+    impl->role = role;
+    registerCounters(impl);
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    return s;
+}
+
+Spectrum Spectrum::fromCsv(const std::string& path, SpectrumRole role, std::string name) {
+    std::ifstream in(path);
+    if (!in) throw InputError("cannot open spectrum file '" + path + "'");
+    std::vector<double> nm, values;
+    std::string line;
+    int lineNo = 0;
+    bool sawContent = false;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        const std::string t = trim(line);
+        if (t.empty() || t[0] == '#') continue;
+        const bool first = !sawContent;
+        sawContent = true;
+        const auto comma = t.find(',');
+        double l = 0, v = 0;
+        const bool ok = comma != std::string::npos && t.find(',', comma + 1) == std::string::npos &&
+                        parseNumber(t.substr(0, comma), l) && parseNumber(t.substr(comma + 1), v);
+        if (!ok) {
+            if (first) continue;  // header line
+            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
+                             ": expected 'nm,value', got '" + t + "'");
+        }
+        if (!(l > 0))
+            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
+                             ": wavelength " + trim(t.substr(0, comma)) + " nm is not > 0");
+        if (!nm.empty() && !(l > nm.back()))
+            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
+                             ": wavelengths must be strictly ascending");
+        nm.push_back(l);
+        values.push_back(v);
+    }
+    if (in.bad()) throw InputError("error reading spectrum file '" + path + "'");
+    if (nm.empty()) throw InputError("spectrum file '" + path + "' has no 'nm,value' rows");
+    if (name.empty()) name = path;
+    return table(std::move(nm), std::move(values), role, std::move(name));
+}
+
+Spectrum Spectrum::sellmeierBK7() {
+    auto impl = newImpl<Impl>(SpectrumKind::Sellmeier, "BK7 (Sellmeier)", true);
+    impl->role = SpectrumRole::Unitless;
+    registerCounters(impl);
+    Spectrum s;
+    s.impl_ = std::move(impl);
+    return s;
+}
+
+Spectrum Spectrum::scaled(double s) const {
+    Spectrum r = *this;
+    r.scale_ *= s;
+    return r;
+}
+
+double Spectrum::operator()(double lambda) const {
+    if (!impl_) return 0.0;
+    bool outside = false;
+    const double v = impl_->eval(lambda, outside);
+    if (impl_->counted) {
+        impl_->lookups.fetch_add(1, std::memory_order_relaxed);
+        if (outside) impl_->outside.fetch_add(1, std::memory_order_relaxed);
+    }
+    return v * scale_;
+}
+
+SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
+    const int n = lambdas.size();
+    SampledSpectrum out(n, 0.0);
+    if (!impl_) return out;
+    const Impl& im = *impl_;
+    const double s = scale_;
+    int outside = 0;
+    switch (im.kind) {
+    case SpectrumKind::Constant:
+        for (int i = 0; i < n; ++i) out[i] = im.value * s;
+        break;
+    case SpectrumKind::Blackbody: {
+        const PeakConstants& p = peak();
+        for (int i = 0; i < n; ++i) out[i] = s * blackbodyNormalised(lambdas[i], im.kelvin, p);
+        break;
+    }
+    case SpectrumKind::Sigmoid:
+        for (int i = 0; i < n; ++i) out[i] = s * evalSigmoidPolynomial(im.coeffs, lambdas[i]);
+        break;
+    case SpectrumKind::Illuminant:
+        for (int i = 0; i < n; ++i) {
+            bool o;
+            const double d = im.table->eval(lambdas[i], o);
+            outside += o;
+            out[i] = s * im.illuminantScale * evalSigmoidPolynomial(im.coeffs, lambdas[i]) * d;
+        }
+        break;
+    case SpectrumKind::Table:
+        for (int i = 0; i < n; ++i) {
+            bool o;
+            out[i] = s * im.table->eval(lambdas[i], o);
+            outside += o;
+        }
+        break;
+    case SpectrumKind::Sellmeier:
+        for (int i = 0; i < n; ++i) {
+            outside += !(lambdas[i] >= kBk7Min && lambdas[i] <= kBk7Max);
+            out[i] = s * sellmeierBk7(lambdas[i]);
+        }
+        break;
+    }
+    if (im.counted) {
+        im.lookups.fetch_add(static_cast<unsigned long long>(n), std::memory_order_relaxed);
+        if (outside) im.outside.fetch_add(static_cast<unsigned long long>(outside), std::memory_order_relaxed);
+    }
+    return out;
+}
+
+bool Spectrum::isConstant() const {
+    if (!impl_ || scale_ == 0) return true;
+    switch (impl_->kind) {
+    case SpectrumKind::Constant: return true;
+    case SpectrumKind::Sigmoid: return impl_->coeffs.c0 == 0 && impl_->coeffs.c1 == 0;
+    case SpectrumKind::Table:
+        if (impl_->table->maxValue != impl_->table->minValue) return false;
+        return !impl_->table->zeroOutside || impl_->table->maxValue == 0;
+    default: return false;
+    }
+}
+
+bool Spectrum::isBlack() const {
+    if (!impl_ || scale_ == 0) return true;
+    switch (impl_->kind) {
+    case SpectrumKind::Constant: return impl_->value == 0;
+    case SpectrumKind::Table: return impl_->table->maxValue == 0 && impl_->table->minValue == 0;
+    case SpectrumKind::Illuminant: return impl_->illuminantScale == 0;
+    default: return false;
+    }
+}
+
+double Spectrum::maxValue() const {
+    if (!impl_) return 0.0;
+    const Impl& im = *impl_;
+    double hi = 0, lo = 0;  // supremum and infimum of the unscaled spectrum
+    switch (im.kind) {
+    case SpectrumKind::Constant: hi = lo = im.value; break;
+    case SpectrumKind::Blackbody: hi = 1.0; lo = 0.0; break;
+    case SpectrumKind::Sigmoid: hi = sigmoidSup(im.coeffs); lo = 0.0; break;
+    case SpectrumKind::Illuminant:
+        hi = im.illuminantScale * sigmoidSup(im.coeffs) * im.table->maxValue;
+        lo = 0.0;
+        break;
+    case SpectrumKind::Table: hi = im.table->maxValue; lo = im.table->minValue; break;
+    case SpectrumKind::Sellmeier: hi = sellmeierBk7(kBk7Min); lo = sellmeierBk7(kBk7Max); break;
+    }
+    return scale_ >= 0 ? scale_ * hi : scale_ * lo;
+}
+
+double Spectrum::luminance() const {
+    if (!impl_) return 0.0;
+    double sum = 0;
+    for (int l = int(kLambdaMin); l <= int(kLambdaMax); ++l) {
+        bool outside;
+        sum += impl_->eval(l, outside) * cie::yBar(l);
+    }
+    return scale_ * sum / cie::yIntegral();
+}
+
+SpectrumLookupStats Spectrum::stats() const {
+    if (!impl_) return {};
+    SpectrumLookupStats s = impl_->stats();
+    if (!impl_->counted) s.lookups = s.outside = 0;
+    return s;
+}
+
+void Spectrum::setName(std::string name) {
+    if (!impl_) *this = constant(0.0);
+    std::lock_guard<std::mutex> lock(impl_->nameMutex);
+    impl_->name = std::move(name);
+}
+
+std::vector<SpectrumLookupStats> allSpectrumLookupStats() {
+    std::vector<std::shared_ptr<const LookupCounters>> live;
+    {
+        Registry& r = registry();
+        std::lock_guard<std::mutex> lock(r.mutex);
+        for (const auto& w : r.entries)
+            if (auto p = w.lock()) live.push_back(std::move(p));
+    }
+    std::vector<SpectrumLookupStats> out;
+    for (const auto& p : live) {
+        SpectrumLookupStats s = p->stats();
+        if (s.lookups > 0) out.push_back(std::move(s));
+    }
+    return out;
+}
+
+void resetSpectrumLookupStats() {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    for (const auto& w : r.entries)
+        if (auto p = w.lock()) {
+            p->lookups.store(0, std::memory_order_relaxed);
+            p->outside.store(0, std::memory_order_relaxed);
+        }
+}
+
+}  // namespace terrell

@@ -1,0 +1,51 @@
+// SampledWavelengths: the wavelengths (nm) one camera path carries, with their pdfs.
+//
+// The hero wavelength is importance-sampled over the visible range from u; companion i is
+// placed at u + i/n (mod 1) in the same warped domain (pbrt-v4's rotation of the hero, Wilkie
+// et al. 2014), so every wavelength is distributed by the same pdf and the set is stratified.
+// A frame change (physics.md 4.2) rescales all of them by one factor; the pdfs stay those of
+// the camera-frame wavelengths because the estimator integrates over camera-frame λ.
+#pragma once
+#include "spectral/sampled_spectrum.h"
+
+namespace terrell {
+
+inline constexpr double kLambdaMin = 360.0;  // nm, range of the CIE 1931 table we ship
+inline constexpr double kLambdaMax = 830.0;
+
+class SampledWavelengths {
+public:
+    // Visible-importance sampling, pdf ∝ 1/cosh²(0.0072 (λ − 538)) on [360, 830]; u in [0, 1),
+    // 1 <= n <= kMaxWavelengths (std::invalid_argument otherwise). pdf(i) is the density of
+    // wavelength i alone; cie::toXYZ averages the n estimates.
+    static SampledWavelengths sampleVisible(double u, int n);
+    // Uniform on [lo, hi] (tests; also the reference estimator).
+    static SampledWavelengths sampleUniform(double u, int n, double lo = kLambdaMin,
+                                            double hi = kLambdaMax);
+    static double visiblePdf(double lambda);      // 0 outside [360, 830]
+    static double sampleVisibleLambda(double u);  // closed-form inverse CDF of visiblePdf
+
+    int size() const { return n_; }
+    double operator[](int i) const { return lambda_[i]; }
+    double pdf(int i) const { return pdf_[i]; }
+    SampledSpectrum pdf() const;
+
+    // Dispersion: only the hero can follow a wavelength-dependent direction; the others are
+    // dropped and the hero's pdf divided by n so the estimator stays unbiased (pbrt-v4).
+    // The secondaries keep their λ (so spectra can still be evaluated there) with pdf 0;
+    // size() is unchanged. Calling it again does nothing.
+    void terminateSecondary();
+    bool secondaryTerminated() const { return terminated_; }
+
+    // The same path seen in another frame: every λ multiplied by `factor` (λ_rest = D λ).
+    // pdfs and the terminated flag are kept.
+    SampledWavelengths scaled(double factor) const;
+
+private:
+    int n_ = 0;
+    bool terminated_ = false;
+    double lambda_[kMaxWavelengths] = {};
+    double pdf_[kMaxWavelengths] = {};
+};
+
+}  // namespace terrell

@@ -1,0 +1,91 @@
+// Scenes built in code for the renderer tests, so each expected value can be derived by hand
+// from a geometry the test states exactly.
+#pragma once
+#include <cmath>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/film.h"
+#include "core/renderer.h"
+#include "core/scene.h"
+
+namespace terrell::test {
+
+inline MeshDesc uvSphere(Vec3 centre, double radius, int segments, int rings, bool smoothNormals,
+                         int material = 0) {
+    MeshDesc m;
+    m.material = material;
+    m.pivot = centre;
+    for (int r = 0; r <= rings; ++r) {
+        double theta = kPi * r / rings;
+        for (int s = 0; s <= segments; ++s) {
+            double phi = 2 * kPi * s / segments;
+            Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            Vec3 p = centre + n * radius;
+            m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
+            if (smoothNormals) m.normals.insert(m.normals.end(), {float(n.x), float(n.y), float(n.z)});
+        }
+    }
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < segments; ++s) {
+            uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
+            // Counter-clockwise seen from outside: normals by winding point outwards.
+            if (r != 0) m.indices.insert(m.indices.end(), {a, a + 1, b});
+            if (r != rings - 1) m.indices.insert(m.indices.end(), {a + 1, b + 1, b});
+        }
+    return m;
+}
+
+// Axis-aligned rectangle in the plane z = z0, [x0,x1]×[y0,y1], facing +z or -z.
+inline MeshDesc rectangleZ(double x0, double x1, double y0, double y1, double z0, bool faceUp,
+                           int material) {
+    MeshDesc m;
+    m.material = material;
+    m.positions = {float(x0), float(y0), float(z0), float(x1), float(y0), float(z0),
+                   float(x1), float(y1), float(z0), float(x0), float(y1), float(z0)};
+    if (faceUp) m.indices = {0, 1, 2, 0, 2, 3};
+    else m.indices = {0, 2, 1, 0, 3, 2};
+    return m;
+}
+
+inline CameraDesc lookAt(Vec3 position, Vec3 target, Vec3 up, double yfov) {
+    CameraDesc c;
+    c.name = "test";
+    c.position = position;
+    c.forward = normalize(target - position);
+    c.right = normalize(cross(c.forward, up));
+    c.up = cross(c.right, c.forward);
+    c.yfov = yfov;
+    return c;
+}
+
+inline MaterialDesc constantMaterial(BsdfKind kind, double reflectance) {
+    MaterialDesc m;
+    m.bsdf = kind;
+    m.hasSpectralReflectance = true;
+    m.reflectance = Spectrum::constant(reflectance);
+    return m;
+}
+
+struct Rendered {
+    std::vector<float> xyz, alpha;
+    int width = 0, height = 0;
+    double Y(int x, int y) const { return xyz[3 * (size_t(y) * width + x) + 1]; }
+};
+
+inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
+                            int maxDepth = 8, uint64_t seed = 1) {
+    Scene scene(std::move(desc));
+    Camera camera(cam, w, h, 0.0);
+    AovSet aovs;
+    aovs.alpha = true;
+    Film film(w, h, aovs);
+    RenderSettings s;
+    s.spp = spp;
+    s.seed = seed;
+    s.integrator.maxDepth = maxDepth;
+    render(scene, camera, s, film);
+    return {film.xyz(), film.alpha(), w, h};
+}
+
+}  // namespace terrell::test

@@ -1,0 +1,410 @@
+// io/gltf_loader: every malformed file ends in one InputError naming file, key and value;
+// good files land in SceneDesc with world transforms, inherited velocities, materials,
+// lights, cameras and warnings. Test data: data/scenes/make_scenes.py writes tests/data/.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "io/gltf_loader.h"
+
+namespace terrell {
+namespace {
+
+std::string dataFile(const std::string& rel) { return std::string(TERRELL_TEST_DATA) + "/" + rel; }
+
+std::string loadError(const std::string& path, const LoadOptions& options = {}) {
+    try {
+        loadGltf(path, options);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+const MeshDesc& meshOf(const SceneDesc& s, const std::string& node) {
+    for (const auto& m : s.meshes)
+        if (m.nodeName == node) return m;
+    throw std::runtime_error("no mesh for node " + node);
+}
+
+const MaterialDesc& materialOf(const SceneDesc& s, const std::string& name) {
+    for (const auto& m : s.materials)
+        if (m.name == name) return m;
+    throw std::runtime_error("no material " + name);
+}
+
+bool hasWarning(const SceneDesc& s, const std::string& part) {
+    for (const auto& w : s.warnings)
+        if (w.find(part) != std::string::npos) return true;
+    return false;
+}
+
+void expectVec(const Vec3& v, double x, double y, double z, double tol = 1e-6) {
+    EXPECT_NEAR(v.x, x, tol);
+    EXPECT_NEAR(v.y, y, tol);
+    EXPECT_NEAR(v.z, z, tol);
+}
+
+Vec3 vertex(const std::vector<float>& a, size_t i) { return {a[3 * i], a[3 * i + 1], a[3 * i + 2]}; }
+
+// rgb spectra need the generated rgb2spec table; skip those checks when it is not built.
+bool rgbAvailable() {
+    try {
+        Spectrum::rgbReflectance(0.5, 0.5, 0.5)(550.0);
+        return true;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad files
+
+struct BadCase {
+    const char* file;              // under tests/data/bad/
+    std::vector<std::string> parts;  // each must appear in the message
+};
+
+class BadFile : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadFile, ThrowsOneLineInputErrorNamingFileKeyAndValue) {
+    const BadCase& c = GetParam();
+    const std::string path = dataFile(std::string("bad/") + c.file);
+    std::string message;
+    try {
+        loadGltf(path);
+        FAIL() << c.file << ": loaded without error";
+    } catch (const InputError& e) {
+        message = e.what();
+    } catch (const std::exception& e) {
+        FAIL() << c.file << ": threw a non-InputError: " << e.what();
+    }
+    EXPECT_NE(message.find(c.file), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
+    for (const auto& part : c.parts)
+        EXPECT_NE(message.find(part), std::string::npos)
+            << "expected \"" << part << "\" in: " << message;
+}
+
+const BadCase kBadCases[] = {
+    {"missing_buffer.gltf", {"buffers[0]", "missing.bin", "not found"}},
+    {"external_buffer.gltf", {"\"../x.bin\"", "--allow-external-files"}},
+    {"absolute_buffer.gltf", {"\"/etc/hostname\"", "--allow-external-files"}},
+    {"network_buffer.gltf", {"https://example.com/x.bin", "--allow-external-files"}},
+    {"accessor_past_end.gltf", {"accessors[0]", "count 1000", "bufferViews[0]"}},
+    {"bufferview_past_end.gltf", {"bufferViews[0]", "byteLength 4096", "buffers[0]"}},
+    {"index_out_of_range.gltf", {"accessors[3]", "index 7", "out of range"}},
+    {"nan_position.gltf", {"accessors[0]", "element 1", "nan"}},
+    {"beta_one.gltf", {"nodes[0](Car).extras.velocity", "[1,0,0]", "|beta| must be < 1"}},
+    {"beta_large.gltf", {"nodes[0](Car).extras.velocity", "[0.6,0.6,0.6]", "|beta| must be < 1"}},
+    {"velocity_short.gltf", {"nodes[0](Car).extras.velocity", "[0.1,0.2]", "[bx, by, bz]"}},
+    {"velocity_nan_string.gltf", {"nodes[0](Car).extras.velocity", "[\"NaN\",0,0]", "numbers"}},
+    // nlohmann/json refuses 1e999 while parsing: no JSON path, but the value is named.
+    {"velocity_inf.gltf", {"1e999", "number overflow"}},
+    {"unknown_bsdf.gltf", {"materials[0](Paint).extras.terrell.bsdf", "\"plastic\"", "unknown bsdf"}},
+    {"negative_temperature.gltf",
+     {"materials[0](Paint).extras.terrell.emission.blackbody", "-100", "> 0"}},
+    {"bad_rgb.gltf", {"materials[0](Paint).extras.terrell.reflectance.rgb", "[0.5,-0.2,0.1]", ">= 0"}},
+    {"rgb_short.gltf", {"materials[0](Paint).extras.terrell.reflectance.rgb", "[0.5,0.2]", "[r, g, b]"}},
+    {"table_descending.gltf",
+     {"materials[0](Paint).extras.terrell.reflectance.table[1]", "[400,0.2]", "ascending"}},
+    {"spectrum_file_outside.gltf",
+     {"materials[0](Paint).extras.terrell.reflectance.file", "\"../secret.csv\"",
+      "--allow-external-files"}},
+    {"light_on_moving_node.gltf",
+     {"nodes[1](Headlight).extensions.KHR_lights_punctual", "[0.5,0,0]", "emissive mesh"}},
+    {"unknown_camera.gltf", {"scenes[0](Scene).extras.terrell.camera", "\"Nope\"", "no camera"}},
+    {"missing_image.gltf", {"images[0](nothere.png)", "\"nothere.png\"", "missing or unreadable"}},
+    {"deep_nesting.gltf", {"nested deeper than"}},
+    {"truncated.glb", {"GLB"}},
+    {"not_gltf.gltf", {"not a glTF file"}},
+    {"empty.gltf", {"empty file"}},
+};
+
+std::string caseName(const ::testing::TestParamInfo<BadCase>& info) {
+    std::string n = info.param.file;
+    for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Loader, BadFile, ::testing::ValuesIn(kBadCases), caseName);
+
+TEST(Loader, MissingFileIsAnInputError) {
+    std::string m = loadError(dataFile("bad/does_not_exist.gltf"));
+    EXPECT_NE(m.find("does_not_exist.gltf"), std::string::npos) << m;
+}
+
+TEST(Loader, VelocityOverrideNamingNoNodeIsAnError) {
+    LoadOptions o;
+    o.velocityOverrides["Nobody"] = Vec3(0.1, 0, 0);
+    std::string m = loadError(dataFile("loader_hierarchy.gltf"), o);
+    EXPECT_NE(m.find("loader_hierarchy.gltf"), std::string::npos) << m;
+    EXPECT_NE(m.find("--velocity Nobody"), std::string::npos) << m;
+    EXPECT_NE(m.find("no node"), std::string::npos) << m;
+}
+
+TEST(Loader, VelocityOverrideMustBeSlowerThanLight) {
+    LoadOptions o;
+    o.velocityOverrides["Car"] = Vec3(0, 1.0, 0);
+    std::string m = loadError(dataFile("loader_hierarchy.gltf"), o);
+    EXPECT_NE(m.find("--velocity Car"), std::string::npos) << m;
+    EXPECT_NE(m.find("|beta| must be < 1"), std::string::npos) << m;
+}
+
+TEST(Loader, AllowExternalFilesLiftsTheRefusal) {
+    LoadOptions o;
+    o.allowExternalFiles = true;
+    std::string m = loadError(dataFile("bad/external_buffer.gltf"), o);
+    EXPECT_EQ(m.find("--allow-external-files"), std::string::npos) << m;
+    EXPECT_NE(m.find("x.bin"), std::string::npos) << m;  // now simply not found
+}
+
+// ---------------------------------------------------------------------------------------
+// Good files
+
+class Hierarchy : public ::testing::Test {
+protected:
+    void SetUp() override { scene = loadGltf(dataFile("loader_hierarchy.gltf")); }
+    SceneDesc scene;
+};
+
+TEST_F(Hierarchy, VelocityIsInheritedByChildrenThatSetNone) {
+    ASSERT_EQ(scene.meshes.size(), 6u);
+    expectVec(meshOf(scene, "Car").velocity, 0.5, 0, 0);
+    expectVec(meshOf(scene, "Wheel").velocity, 0.5, 0, 0);    // inherits from Car
+    expectVec(meshOf(scene, "Flag").velocity, 0, 0.3, 0);     // its own
+    expectVec(meshOf(scene, "Pennant").velocity, 0, 0.3, 0);  // inherits from Flag
+    expectVec(meshOf(scene, "Static").velocity, 0, 0, 0);
+    expectVec(meshOf(scene, "Car").pivot, 1, 2, 3);
+    expectVec(meshOf(scene, "Wheel").pivot, 1, 3, 3);
+}
+
+TEST_F(Hierarchy, VelocityOverrideSetsTheNodeAndItsInheritingChildren) {
+    LoadOptions o;
+    o.velocityOverrides["Flag"] = Vec3(0, 0, 0.6);
+    o.velocityOverrides["Car"] = Vec3(0.2, 0, 0);
+    SceneDesc s = loadGltf(dataFile("loader_hierarchy.gltf"), o);
+    expectVec(meshOf(s, "Car").velocity, 0.2, 0, 0);
+    expectVec(meshOf(s, "Wheel").velocity, 0.2, 0, 0);
+    expectVec(meshOf(s, "Flag").velocity, 0, 0, 0.6);
+    expectVec(meshOf(s, "Pennant").velocity, 0, 0, 0.6);
+    expectVec(meshOf(s, "Static").velocity, 0, 0, 0);
+
+    LoadOptions only;
+    only.velocityOverrides["Car"] = Vec3(0.2, 0, 0);
+    SceneDesc t = loadGltf(dataFile("loader_hierarchy.gltf"), only);
+    expectVec(meshOf(t, "Wheel").velocity, 0.2, 0, 0);
+    expectVec(meshOf(t, "Flag").velocity, 0, 0.3, 0);  // sets its own: keeps it
+}
+
+TEST_F(Hierarchy, WorldTransformsApplyToPositionsAndNormals) {
+    const double s2 = std::sqrt(0.5);
+    // Car: translation (1,2,3).
+    const MeshDesc& car = meshOf(scene, "Car");
+    expectVec(vertex(car.positions, 1), 2, 2, 3);
+    expectVec(vertex(car.normals, 0), s2, 0, s2);
+    // Wheel: Car · T(0,1,0) · Rz(90°) · S(2).
+    const MeshDesc& wheel = meshOf(scene, "Wheel");
+    expectVec(vertex(wheel.positions, 0), 1, 3, 3);
+    expectVec(vertex(wheel.positions, 1), 1, 5, 3);
+    expectVec(vertex(wheel.positions, 2), -1, 3, 3);
+    expectVec(vertex(wheel.normals, 0), 0, s2, s2);
+    // Static: matrix diag(2,1,1) + (0,0,-5); normals by the inverse transpose, renormalised.
+    const MeshDesc& st = meshOf(scene, "Static");
+    expectVec(vertex(st.positions, 1), 2, 0, -5);
+    expectVec(vertex(st.normals, 2), 1 / std::sqrt(5.0), 0, 2 / std::sqrt(5.0));
+    ASSERT_EQ(st.indices.size(), 3u);
+    EXPECT_EQ(st.indices[1], 1u);
+    // Mirrored: scale (-1,1,1) flips the winding back to counter-clockwise.
+    const MeshDesc& mi = meshOf(scene, "Mirrored");
+    expectVec(vertex(mi.positions, 1), -1, 0, 0);
+    expectVec(vertex(mi.normals, 0), -s2, 0, s2);
+    ASSERT_EQ(mi.indices.size(), 3u);
+    EXPECT_EQ(mi.indices[0], 0u);
+    EXPECT_EQ(mi.indices[1], 2u);
+    EXPECT_EQ(mi.indices[2], 1u);
+    EXPECT_EQ(car.uvs.size(), 6u);
+    EXPECT_FLOAT_EQ(car.uvs[2], 1.0f);
+}
+
+TEST_F(Hierarchy, Cameras) {
+    ASSERT_EQ(scene.cameras.size(), 2u);
+    EXPECT_EQ(scene.defaultCamera, "Camera");
+    const CameraDesc& c = scene.cameras[0];
+    EXPECT_EQ(c.name, "Camera");
+    EXPECT_TRUE(c.perspective);
+    EXPECT_NEAR(c.yfov, 0.7, 1e-12);
+    EXPECT_NEAR(c.aspectRatio, 1.5, 1e-12);
+    expectVec(c.position, 0, 1, 5);
+    expectVec(c.forward, 0, 0, -1);
+    expectVec(c.up, 0, 1, 0);
+    expectVec(c.right, 1, 0, 0);
+    const CameraDesc& o = scene.cameras[1];
+    EXPECT_EQ(o.name, "OrthoCam");  // unnamed node: the camera's own name
+    EXPECT_FALSE(o.perspective);
+    EXPECT_NEAR(o.xmag, 2, 1e-12);
+    EXPECT_NEAR(o.ymag, 1, 1e-12);
+    expectVec(o.forward, 0, -1, 0);
+}
+
+TEST_F(Hierarchy, Lights) {
+    ASSERT_EQ(scene.lights.size(), 2u);
+    const LightDesc& p = scene.lights[0];
+    EXPECT_EQ(p.name, "Lamp");
+    EXPECT_EQ(p.kind, LightKind::Point);
+    expectVec(p.position, 0, 3, 0);
+    EXPECT_NEAR(p.range, 10, 1e-12);
+    if (rgbAvailable()) {
+        // intensity as the luminance scale of the rgb illuminant (io/gltf_loader.cpp).
+        EXPECT_NEAR(p.spectrum(550.0), Spectrum::rgbIlluminant(1, 1, 1)(550.0) * 5.0, 1e-9);
+        EXPECT_NEAR(p.spectrum.luminance(), 5.0, 0.05);
+    }
+    const LightDesc& s = scene.lights[1];
+    EXPECT_EQ(s.name, "Spot");
+    EXPECT_EQ(s.kind, LightKind::Spot);
+    expectVec(s.position, 2, 3, 0);
+    expectVec(s.direction, 0, -1, 0);
+    EXPECT_NEAR(s.innerConeAngle, 0.2, 1e-12);
+    EXPECT_NEAR(s.outerConeAngle, 0.5, 1e-12);
+    EXPECT_NEAR(s.spectrum(600.0), Spectrum::blackbody(3000)(600.0), 1e-12);  // extras replace
+}
+
+TEST_F(Hierarchy, MaterialExtrasBecomeTheRightSpectra) {
+    const MaterialDesc& paint = materialOf(scene, "Paint");
+    EXPECT_EQ(paint.bsdf, BsdfKind::Lambert);
+    ASSERT_TRUE(paint.hasSpectralReflectance);
+    EXPECT_NEAR(paint.reflectance(400.0), 0.2, 1e-12);
+    EXPECT_NEAR(paint.reflectance(550.0), 0.5, 1e-12);
+    EXPECT_NEAR(paint.reflectance(700.0), 0.8, 1e-12);
+    EXPECT_NEAR(paint.reflectance(300.0), 0.2, 1e-12);  // reflectance holds its edge value
+
+    const MaterialDesc& lamp = materialOf(scene, "Lamp");
+    EXPECT_EQ(lamp.bsdf, BsdfKind::Gltf);
+    ASSERT_TRUE(lamp.hasSpectralEmission);
+    EXPECT_TRUE(lamp.isEmissive());
+    EXPECT_NEAR(lamp.emission(500.0), Spectrum::blackbody(5000, 2)(500.0), 1e-12);
+    EXPECT_NEAR(lamp.emission(579.5), 2.0, 0.01);  // peak of 5000 K: 2898/5000 µm
+
+    const MaterialDesc& glass = materialOf(scene, "Glass");
+    EXPECT_EQ(glass.bsdf, BsdfKind::Glass);
+    EXPECT_NEAR(glass.ior(587.6), 1.5168, 2e-3);  // BK7 by default
+    EXPECT_FALSE(glass.ior.isConstant());
+
+    const MaterialDesc& mirror = materialOf(scene, "Mirror");
+    EXPECT_EQ(mirror.bsdf, BsdfKind::Mirror);
+    EXPECT_NEAR(mirror.reflectance(500.0), 0.9, 1e-12);
+    EXPECT_NEAR(mirror.ior(500.0), 1.7, 1e-12);
+
+    const MaterialDesc& plain = materialOf(scene, "Plain");
+    EXPECT_EQ(plain.bsdf, BsdfKind::Gltf);
+    EXPECT_FALSE(plain.hasSpectralReflectance);
+    EXPECT_DOUBLE_EQ(plain.baseColor[0], 0.5);
+    EXPECT_DOUBLE_EQ(plain.baseColor[1], 0.25);
+    EXPECT_DOUBLE_EQ(plain.baseColor[2], 0.125);
+    EXPECT_DOUBLE_EQ(plain.metallic, 0.3);
+    EXPECT_DOUBLE_EQ(plain.roughness, 0.4);
+    EXPECT_DOUBLE_EQ(plain.emissiveFactor[1], 0.5);
+    EXPECT_DOUBLE_EQ(plain.emissiveStrength, 3.0);
+    EXPECT_NEAR(plain.ior(500.0), 1.4, 1e-12);
+    EXPECT_DOUBLE_EQ(plain.transmission, 0.5);
+    EXPECT_TRUE(plain.doubleSided);
+    EXPECT_TRUE(plain.isEmissive());
+
+    EXPECT_EQ(meshOf(scene, "Car").material, 0);
+}
+
+TEST_F(Hierarchy, EnvironmentFromSceneExtras) {
+    ASSERT_TRUE(scene.hasEnvironment);
+    EXPECT_NEAR(scene.environment(550.0), Spectrum::blackbody(6000, 0.25)(550.0), 1e-12);
+}
+
+TEST_F(Hierarchy, UnknownKeysAreWarnings) {
+    EXPECT_TRUE(hasWarning(scene, "materials[3](Mirror).extras.terrell.sparkle")) << scene.warnings.size();
+    EXPECT_TRUE(hasWarning(scene, "nodes[4](Static).extras.colour"));
+    EXPECT_TRUE(hasWarning(scene, "scenes[0](Scene).extras.note"));
+    EXPECT_TRUE(hasWarning(scene, "scenes[0](Scene).extras.terrell.bogus"));
+    for (const auto& w : scene.warnings)
+        EXPECT_NE(w.find("loader_hierarchy.gltf"), std::string::npos) << w;
+}
+
+TEST(Loader, GlbIsDetectedByMagicAndMatchesTheGltf) {
+    SceneDesc a = loadGltf(dataFile("loader_hierarchy.gltf"));
+    SceneDesc b = loadGltf(dataFile("loader_hierarchy.glb"));
+    ASSERT_EQ(a.meshes.size(), b.meshes.size());
+    for (size_t i = 0; i < a.meshes.size(); ++i) {
+        EXPECT_EQ(a.meshes[i].nodeName, b.meshes[i].nodeName);
+        EXPECT_EQ(a.meshes[i].positions, b.meshes[i].positions);
+        EXPECT_EQ(a.meshes[i].indices, b.meshes[i].indices);
+    }
+    // The magic bytes decide, not the extension.
+    std::filesystem::create_directories(TERRELL_TEST_OUT);
+    const std::string copy = std::string(TERRELL_TEST_OUT) + "/glb_named.gltf";
+    std::ifstream in(dataFile("loader_hierarchy.glb"), std::ios::binary);
+    std::ofstream(copy, std::ios::binary) << in.rdbuf();
+    EXPECT_EQ(loadGltf(copy).meshes.size(), a.meshes.size());
+}
+
+TEST(Loader, SparseAccessorWithoutBufferView) {
+    SceneDesc s = loadGltf(dataFile("loader_sparse.gltf"));
+    ASSERT_EQ(s.meshes.size(), 1u);
+    const MeshDesc& m = s.meshes[0];
+    expectVec(vertex(m.positions, 0), 0, 0, 0);
+    expectVec(vertex(m.positions, 1), 1, 0, 0);
+    expectVec(vertex(m.positions, 2), 0, 1, 0);
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2}));  // no indices: 0..n-1
+    EXPECT_TRUE(m.normals.empty());
+}
+
+TEST(Loader, EmbeddedPngTexture) {
+    SceneDesc s = loadGltf(dataFile("loader_texture.gltf"));
+    ASSERT_EQ(s.textures.size(), 1u);
+    const TextureDesc& t = s.textures[0];
+    EXPECT_EQ(t.width, 2);
+    EXPECT_EQ(t.height, 2);
+    ASSERT_EQ(t.channels, 3);
+    ASSERT_EQ(t.texels.size(), 12u);
+    EXPECT_FLOAT_EQ(t.texels[0], 1.0f);   // red
+    EXPECT_FLOAT_EQ(t.texels[1], 0.0f);
+    EXPECT_FLOAT_EQ(t.texels[4], 1.0f);   // green
+    EXPECT_FLOAT_EQ(t.texels[8], 1.0f);   // blue
+    EXPECT_FALSE(t.wrapRepeatS);          // CLAMP_TO_EDGE
+    EXPECT_TRUE(t.mirrorT);               // MIRRORED_REPEAT
+    EXPECT_TRUE(t.nearest);
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].baseColorTexture.texture, 0);
+}
+
+TEST(Loader, ShippedScenesLoad) {
+    const std::string scenes[] = {dataFile("../../data/scenes/default.gltf"),
+                                  dataFile("furnace_lambert.gltf"),
+                                  dataFile("furnace_mirror.gltf"), dataFile("cornell.gltf")};
+    for (const auto& path : scenes) {
+        SCOPED_TRACE(path);
+        SceneDesc s = loadGltf(path);
+        EXPECT_FALSE(s.meshes.empty());
+        EXPECT_FALSE(s.defaultCamera.empty());
+        EXPECT_TRUE(s.hasEnvironment);
+        EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    }
+    SceneDesc f = loadGltf(dataFile("furnace_lambert.gltf"));
+    ASSERT_EQ(f.materials.size(), 1u);
+    EXPECT_EQ(f.materials[0].bsdf, BsdfKind::Lambert);
+    EXPECT_NEAR(f.materials[0].reflectance(500.0), 0.8, 1e-12);
+    EXPECT_NEAR(f.environment(500.0), 1.0, 1e-12);
+    EXPECT_EQ(loadGltf(dataFile("furnace_mirror.gltf")).materials[0].bsdf, BsdfKind::Mirror);
+    SceneDesc c = loadGltf(dataFile("cornell.gltf"));
+    EXPECT_EQ(c.lights.size(), 1u);
+    int emissive = 0;
+    for (const auto& m : c.materials) emissive += m.isEmissive();
+    EXPECT_EQ(emissive, 1);
+}
+
+}  // namespace
+}  // namespace terrell

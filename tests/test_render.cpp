@@ -1,0 +1,180 @@
+// End-to-end light transport at rest (β = 0), against closed forms derived in each test.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+
+#include "fixtures.h"
+
+using namespace terrell;
+using namespace terrell::test;
+
+namespace {
+
+SceneDesc furnace(BsdfKind kind, double reflectance, bool smooth) {
+    SceneDesc d;
+    d.path = "furnace";
+    d.materials.push_back(constantMaterial(kind, reflectance));
+    d.meshes.push_back(uvSphere(Vec3(0, 0, 0), 1.0, 96, 48, smooth));
+    d.hasEnvironment = true;
+    d.environment = Spectrum::constant(1.0);
+    return d;
+}
+
+struct Coverage {
+    double objectMean = 0, backgroundMean = 0, worstObject = 0;
+    int objectPixels = 0, backgroundPixels = 0;
+};
+
+Coverage measure(const Rendered& r, double expectObject) {
+    Coverage c;
+    for (int y = 0; y < r.height; ++y)
+        for (int x = 0; x < r.width; ++x) {
+            double a = r.alpha[size_t(y) * r.width + x], Y = r.Y(x, y);
+            if (a == 1.0) {
+                c.objectMean += Y;
+                ++c.objectPixels;
+                c.worstObject = std::max(c.worstObject, std::abs(Y - expectObject));
+            } else if (a == 0.0) {
+                c.backgroundMean += Y;
+                ++c.backgroundPixels;
+            }
+        }
+    c.objectMean /= std::max(1, c.objectPixels);
+    c.backgroundMean /= std::max(1, c.backgroundPixels);
+    return c;
+}
+
+CameraDesc furnaceCamera() { return lookAt(Vec3(0, 0, 3), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.9); }
+
+}  // namespace
+
+// A closed convex Lambertian body of albedo ρ in a uniform sky of radiance 1 reflects exactly
+// ρ at every point (each point sees the whole sky over its hemisphere).
+TEST(Render, WhiteFurnaceLambert) {
+    Rendered r = renderScene(furnace(BsdfKind::Lambert, 0.8, false), furnaceCamera(), 48, 48, 64);
+    Coverage c = measure(r, 0.8);
+    ASSERT_GT(c.objectPixels, 500);
+    EXPECT_NEAR(c.objectMean, 0.8, 0.008);
+    EXPECT_NEAR(c.backgroundMean, 1.0, 0.01);
+    EXPECT_LT(c.worstObject, 0.15);  // per-pixel noise at 64 spp; the mean is the claim
+}
+
+TEST(Render, WhiteFurnaceLambertSmoothNormals) {
+    Rendered r = renderScene(furnace(BsdfKind::Lambert, 0.8, true), furnaceCamera(), 48, 48, 64);
+    Coverage c = measure(r, 0.8);
+    EXPECT_NEAR(c.objectMean, 0.8, 0.008);
+}
+
+// A perfect mirror in a uniform sky reflects the sky: 1 everywhere.
+TEST(Render, WhiteFurnaceMirror) {
+    Rendered r = renderScene(furnace(BsdfKind::Mirror, 1.0, true), furnaceCamera(), 48, 48, 16);
+    Coverage c = measure(r, 1.0);
+    EXPECT_NEAR(c.objectMean, 1.0, 0.01);
+    EXPECT_LT(c.worstObject, 0.05);
+}
+
+// A smooth dielectric neither absorbs nor emits: radiance 1 is preserved through any number of
+// refractions (the η² compression on entry is undone on exit).
+TEST(Render, WhiteFurnaceGlass) {
+    SceneDesc d = furnace(BsdfKind::Glass, 1.0, true);
+    d.materials[0].ior = Spectrum::constant(1.5);
+    Rendered r = renderScene(std::move(d), furnaceCamera(), 32, 32, 64, 64);
+    Coverage c = measure(r, 1.0);
+    EXPECT_NEAR(c.objectMean, 1.0, 0.02);
+}
+
+// The glTF model conserves energy: a white rough dielectric reflects at most the sky.
+TEST(Render, FurnaceGltfConservesEnergy) {
+    SceneDesc d = furnace(BsdfKind::Gltf, 1.0, true);
+    d.materials[0].metallic = 0.0;
+    d.materials[0].roughness = 0.5;
+    Rendered r = renderScene(std::move(d), furnaceCamera(), 32, 32, 64);
+    Coverage c = measure(r, 1.0);
+    EXPECT_LE(c.objectMean, 1.0 + 0.01);
+    EXPECT_GT(c.objectMean, 0.75);
+}
+
+// A Lambertian plane under a point light of intensity I at height h: L = (ρ/π) I h / r³.
+TEST(Render, PointLightOnDiffusePlane) {
+    const double rho = 0.5, I = 3.0, h = 1.0;
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, rho));
+    d.meshes.push_back(rectangleZ(-10, 10, -10, 10, 0, true, 0));
+    LightDesc l;
+    l.kind = LightKind::Point;
+    l.position = Vec3(0, 0, h);
+    l.spectrum = Spectrum::constant(I);
+    d.lights.push_back(l);
+    CameraDesc cam;
+    cam.perspective = false;
+    cam.position = Vec3(0, 0, 0.5);
+    cam.forward = Vec3(0, 0, -1);
+    cam.right = Vec3(1, 0, 0);
+    cam.up = Vec3(0, 1, 0);
+    cam.ymag = 1.0;
+    const int w = 21;
+    Rendered r = renderScene(std::move(d), cam, w, w, 16, 1);
+    for (int px : {0, 5, 10, 15, 20}) {
+        // Pixel centre -> plane point (orthographic, [-1,1]² over the image).
+        double x = (2.0 * (px + 0.5) / w - 1.0), y = -(2.0 * (10 + 0.5) / w - 1.0);
+        double r2 = x * x + y * y + h * h;
+        double expected = rho / kPi * I * h / (r2 * std::sqrt(r2));
+        EXPECT_NEAR(r.Y(px, 10), expected, 0.03 * expected) << "pixel " << px;
+    }
+}
+
+// A Lambertian plane under a parallel emitting square of side 2a at height h, seen at the
+// point below its centre: E = 4 π L_e F with the corner form factor
+// F = (1/2π)[A/√(1+A²) atan(B/√(1+A²)) + B/√(1+B²) atan(A/√(1+B²))], A = B = a/h.
+// Exercises triangle-light sampling, BSDF hits on the light and their MIS weights.
+TEST(Render, AreaLightOnDiffusePlaneFormFactor) {
+    const double rho = 0.5, Le = 2.0, a = 1.0, h = 1.0;
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, rho));
+    MaterialDesc light = constantMaterial(BsdfKind::Lambert, 0.0);
+    light.hasSpectralEmission = true;
+    light.emission = Spectrum::constant(Le);
+    d.materials.push_back(light);
+    d.meshes.push_back(rectangleZ(-20, 20, -20, 20, 0, true, 0));
+    d.meshes.push_back(rectangleZ(-a, a, -a, a, h, false, 1));
+    CameraDesc cam = lookAt(Vec3(0, 0, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.01);
+    Rendered r = renderScene(std::move(d), cam, 4, 4, 1024, 1);
+    double A = a / h, s = std::sqrt(1 + A * A);
+    double F = (1 / (2 * kPi)) * 2 * (A / s) * std::atan(A / s);
+    double expected = rho / kPi * 4 * kPi * Le * F;
+    double mean = 0;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) mean += r.Y(x, y) / 16;
+    EXPECT_NEAR(mean, expected, 0.01 * expected);
+}
+
+// An emitter seen directly shows its radiance; from behind a one-sided emitter is dark.
+TEST(Render, EmitterSeenDirectly) {
+    SceneDesc d;
+    MaterialDesc light = constantMaterial(BsdfKind::Lambert, 0.0);
+    light.hasSpectralEmission = true;
+    light.emission = Spectrum::constant(2.5);
+    d.materials.push_back(light);
+    d.meshes.push_back(rectangleZ(-1, 1, -1, 1, 0, true, 0));
+    Rendered front = renderScene(d, lookAt(Vec3(0, 0, 2), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.2), 8, 8, 16);
+    Rendered back = renderScene(d, lookAt(Vec3(0, 0, -2), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.2), 8, 8, 16);
+    double mean = 0;
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) mean += front.Y(x, y) / 64;
+    EXPECT_NEAR(mean, 2.5, 0.025);
+    EXPECT_EQ(back.Y(4, 4), 0.0);
+}
+
+TEST(Render, SameImageWhateverTheThreadCount) {
+    auto once = [](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        SceneDesc d = furnace(BsdfKind::Gltf, 0.7, true);
+        d.materials[0].metallic = 0.3;
+        d.materials[0].roughness = 0.4;
+        return renderScene(std::move(d), furnaceCamera(), 40, 24, 4, 8, 42).xyz;
+    };
+    std::vector<float> one = once(1), two = once(2);
+    ASSERT_EQ(one.size(), two.size());
+    for (size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "value " << i;
+}
