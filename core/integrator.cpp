@@ -5,13 +5,6 @@
 namespace terrell {
 
 namespace {
-Vec3 sampleUniformSphere(double u1, double u2) {
-    double z = 1 - 2 * u1;
-    double r = std::sqrt(std::max(0.0, 1 - z * z));
-    double phi = 2 * kPi * u2;
-    return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 // λ in the destination frame of a frame change; identity frames keep the exact values.
 SampledWavelengths across(const SampledWavelengths& l, const FrameChange& fc) {
     return fc.rho == 1.0 ? l : l.scaled(fc.lambdaScale());
@@ -24,9 +17,15 @@ void scaleRadiance(SampledSpectrum& s, const FrameChange& fc) {
 PathIntegrator::PathIntegrator(const Scene& scene, const IntegratorSettings& settings)
     : scene_(scene), settings_(settings), query_(scene), eps_(rayEpsilon(scene)) {}
 
-double PathIntegrator::environmentPdf() const {
+Vec3 PathIntegrator::viewerSideNormal(const RestFrameHit& h) {
+    const Vec3& ns = h.geometry.ns;
+    return dot(h.wo, ns) >= 0 ? ns : -ns;
+}
+
+double PathIntegrator::environmentDirectionPdf(const Vec3& wi, const Vec3& nSide) const {
     int i = scene_.environmentLightIndex();
-    return i < 0 ? 0.0 : scene_.lightProbability(size_t(i)) / (4 * kPi);
+    if (i < 0) return 0.0;
+    return scene_.lightProbability(size_t(i)) * std::max(0.0, dot(wi, nSide)) * kInvPi;
 }
 
 SampledSpectrum PathIntegrator::environmentRadiance(const SampledWavelengths& l) const {
@@ -48,7 +47,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         ConeHit hit;
         out.rays += int(scene_.groups().size());
         if (!query_.intersect(ray, &hit)) {
-            double w = prev.specular ? 1.0 : powerHeuristic(prev.pdf, environmentPdf());
+            double w = prev.specular ? 1.0 : powerHeuristic(prev.pdf, prev.environmentPdf);
             L += beta * environmentRadiance(lambda) * w;
             break;
         }
@@ -89,7 +88,8 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         FrameChange leave = scene_.groups()[h.group].boost().lookToWorld(wi);
         lambda = across(restLambda, leave);
         scaleRadiance(beta, leave);
-        prev = {bs->delta, bs->pdf, leave.rho};
+        prev = {bs->delta, bs->pdf, leave.rho,
+                bs->delta ? 0.0 : environmentDirectionPdf(wi, viewerSideNormal(h))};
         ray = h.spawn(leave.direction, wi, eps_);
 
         if (depth + 1 >= settings_.rouletteDepth) {
@@ -141,7 +141,7 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const RestFrameHit& h, const B
         return directFromTriangle(h, scene_.triangleLights()[ref.index], pick, bsdf, frame,
                                   restLambda, sampler, rays);
     case LightType::Environment:
-        return directFromEnvironment(h, pick, bsdf, frame, restLambda, sampler, rays);
+        return directFromEnvironment(h, bsdf, frame, restLambda, sampler, rays);
     }
     return SampledSpectrum(restLambda.size(), 0.0);
 }
@@ -238,14 +238,18 @@ SampledSpectrum PathIntegrator::directFromTriangle(const RestFrameHit& h, const 
     return f * Le * (powerHeuristic(lightPdf, bsdfPdf) / lightPdf);
 }
 
-SampledSpectrum PathIntegrator::directFromEnvironment(const RestFrameHit& h, double pick,
-                                                      const Bsdf& bsdf, const Frame& frame,
+SampledSpectrum PathIntegrator::directFromEnvironment(const RestFrameHit& h, const Bsdf& bsdf,
+                                                      const Frame& frame,
                                                       const SampledWavelengths& restLambda,
                                                       Sampler& sampler, int& rays) const {
     SampledSpectrum zero(restLambda.size(), 0.0);
     double u1 = sampler.get1D(), u2 = sampler.get1D();
-    // Uniform in the shading frame, so the pdf there is 1/4π whatever the aberration.
-    Vec3 wi = sampleUniformSphere(u1, u2);
+    // Cosine-weighted about the normal on the viewer's side, in the shading (rest) frame:
+    // the pdf there is known whatever the aberration of the sky.
+    Vec3 nSide = viewerSideNormal(h);
+    Vec3 wi = Frame(nSide).toWorld(sampleCosineHemisphere(u1, u2));
+    double lightPdf = environmentDirectionPdf(wi, nSide);
+    if (lightPdf <= 0) return zero;
     SampledSpectrum f = bsdf.f(frame.toLocal(h.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, h.geometry.ns));
     if (f.isBlack()) return zero;
@@ -255,7 +259,6 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const RestFrameHit& h, dou
         return zero;
     SampledSpectrum Lenv = environmentRadiance(across(restLambda, leave));
     scaleRadiance(Lenv, leave);
-    double lightPdf = pick / (4 * kPi);
     double bsdfPdf = bsdf.pdf(frame.toLocal(h.wo), frame.toLocal(wi));
     return f * Lenv * (powerHeuristic(lightPdf, bsdfPdf) / lightPdf);
 }

@@ -43,10 +43,13 @@ private:
         bool specular = true;     // camera or delta lobe: no MIS against lights
         double pdf = 0;           // solid-angle pdf of the direction, in that vertex's frame
         double rhoToWorld = 1;    // ν_world / ν_vertex of the photon on the segment
+        double environmentPdf = 0; // pdf with which sky sampling there picks the direction
     };
 
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
-    double environmentPdf() const;
+    // Sky sampling: cosine-weighted about the normal on the side the path arrived from.
+    static Vec3 viewerSideNormal(const RestFrameHit& h);
+    double environmentDirectionPdf(const Vec3& wi, const Vec3& viewerSideNormal) const;
     SampledSpectrum emittedAtHit(const RestFrameHit& h, const SampledWavelengths& restLambda,
                                  const PreviousVertex& prev) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
@@ -61,7 +64,7 @@ private:
                                        double pickPdf, const Bsdf& bsdf, const Frame& frame,
                                        const SampledWavelengths& restLambda, Sampler& sampler,
                                        int& rays) const;
-    SampledSpectrum directFromEnvironment(const RestFrameHit& h, double pickPdf, const Bsdf& bsdf,
+    SampledSpectrum directFromEnvironment(const RestFrameHit& h, const Bsdf& bsdf,
                                           const Frame& frame, const SampledWavelengths& restLambda,
                                           Sampler& sampler, int& rays) const;
 

@@ -122,7 +122,13 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
     if (desc_.hasEnvironment && !desc_.environment.isBlack()) {
         environmentLight_ = int(lights_.size());
         lights_.push_back({LightType::Environment, 0});
-        power.push_back(4 * kPi * kPi * radius_ * radius_ * desc_.environment.luminance());
+        // The sky's power over the scene's bounding sphere is dominated by a large ground
+        // plane's size, not by what the sky contributes where it matters; cap it at the other
+        // lights' total so a small lamp keeps at least half of the samples.
+        double sky = 4 * kPi * kPi * radius_ * radius_ * desc_.environment.luminance();
+        double others = 0;
+        for (double p : power) others += p;
+        power.push_back(others > 0 ? std::min(sky, others) : sky);
     }
     lightDistribution_ = Distribution1D(power);
 }
