@@ -1109,6 +1109,9 @@ bool Loader::nodeVelocity(size_t i, Vec3* beta) {
 }
 
 void Loader::walkScene() {
+    if (!model_.animations.empty())
+        warn("animations", std::to_string(model_.animations.size()) +
+                               " animation(s) ignored: motion is extras.velocity (uniform translation)");
     const size_t nn = model_.nodes.size();
     for (size_t i = 0; i < nn; ++i)
         for (size_t k = 0; k < model_.nodes[i].children.size(); ++k) {

@@ -175,6 +175,10 @@ int renderCommand(const std::vector<std::string>& argv) {
         out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
         out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
     }
+    for (const auto& s : allSpectrumLookupStats())
+        if (s.lookups)
+            out.strings["terrell:outsideData:" + s.name] =
+                std::to_string(s.outside) + "/" + std::to_string(s.lookups);
     writeImages(film, colour, out);
 
     if (!o.quiet) {
