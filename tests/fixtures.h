@@ -89,3 +89,41 @@ inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
 }
 
 }  // namespace terrell::test
+
+namespace terrell::test {
+
+// Radiance along one camera ray at chosen wavelengths (camera frame), for deterministic paths
+// (delta lobes, emitters seen directly, point lights).
+inline std::vector<double> traceRay(const Scene& scene, const Event& origin, const Vec3& dir,
+                                    const std::vector<double>& lambdas, int maxDepth = 8,
+                                    FirstHit* first = nullptr) {
+    IntegratorSettings s;
+    s.maxDepth = maxDepth;
+    PathIntegrator integrator(scene, s);
+    Sampler sampler(0, 0, 0);
+    std::vector<double> out(lambdas.size());
+    for (size_t i = 0; i < lambdas.size(); ++i) {
+        // One wavelength at a time: sampleUniform(0, 1, lo, hi) is exactly lo.
+        SampledWavelengths one = SampledWavelengths::sampleUniform(0.0, 1, lambdas[i], lambdas[i] + 1);
+        PathSample ps = integrator.trace({origin, dir}, one, sampler);
+        out[i] = ps.radiance[0];
+        if (first) *first = ps.first;
+    }
+    return out;
+}
+
+// Planck's law, unnormalised, λ in nm (the test's own oracle).
+inline double planck(double lambdaNm, double kelvin) {
+    const double h = 6.62607015e-34, c = 299792458.0, k = 1.380649e-23;
+    double l = lambdaNm * 1e-9;
+    return 2 * h * c * c / std::pow(l, 5) / std::expm1(h * c / (l * k * kelvin));
+}
+
+inline MaterialDesc emitterMaterial(const Spectrum& emission) {
+    MaterialDesc m = constantMaterial(BsdfKind::Lambert, 0.0);
+    m.hasSpectralEmission = true;
+    m.emission = emission;
+    return m;
+}
+
+}  // namespace terrell::test

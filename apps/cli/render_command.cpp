@@ -50,6 +50,9 @@ const char* const kRenderHelp =
     "scene:\n"
     "  --camera NAME            camera node to render (default: the scene's, else the first)\n"
     "  --time T                 camera time t_c in scene units of length (c = 1; default 0)\n"
+    "  --frames N               a motion picture: N frames at camera times T + k DT, written as\n"
+    "                           NAME.0000.exr, NAME.0001.exr, ... (and .png previews)\n"
+    "  --frame-dt DT            camera time between frames (default 0)\n"
     "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
     "\n"
     "  -q, --quiet              no progress bar and no summary\n"
@@ -63,8 +66,8 @@ struct RenderOptions {
     std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
     AovSet aovs;
     bool half = false, quiet = false;
-    int width = 0, height = 0, threads = 0;
-    double time = 0;
+    int width = 0, height = 0, threads = 0, frames = 1;
+    double time = 0, frameDt = 0;
     LoadOptions load;
     RenderSettings settings;
 };
@@ -95,6 +98,8 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else if (arg == "--threads") o.threads = parseInt(arg, a.value(arg), 1, 1024);
         else if (arg == "--camera") o.camera = a.value(arg);
         else if (arg == "--time") o.time = parseDouble(arg, a.value(arg));
+        else if (arg == "--frames") o.frames = parseInt(arg, a.value(arg), 1, 100000);
+        else if (arg == "--frame-dt") o.frameDt = parseDouble(arg, a.value(arg));
         else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
         else if (!arg.empty() && arg[0] == '-')
@@ -119,6 +124,77 @@ std::string formatVec(const Vec3& v) {
     return s.str();
 }
 
+std::string frameName(const std::string& path, int frame, int frames) {
+    if (path.empty() || frames <= 1) return path;
+    std::filesystem::path p(path);
+    char index[16];
+    std::snprintf(index, sizeof index, ".%04d", frame);
+    return (p.parent_path() / (p.stem().string() + index + p.extension().string())).string();
+}
+
+ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocioConfig,
+                      const std::string& cameraName, const Scene& scene, const RenderStats& stats,
+                      double time) {
+    ImageOutput out;
+    out.exrPath = frameName(o.output, frame, o.frames);
+    out.pngPath = frameName(o.preview, frame, o.frames);
+    out.colorspace = o.colorspace;
+    out.halfFloat = o.half;
+    out.strings["terrell:scene"] = o.scene;
+    out.strings["terrell:model"] = "lorentz";
+    out.strings["terrell:camera"] = cameraName;
+    out.strings["terrell:aovs"] = o.aovs.names();
+    out.strings["terrell:ocioConfig"] = ocioConfig;
+    out.strings["terrell:seed"] = std::to_string(o.settings.seed);
+    out.ints["terrell:spp"] = stats.sppCompleted;
+    out.ints["terrell:wavelengths"] = o.settings.wavelengths;
+    out.ints["terrell:maxDepth"] = o.settings.integrator.maxDepth;
+    out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
+    out.ints["terrell:frame"] = frame;
+    out.doubles["terrell:renderSeconds"] = stats.seconds;
+    out.doubles["terrell:cameraTime"] = time;
+    out.ints["terrell:velocityGroups"] = int(scene.groups().size());
+    for (size_t g = 0; g < scene.groups().size(); ++g) {
+        const Boost& b = scene.groups()[g].boost();
+        out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
+        out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
+    }
+    for (const auto& s : allSpectrumLookupStats())
+        if (s.lookups)
+            out.strings["terrell:outsideData:" + s.name] =
+                std::to_string(s.outside) + "/" + std::to_string(s.lookups);
+    return out;
+}
+
+void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& scene,
+                  const RenderStats& stats, double buildSeconds,
+                  const std::vector<std::string>& written) {
+    double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
+    double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
+    std::string files = written.size() <= 2 ? written.front() + (written.size() == 2 ? " and " + written.back() : "")
+                                            : written.front() + " ... " + written.back() + " (" +
+                                                  std::to_string(written.size()) + " files)";
+    std::fprintf(stderr,
+                 "Rendered %s (%zu triangles, %zu velocity group%s, %zu lights) from camera '%s' "
+                 "at %d x %d, %d spp, %d wavelengths, max depth %d%s, in %.2f s (scene build %.2f s): "
+                 "%.2f M BVH queries/s, %.3f M samples/s. Wrote %s (%s%s).",
+                 o.scene.c_str(), scene.triangleCount(), scene.groups().size(),
+                 scene.groups().size() == 1 ? "" : "s", scene.lights().size(), cam.name.c_str(),
+                 o.width, o.height, stats.sppCompleted, o.settings.wavelengths,
+                 o.settings.integrator.maxDepth,
+                 o.frames > 1 ? (", " + std::to_string(o.frames) + " frames").c_str() : "",
+                 stats.seconds, buildSeconds, mrays, msamples, files.c_str(), o.colorspace.c_str(),
+                 o.half ? ", half" : "");
+    if (stats.nonFiniteSamples)
+        std::fprintf(stderr, " %llu non-finite samples were dropped (written as zero).",
+                     (unsigned long long)stats.nonFiniteSamples);
+    for (const auto& s : allSpectrumLookupStats())
+        if (s.outside)
+            std::fprintf(stderr, " %s: %.1f%% of lookups outside its data.", s.name.c_str(),
+                         100.0 * double(s.outside) / double(std::max(1ULL, s.lookups)));
+    std::fprintf(stderr, "\n");
+}
+
 }  // namespace
 
 int renderCommand(const std::vector<std::string>& argv) {
@@ -129,8 +205,8 @@ int renderCommand(const std::vector<std::string>& argv) {
                                                         size_t(o.threads));
 
     // Everything that can fail on input fails before the render starts.
-    checkWritable(o.output);
-    if (!o.preview.empty()) checkWritable(o.preview);
+    checkWritable(frameName(o.output, 0, o.frames));
+    if (!o.preview.empty()) checkWritable(frameName(o.preview, 0, o.frames));
     ColorPipeline colour(o.ocioConfig);
     colour.requireColorspace(o.colorspace);
     preloadRgb2SpecTable();
@@ -143,67 +219,34 @@ int renderCommand(const std::vector<std::string>& argv) {
     auto t0 = std::chrono::steady_clock::now();
     Scene scene(std::move(desc));
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    Camera camera(camDesc, o.width, o.height, o.time);
-    Film film(o.width, o.height, o.aovs);
 
-    RenderStats stats;
-    {
-        ProgressBar bar("render", o.quiet);
-        stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); });
+    // A motion picture is the paper's sequence of snapshots t'_0 + k δ: one scene, one BVH per
+    // velocity group, only the camera time changes.
+    RenderStats total;
+    std::vector<std::string> written;
+    for (int k = 0; k < o.frames; ++k) {
+        double time = o.time + k * o.frameDt;
+        Camera camera(camDesc, o.width, o.height, time);
+        Film film(o.width, o.height, o.aovs);
+        RenderStats stats;
+        {
+            std::string label = o.frames > 1 ? "frame " + std::to_string(k + 1) + "/" +
+                                                   std::to_string(o.frames)
+                                             : "render";
+            ProgressBar bar(label, o.quiet);
+            stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); });
+        }
+        ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time);
+        writeImages(film, colour, out);
+        written.push_back(out.exrPath);
+        if (!out.pngPath.empty()) written.push_back(out.pngPath);
+        total.seconds += stats.seconds;
+        total.rays += stats.rays;
+        total.cameraSamples += stats.cameraSamples;
+        total.nonFiniteSamples += stats.nonFiniteSamples;
+        total.sppCompleted = stats.sppCompleted;
     }
-
-    ImageOutput out;
-    out.exrPath = o.output;
-    out.pngPath = o.preview;
-    out.colorspace = o.colorspace;
-    out.halfFloat = o.half;
-    out.strings["terrell:scene"] = o.scene;
-    out.strings["terrell:model"] = "lorentz";
-    out.strings["terrell:camera"] = camDesc.name;
-    out.strings["terrell:aovs"] = o.aovs.names();
-    out.strings["terrell:ocioConfig"] = colour.configPath();
-    out.strings["terrell:seed"] = std::to_string(o.settings.seed);
-    out.ints["terrell:spp"] = stats.sppCompleted;
-    out.ints["terrell:wavelengths"] = o.settings.wavelengths;
-    out.ints["terrell:maxDepth"] = o.settings.integrator.maxDepth;
-    out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
-    out.doubles["terrell:renderSeconds"] = stats.seconds;
-    out.doubles["terrell:cameraTime"] = o.time;
-    out.ints["terrell:velocityGroups"] = int(scene.groups().size());
-    for (size_t g = 0; g < scene.groups().size(); ++g) {
-        const Boost& b = scene.groups()[g].boost();
-        out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
-        out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
-    }
-    for (const auto& s : allSpectrumLookupStats())
-        if (s.lookups)
-            out.strings["terrell:outsideData:" + s.name] =
-                std::to_string(s.outside) + "/" + std::to_string(s.lookups);
-    writeImages(film, colour, out);
-
-    if (!o.quiet) {
-        double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
-        double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
-        std::fprintf(stderr,
-                     "Rendered %s (%zu triangles, %zu velocity group%s, %zu lights) from camera '%s' "
-                     "at %d x %d, %d spp, %d wavelengths, max depth %d, in %.2f s (scene build %.2f s): "
-                     "%.2f M BVH queries/s, %.3f M samples/s. Wrote %s (%s%s)%s%s.",
-                     o.scene.c_str(), scene.triangleCount(), scene.groups().size(),
-                     scene.groups().size() == 1 ? "" : "s", scene.lights().size(),
-                     camDesc.name.c_str(), o.width, o.height, stats.sppCompleted,
-                     o.settings.wavelengths, o.settings.integrator.maxDepth, stats.seconds,
-                     buildSeconds, mrays, msamples, o.output.c_str(), o.colorspace.c_str(),
-                     o.half ? ", half" : "", o.preview.empty() ? "" : " and ",
-                     o.preview.c_str());
-        if (stats.nonFiniteSamples)
-            std::fprintf(stderr, " %llu non-finite samples were dropped.",
-                         (unsigned long long)stats.nonFiniteSamples);
-        for (const auto& s : allSpectrumLookupStats())
-            if (s.outside)
-                std::fprintf(stderr, " %s: %.1f%% of lookups outside its data.", s.name.c_str(),
-                             100.0 * double(s.outside) / double(std::max(1ULL, s.lookups)));
-        std::fprintf(stderr, "\n");
-    }
+    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written);
     return 0;
 }
 

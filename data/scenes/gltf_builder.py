@@ -19,8 +19,10 @@ Example::
     b.set_scene(camera="Camera", environment=1.0)
     b.write("ball.gltf")
 
-Primitive helpers (uv_sphere, box, plane, quad, cylinder, half_torus, box_arch) return a dict
-with "positions", "normals", "uvs" (lists of tuples) and "indices" (flat list, CCW triangles).
+Primitive helpers (uv_sphere, box, plane, grid_plane, quad, cylinder, half_torus, box_arch)
+return a dict with "positions", "normals", "uvs" (lists of tuples) and "indices" (flat list,
+CCW triangles); transform() bakes a TRS into a copy, partition() splits one by uv (checkers,
+bands) into one mesh per material.
 """
 
 import base64
@@ -259,6 +261,87 @@ def box_arch(span=2.0, height=2.0, thickness=0.3, depth=0.5, pillar_width=0.3, s
                      [(0, 0, -1)] * 4, [(0, 0), (1, 0), (1, 1), (0, 1)], [0, 1, 2, 0, 2, 3])
         parts += [front, back]
     return merge(*parts)
+
+
+
+def grid_plane(width=1.0, depth=1.0, nx=1, nz=1, y=0.0, tile=1.0):
+    """Horizontal rectangle centred on the Y axis at height y, normal +Y, split into nx × nz
+    quads; its uvs are world coordinates / tile (so floor(u) + floor(v) gives a checker)."""
+    pos, nor, uv, idx = [], [], [], []
+    for j in range(nz + 1):
+        z = depth / 2 - depth * j / nz
+        for i in range(nx + 1):
+            x = -width / 2 + width * i / nx
+            pos.append((x, y, z))
+            nor.append((0.0, 1.0, 0.0))
+            uv.append((x / tile, -z / tile))
+    w = nx + 1
+    for j in range(nz):
+        for i in range(nx):
+            a, b, c, d = j * w + i, j * w + i + 1, (j + 1) * w + i + 1, (j + 1) * w + i
+            idx += [a, b, c, a, c, d]
+    return _mesh(pos, nor, uv, idx)
+
+
+def _quat_rotate(q, v):
+    x, y, z, w = q
+    u = (x, y, z)
+    t = _cross(u, v)
+    t = (2 * t[0], 2 * t[1], 2 * t[2])
+    c = _cross(u, t)
+    return (v[0] + w * t[0] + c[0], v[1] + w * t[1] + c[1], v[2] + w * t[2] + c[2])
+
+
+def transform(geometry, translation=(0, 0, 0), rotation=None, scale=None):
+    """Copy of `geometry` with scale, then rotation (quaternion [x, y, z, w]), then
+    translation baked into its vertices. Use it to build one rigid body out of parts that
+    share a single node (and so a single pivot; see physics.md 2)."""
+    sx, sy, sz = scale or (1, 1, 1)
+    pos, nor = [], []
+    for p in geometry["positions"]:
+        v = (p[0] * sx, p[1] * sy, p[2] * sz)
+        if rotation is not None:
+            v = _quat_rotate(rotation, v)
+        pos.append((v[0] + translation[0], v[1] + translation[1], v[2] + translation[2]))
+    for n in geometry["normals"]:
+        v = (n[0] / sx, n[1] / sy, n[2] / sz)
+        if rotation is not None:
+            v = _quat_rotate(rotation, v)
+        nor.append(_norm(v))
+    idx = list(geometry["indices"])
+    if sx * sy * sz < 0:  # a mirroring scale flips the winding
+        for i in range(0, len(idx), 3):
+            idx[i + 1], idx[i + 2] = idx[i + 2], idx[i + 1]
+    return _mesh(pos, nor, list(geometry["uvs"]), idx)
+
+
+def partition(geometry, key, count):
+    """Splits a mesh into `count` meshes by key(u, v) of each triangle's uv centroid (an
+    integer in [0, count)): checkers and bands as separate materials, no texture needed."""
+    parts = [[] for _ in range(count)]
+    uv, idx = geometry["uvs"], geometry["indices"]
+    for t in range(0, len(idx), 3):
+        a, b, c = idx[t:t + 3]
+        u = (uv[a][0] + uv[b][0] + uv[c][0]) / 3
+        v = (uv[a][1] + uv[b][1] + uv[c][1]) / 3
+        parts[key(u, v)].append((a, b, c))
+    out = []
+    for tris in parts:
+        remap, m = {}, _mesh([], [], [], [])
+        for tri in tris:
+            for i in tri:
+                if i not in remap:
+                    remap[i] = len(m["positions"])
+                    m["positions"].append(geometry["positions"][i])
+                    m["normals"].append(geometry["normals"][i])
+                    m["uvs"].append(uv[i])
+                m["indices"].append(remap[i])
+        out.append(m)
+    return out
+
+
+def triangle_count(*meshes):
+    return sum(len(m["indices"]) // 3 for m in meshes)
 
 
 # ---------------------------------------------------------------------------------------

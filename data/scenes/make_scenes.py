@@ -22,8 +22,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, cylinder, half_torus, look_at, plane,  # noqa: E402
-                          quad, quat_axis_angle, uv_sphere)
+from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, cylinder, grid_plane,  # noqa: E402
+                          half_torus, look_at, merge, partition, plane, quad, quat_axis_angle,
+                          transform, triangle_count, uv_sphere)
 
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 TEST_DATA = os.path.join(REPO, "tests", "data")
@@ -120,6 +121,103 @@ def cornell():
     cam = b.add_camera("Camera", yfov=0.7, aspect=1.0)
     b.add_node("Camera", camera=cam, **look_at((0, 1, 3.6), (0, 1, 0)))
     b.set_scene(camera="Camera", environment=0.0)
+    return b
+
+
+# ---------------------------------------------------------------------------------------
+# demo scenes (relativistic effects; see shared/physics.md 2 for the authoring convention)
+#
+# A moving node's mesh is its rest-frame shape and its pivot p0 is where it is at world time
+# t = 0, moving as p0 + β t. The camera at time t_c sees a point where it was at t_c − s,
+# s = its distance then, so a body whose pivot event should be SEEN at q is given
+#     p0 = q − β (t_c − |q − camera|)                                     (seen_at below)
+# which is exact for the pivot itself: the light that the pivot emits at q at time
+# t_c − |q − camera| reaches the camera at t_c, from the direction of q.
+# Rigid bodies made of several parts are ONE node (parts baked with transform()): every
+# node's pivot is placed separately (world offsets at t = 0, not rest-frame offsets), so
+# offset children of a moving node would not stay glued to their parent's rest shape.
+
+def seen_at(q, beta, camera, t_c=0.0):
+    """Pivot p0 of a body moving with `beta` whose pivot is seen at q from `camera` at t_c."""
+    s = math.dist(q, camera)
+    return [q[i] - beta[i] * (t_c - s) for i in range(3)]
+
+
+def checker_floor(b, name, width, depth, tile, shades, y=0.0):
+    """Checkerboard of two lambert greys: returns the mesh index and its triangle count."""
+    geo = grid_plane(width, depth, int(round(width / tile)), int(round(depth / tile)), y, tile)
+    parts = partition(geo, lambda u, v: (math.floor(u) + math.floor(v)) % 2, 2)
+    mats = [lambert(b, "%s%d" % (name, i), value=v) for i, v in enumerate(shades)]
+    prims = [b.add_primitive(g, m) for g, m in zip(parts, mats)]
+    return b.add_mesh(name, primitives=prims), triangle_count(*parts)
+
+
+def checker_sphere(b, name, radius, mats, segments=48, rings=24, lon=12, lat=6):
+    """UV sphere with a lon × lat checker of mats[0]/mats[1]; the meridian band facing +Z
+    (towards a camera on +Z) is mats[2] and the one facing −X is mats[3], so that which side
+    faces the camera is obvious. Returns the mesh index and its triangle count."""
+    front, trailing = int(0.75 * lon) % lon, int(0.5 * lon) % lon   # u = 0.75: +Z, 0.5: −X
+
+    def key(u, v):
+        band = int(math.floor(u * lon + 0.5)) % lon
+        if band == front:
+            return 2
+        if band == trailing:
+            return 3
+        return (band + int(v * lat)) % 2
+    parts = partition(uv_sphere(radius, segments, rings), key, 4)
+    prims = [b.add_primitive(g, m) for g, m in zip(parts, mats)]
+    return b.add_mesh(name, primitives=prims), triangle_count(*parts)
+
+
+def checker_cube(b, name, size, face_mats, white, n=3):
+    """Cube with one colour per face (order +X, −X, +Y, −Y, +Z, −Z), each face an n × n
+    checker of its colour and `white`. Returns the mesh index and its triangle count."""
+    h = size / 2
+    faces = [((h, -h, h), (0, 0, -size), (0, size, 0)),     # +X
+             ((-h, -h, -h), (0, 0, size), (0, size, 0)),    # −X
+             ((-h, h, h), (size, 0, 0), (0, 0, -size)),     # +Y
+             ((-h, -h, -h), (size, 0, 0), (0, 0, size)),    # −Y
+             ((-h, -h, h), (size, 0, 0), (0, size, 0)),     # +Z
+             ((h, -h, -h), (-size, 0, 0), (0, size, 0))]    # −Z
+    prims, tris = [], 0
+    for (c, eu, ev), mat in zip(faces, face_mats):
+        coloured, plain = [], []
+        for i in range(n):
+            for j in range(n):
+                corner = tuple(c[k] + eu[k] * i / n + ev[k] * j / n for k in range(3))
+                sq = quad(corner, tuple(e / n for e in eu), tuple(e / n for e in ev))
+                (coloured if (i + j) % 2 == 0 else plain).append(sq)
+        for geo, m in ((merge(*coloured), mat), (merge(*plain), white)):
+            prims.append(b.add_primitive(geo, m))
+            tris += triangle_count(geo)
+    return b.add_mesh(name, primitives=prims), tris
+
+
+def penrose_sphere():
+    """A checkered sphere crossing the view at β = 0.9 (+X) beside a static twin.
+    Its outline stays a circle (Penrose–Terrell) while it appears rotated: seen nearly
+    side-on, the side that trails (−X, yellow meridian) turns towards the camera."""
+    b = GltfBuilder()
+    beta = [0.9, 0.0, 0.0]
+    cam = (0.0, 1.5, 7.5)
+    r = 1.1
+    floor, _ = checker_floor(b, "Floor", 30, 24, 1.0, (0.55, 0.38))
+    wall = lambert(b, "Backdrop", value=0.6)
+    mats = [lambert(b, "SphereWhite", value=0.8), lambert(b, "SphereBlue", rgb=(0.08, 0.16, 0.55)),
+            lambert(b, "SphereRed", rgb=(0.75, 0.08, 0.06)),
+            lambert(b, "SphereYellow", rgb=(0.85, 0.7, 0.08))]
+    ball, _ = checker_sphere(b, "Sphere", r, mats)
+    b.add_node("Floor", mesh=floor)
+    b.add_node("Backdrop", mesh=b.add_mesh("Backdrop", quad((-15, 0, -6), (30, 0, 0), (0, 10, 0)), wall))
+    q_moving = (-1.45, r + 0.05, 0.0)          # where the moving sphere is seen at t_c = 0
+    b.add_node("MovingSphere", mesh=ball, translation=seen_at(q_moving, beta, cam), velocity=beta)
+    b.add_node("StaticSphere", mesh=ball, translation=[1.55, r + 0.05, 0.0])
+    b.add_node("Lamp", light=b.add_light("Lamp", "point", spectrum={"cie": "D65", "scale": 60.0}),
+               translation=[-1.0, 5.0, 6.0])
+    camera = b.add_camera("Camera", yfov=0.62, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.05, 1.05, 0)))
+    b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.35})
     return b
 
 
@@ -325,9 +423,14 @@ def bad_files(out):
     write_json(os.path.join(out, "missing_image.gltf"), loader_texture(uri="nothere.png"))
 
 
+DEMOS = {"penrose-sphere": penrose_sphere}
+
+
 def main():
     os.makedirs(TEST_DATA, exist_ok=True)
     default_scene().write(os.path.join(HERE, "default.gltf"))
+    for name, fn in DEMOS.items():
+        fn().write(os.path.join(HERE, name + ".gltf"))
     furnace("lambert").write(os.path.join(TEST_DATA, "furnace_lambert.gltf"))
     furnace("mirror").write(os.path.join(TEST_DATA, "furnace_mirror.gltf"))
     cornell().write(os.path.join(TEST_DATA, "cornell.gltf"))

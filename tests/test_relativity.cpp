@@ -1,0 +1,348 @@
+// The results of physics.md 4.5 and the light-cone geometry of 4.1, each against a closed form
+// or an independent world-frame solution computed in the test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.h"
+
+using namespace terrell;
+using namespace terrell::test;
+
+namespace {
+
+const std::vector<double> kLambdas = {380, 420, 470, 520, 560, 600, 650, 700, 760};
+
+// ρ = ν_rest/ν_world = γ (1 + β·d) for look direction d, by hand (physics.md 4.1).
+double rhoByHand(const Vec3& beta, const Vec3& d) {
+    double g = 1 / std::sqrt(1 - dot(beta, beta));
+    return g * (1 + dot(beta, d));
+}
+
+SceneDesc emitterPlane(const Spectrum& emission, const Vec3& beta, double z) {
+    SceneDesc d;
+    d.materials.push_back(emitterMaterial(emission));
+    MeshDesc plane = rectangleZ(-2000, 2000, -2000, 2000, z, true, 0);
+    plane.pivot = Vec3(0, 0, z);  // on the plane, so the world plane is z(t) = z + β_z t
+    plane.velocity = beta;
+    d.meshes.push_back(plane);
+    return d;
+}
+
+}  // namespace
+
+// A blackbody of temperature T seen with Doppler factor D is a blackbody of temperature D·T,
+// radiance included: D⁵ B(Dλ, T) = B(λ, DT) (physics.md 4.5).
+TEST(Relativity, BlackbodySeenAsBlackbodyOfDT) {
+    const double T = 5000;
+    const double peak = planck(2.897771955e6 / T, T);  // the spectrum is 1 at its own peak
+    struct Case { Vec3 beta; Vec3 look; };
+    const Vec3 down(0, 0, -1);
+    for (const Case& c : {Case{{0, 0, 0.6}, down}, Case{{0, 0, 0.9}, down}, Case{{0, 0, -0.6}, down},
+                          Case{{0.8, 0, 0}, down}, Case{{0.5, 0.3, 0.4}, normalize(Vec3(0.2, -0.1, -1))}}) {
+        Scene scene(emitterPlane(Spectrum::blackbody(T), c.beta, -5));
+        double D = 1 / rhoByHand(c.beta, c.look);
+        std::vector<double> L = traceRay(scene, {0, Vec3()}, c.look, kLambdas);
+        for (size_t i = 0; i < kLambdas.size(); ++i) {
+            double expected = planck(kLambdas[i], D * T) / peak;
+            EXPECT_NEAR(L[i], expected, 1e-9 * expected)
+                << "beta " << c.beta.x << "," << c.beta.y << "," << c.beta.z << " D " << D
+                << " lambda " << kLambdas[i];
+        }
+        // Its chromaticity is that of B(λ, DT) by 1 nm sums of our own.
+        double X = 0, Y = 0, Z = 0, Xr = 0, Yr = 0, Zr = 0;
+        std::vector<double> grid;
+        for (int nm = 360; nm <= 830; nm += 1) grid.push_back(nm);
+        std::vector<double> Lg = traceRay(scene, {0, Vec3()}, c.look, grid);
+        for (size_t i = 0; i < grid.size(); ++i) {
+            double l = grid[i], b = planck(l, D * T);
+            X += Lg[i] * cie::xBar(l); Y += Lg[i] * cie::yBar(l); Z += Lg[i] * cie::zBar(l);
+            Xr += b * cie::xBar(l); Yr += b * cie::yBar(l); Zr += b * cie::zBar(l);
+        }
+        EXPECT_NEAR(X / (X + Y + Z), Xr / (Xr + Yr + Zr), 1e-9);
+        EXPECT_NEAR(Y / (X + Y + Z), Yr / (Xr + Yr + Zr), 1e-9);
+    }
+}
+
+// Transverse Doppler effect in the camera frame: looking at right angles to the motion, D = 1/γ
+// (a red shift): the blackbody looks like one of temperature T/γ.
+TEST(Relativity, TransverseDopplerIsRedShiftOneOverGamma) {
+    const double T = 6500, peak = planck(2.897771955e6 / T, T);
+    for (double b : {0.5, 0.9}) {
+        Scene scene(emitterPlane(Spectrum::blackbody(T), Vec3(b, 0, 0), -5));
+        double gamma = 1 / std::sqrt(1 - b * b);
+        FirstHit first;
+        std::vector<double> L = traceRay(scene, {0, Vec3()}, Vec3(0, 0, -1), kLambdas, 8, &first);
+        EXPECT_NEAR(first.doppler, 1 / gamma, 1e-12);
+        for (size_t i = 0; i < kLambdas.size(); ++i) {
+            double expected = planck(kLambdas[i], T / gamma) / peak;
+            EXPECT_NEAR(L[i], expected, 1e-9 * expected);
+        }
+    }
+}
+
+// A perfect mirror moving head-on towards a camera beside a static source reflects it shifted by
+// R = (1+β)/(1−β) in frequency: L_cam(λ) = R⁵ L_src(Rλ). Receding: R = (1−β)/(1+β).
+TEST(Relativity, HeadOnMirrorShiftsByRAndRadianceByRToTheFifth) {
+    const double T = 3000;
+    Spectrum src = Spectrum::blackbody(T);
+    for (double b : {0.3, -0.3, 0.8, -0.8}) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Mirror, 1.0));
+        d.materials.push_back(emitterMaterial(src));
+        MeshDesc mirror = rectangleZ(-2000, 2000, -2000, 2000, -5, true, 0);
+        mirror.pivot = Vec3(0, 0, -5);
+        mirror.velocity = Vec3(0, 0, b);  // +z is towards the camera at the origin
+        d.meshes.push_back(mirror);
+        d.meshes.push_back(rectangleZ(-2000, 2000, -2000, 2000, 1, false, 1));  // behind the camera
+        Scene scene(std::move(d));
+        double R = (1 + b) / (1 - b);
+        std::vector<double> L = traceRay(scene, {0, Vec3()}, Vec3(0, 0, -1), kLambdas);
+        for (size_t i = 0; i < kLambdas.size(); ++i) {
+            double expected = std::pow(R, 5) * src(R * kLambdas[i]);
+            EXPECT_NEAR(L[i], expected, 1e-9 * expected) << "beta " << b << " lambda " << kLambdas[i];
+        }
+    }
+}
+
+// A mirror moving in its own plane reflects without any shift, at any angle of incidence
+// (the case the paper's cancellation argument holds for).
+TEST(Relativity, MirrorMovingInItsPlaneIsUnshifted) {
+    Spectrum src = Spectrum::blackbody(4000);
+    for (Vec3 beta : {Vec3(0.9, 0, 0), Vec3(-0.5, 0.6, 0)}) {
+        for (Vec3 look : {Vec3(0, 0, -1), normalize(Vec3(0.4, -0.2, -1))}) {
+            SceneDesc d;
+            d.materials.push_back(constantMaterial(BsdfKind::Mirror, 1.0));
+            d.materials.push_back(emitterMaterial(src));
+            MeshDesc mirror = rectangleZ(-2000, 2000, -2000, 2000, -5, true, 0);
+            mirror.velocity = beta;
+            d.meshes.push_back(mirror);
+            d.meshes.push_back(rectangleZ(-2000, 2000, -2000, 2000, 1, false, 1));
+            Scene scene(std::move(d));
+            std::vector<double> L = traceRay(scene, {0, Vec3()}, look, kLambdas);
+            for (size_t i = 0; i < kLambdas.size(); ++i)
+                EXPECT_NEAR(L[i], src(kLambdas[i]), 1e-9 * src(kLambdas[i]));
+        }
+    }
+}
+
+// A Lambertian plane moving in its own plane under a static point light. In its rest frame the
+// light arrives with ρ_L = γ(1 + β·d_L), E_rest = ρ_L³ E_world and cos θ_rest = d_L·n / ρ_L
+// (physics.md 4.3); the reflected radiance leaves towards the camera with ρ_C = γ(1 + β·d_C),
+// L_cam = ρ_C⁻⁵ L_rest. For a constant spectrum the ratio to the static plane is ρ_L² / ρ_C⁵.
+TEST(Relativity, DiffusePlaneInItsPlaneUnderPointLightClosedForm) {
+    const double albedo = 0.6, I = 5.0;
+    const Vec3 light(0.5, -0.3, 2.0);
+    for (Vec3 beta : {Vec3(0.5, 0, 0), Vec3(-0.8, 0, 0), Vec3(0.3, 0.6, 0)}) {
+        for (Vec3 target : {Vec3(0, 0, 0), Vec3(1.5, 0.7, 0), Vec3(-2, 1, 0)}) {
+            auto radiance = [&](const Vec3& v) {
+                SceneDesc d;
+                d.materials.push_back(constantMaterial(BsdfKind::Lambert, albedo));
+                MeshDesc plane = rectangleZ(-500, 500, -500, 500, 0, true, 0);
+                plane.velocity = v;
+                d.meshes.push_back(plane);
+                LightDesc l;
+                l.position = light;
+                l.spectrum = Spectrum::constant(I);
+                d.lights.push_back(l);
+                Scene scene(std::move(d));
+                Vec3 eye(0.2, -3, 2.5);
+                return traceRay(scene, {0, eye}, normalize(target - eye), {550}, 1)[0];
+            };
+            Vec3 eye(0.2, -3, 2.5);
+            Vec3 dC = normalize(target - eye), dL = normalize(light - target);
+            double rL = rhoByHand(beta, dL), rC = rhoByHand(beta, dC);
+            double still = radiance(Vec3());
+            // Hit points come from Embree's float distances: ~1e-7 relative.
+            double expectStill = albedo / kPi * I * dL.z / lengthSquared(light - target);
+            EXPECT_NEAR(still, expectStill, 2e-6 * expectStill);
+            double ratio = rL * rL / std::pow(rC, 5);
+            EXPECT_NEAR(radiance(beta) / still, ratio, 2e-6 * ratio)
+                << "beta " << beta.x << "," << beta.y << " target " << target.x << "," << target.y;
+        }
+    }
+}
+
+// The silhouette of a moving sphere against an independent world-frame solution: in the world a
+// sphere of rest radius r moving with β is an ellipsoid contracted by 1/γ along β, centred at
+// c(t) = p0 + β t. The backward ray X(s) = o + s d at time t_c − s meets it where
+// |Δ⊥|² + γ² Δ∥² = r², Δ = (o − p0 − β t_c) + s (d + β): a quadratic in s (retarded time).
+TEST(Relativity, MovingSphereSilhouetteMatchesRetardedTimeQuadratic) {
+    const double r = 1.0;
+    // Each sphere is placed so that it is seen near q: its pivot is where it was a light-travel
+    // time |q| before the camera time (physics.md 2).
+    struct Case { Vec3 beta; Vec3 q; double tc; Vec3 pivot; };
+    for (Case c : {Case{{0.5, 0, 0}, {0, 0, -6}, 0.0, {}}, Case{{0.9, 0.2, 0}, {-0.5, 0.5, -8}, 0.0, {}},
+                   Case{{0, 0, 0.9}, {0, 0, -8}, 1.0, {}}, Case{{-0.6, 0, 0.6}, {1, -1, -9}, -0.5, {}}}) {
+        c.pivot = c.q - c.beta * (c.tc - length(c.q));
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
+        MeshDesc sphere = uvSphere(c.pivot, r, 256, 128, true);
+        sphere.velocity = c.beta;
+        d.meshes.push_back(sphere);
+        CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 1.2);
+        Scene scene(std::move(d));
+        Camera camera(cam, 96, 96, c.tc);
+        LightConeQuery query(scene);
+        double g = 1 / std::sqrt(1 - dot(c.beta, c.beta));
+        Vec3 u = length(c.beta) > 0 ? normalize(c.beta) : Vec3(1, 0, 0);
+        int hits = 0, mismatches = 0;
+        double worstDs = 0;
+        for (int y = 0; y < 96; ++y)
+            for (int x = 0; x < 96; ++x) {
+                CameraRay ray = camera.generateRay(x + 0.5, y + 0.5);
+                Vec3 a0 = ray.origin.x - c.pivot - c.beta * c.tc, a1 = ray.direction + c.beta;
+                // Q(s) = |A⊥|² + γ² A∥², A = a0 + s a1.
+                auto split = [&](const Vec3& v, Vec3* perp, double* par) {
+                    *par = dot(v, u);
+                    *perp = v - u * *par;
+                };
+                Vec3 p0, p1;
+                double q0, q1;
+                split(a0, &p0, &q0);
+                split(a1, &p1, &q1);
+                double A = dot(p1, p1) + g * g * q1 * q1, B = 2 * (dot(p0, p1) + g * g * q0 * q1),
+                       C = dot(p0, p0) + g * g * q0 * q0 - r * r;
+                double disc = B * B - 4 * A * C;
+                bool analytic = disc >= 0 && (-B + std::sqrt(std::max(0.0, disc))) > 0;
+                ConeHit h;
+                bool rendered = query.intersect({ray.origin, ray.direction, -1, {}}, &h);
+                if (analytic) ++hits;
+                // Near the outline the 256×128 tessellation may differ from the true sphere.
+                bool nearEdge = std::abs(disc) < 0.02 * B * B;
+                if (analytic != rendered && !nearEdge) ++mismatches;
+                if (analytic && rendered) {
+                    double s = (-B - std::sqrt(disc)) / (2 * A);
+                    if (!nearEdge) worstDs = std::max(worstDs, std::abs(h.s - s));
+                }
+            }
+        EXPECT_GT(hits, 100) << "the sphere must be in view";
+        EXPECT_EQ(mismatches, 0);
+        EXPECT_LT(worstDs, 2e-3 * g) << "look-back distance off the retarded-time root";
+    }
+}
+
+// Penrose–Terrell: the outline of a moving sphere stays a circle on the camera's sky. The edge
+// (alpha = ½ crossings) is mapped to directions; a circle on the sky is the intersection of the
+// unit sphere with a plane, so the directions' distances to their best-fit plane are the
+// residual, converted to pixels.
+TEST(Relativity, PenroseCircleOutlineOfMovingSphere) {
+    for (double b : {0.0, 0.9}) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
+        // Seen near (1, 0.5, −8) at t_c = 0, i.e. where it was about 8.1 ago.
+        MeshDesc sphere = uvSphere(Vec3(1 + b * 8.1, 0.5, -8), 1.5, 192, 96, true);
+        sphere.velocity = Vec3(b, 0, 0);
+        d.meshes.push_back(sphere);
+        const int w = 128;
+        const double fov = 0.7;
+        CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), fov);
+        Rendered img = renderScene(std::move(d), cam, w, w, 64);
+        Camera camera(cam, w, w, 0.0);
+        std::vector<Vec3> edge;
+        auto alpha = [&](int x, int y) { return img.alpha[size_t(y) * w + x]; };
+        for (int y = 0; y < w; ++y)
+            for (int x = 0; x + 1 < w; ++x) {
+                double a = alpha(x, y), c = alpha(x + 1, y);
+                if ((a - 0.5) * (c - 0.5) < 0) {
+                    double fx = x + 0.5 + (0.5 - a) / (c - a);
+                    edge.push_back(camera.generateRay(fx, y + 0.5).direction);
+                }
+            }
+        for (int x = 0; x < w; ++x)
+            for (int y = 0; y + 1 < w; ++y) {
+                double a = alpha(x, y), c = alpha(x, y + 1);
+                if ((a - 0.5) * (c - 0.5) < 0) {
+                    double fy = y + 0.5 + (0.5 - a) / (c - a);
+                    edge.push_back(camera.generateRay(x + 0.5, fy).direction);
+                }
+            }
+        ASSERT_GT(edge.size(), 100u) << "beta " << b;
+        Vec3 mean;
+        for (const Vec3& e : edge) mean += e / double(edge.size());
+        double M[3][3] = {};
+        for (const Vec3& e : edge)
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) M[i][j] += (e[i] - mean[i]) * (e[j] - mean[j]);
+        // Smallest eigenvector by inverse iteration (3×3, Cramer's rule).
+        auto solve = [&](const Vec3& rhs) {
+            Vec3 c0(M[0][0], M[1][0], M[2][0]), c1(M[0][1], M[1][1], M[2][1]), c2(M[0][2], M[1][2], M[2][2]);
+            double det = dot(c0, cross(c1, c2));
+            return Vec3(dot(rhs, cross(c1, c2)), dot(c0, cross(rhs, c2)), dot(c0, cross(c1, rhs))) / det;
+        };
+        Vec3 n = normalize(mean);
+        for (int it = 0; it < 50; ++it) n = normalize(solve(n));
+        double rms = 0, worst = 0;
+        for (const Vec3& e : edge) {
+            double dist = std::abs(dot(n, e - mean));
+            rms += dist * dist / double(edge.size());
+            worst = std::max(worst, dist);
+        }
+        double radPerPixel = 2 * std::tan(fov / 2) / w;
+        EXPECT_LT(std::sqrt(rms) / radPerPixel, 0.15) << "beta " << b;
+        EXPECT_LT(worst / radPerPixel, 0.6) << "beta " << b;
+    }
+}
+
+TEST(Relativity, ZeroVelocityIsTheStaticRendererBitForBit) {
+    auto scene = [](bool explicitZero) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.7));
+        d.meshes.push_back(uvSphere(Vec3(0, 0, 0), 1, 48, 24, true));
+        if (explicitZero) d.meshes.back().velocity = Vec3(0.0, -0.0, 0.0);
+        d.hasEnvironment = true;
+        d.environment = Spectrum::blackbody(6000);
+        return d;
+    };
+    CameraDesc cam = lookAt(Vec3(0, 0, 3), Vec3(), Vec3(0, 1, 0), 0.9);
+    std::vector<float> a = renderScene(scene(false), cam, 24, 24, 4).xyz;
+    std::vector<float> b = renderScene(scene(true), cam, 24, 24, 4).xyz;
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]);
+}
+
+// β = 0.9999 (γ ≈ 70.7) head-on and across: every channel finite, nothing dropped.
+TEST(Relativity, ExtremeSpeedRendersWithoutNaNOrInf) {
+    for (Vec3 beta : {Vec3(0, 0, 0.9999), Vec3(0.9999, 0, 0), Vec3(0, 0, -0.9999)}) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.8));
+        d.materials.push_back(emitterMaterial(Spectrum::blackbody(5000)));
+        MeshDesc body = uvSphere(Vec3(0, 0, -5), 1, 48, 24, true);
+        body.velocity = beta;
+        d.meshes.push_back(body);
+        MeshDesc lamp = uvSphere(Vec3(1, 1, -4), 0.3, 16, 8, true, 1);
+        lamp.velocity = beta;
+        d.meshes.push_back(lamp);
+        LightDesc l;
+        l.position = Vec3(0, 3, 0);
+        l.spectrum = Spectrum::constant(10);
+        d.lights.push_back(l);
+        d.hasEnvironment = true;
+        d.environment = Spectrum::constant(0.2);
+        Scene scene(std::move(d));
+        CameraDesc camDesc = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 2.5);
+        Camera camera(camDesc, 24, 24, 0.0);
+        AovSet aovs = AovSet::parse("alpha,depth,normal,object,doppler,time");
+        Film film(24, 24, aovs);
+        RenderSettings s;
+        s.spp = 8;
+        RenderStats st = render(scene, camera, s, film);
+        EXPECT_EQ(st.nonFiniteSamples, 0u);
+        for (const auto& ch : {film.xyz(), film.alpha(), film.depth(), film.normal(0), film.doppler(), film.time()})
+            for (float v : ch) ASSERT_TRUE(std::isfinite(v));
+    }
+}
+
+// AOVs of a plane approaching head-on: doppler.D = √((1+β)/(1−β)); time.T = t_c − s with the
+// look-back s solving −s = z0 + β(t_c − s) for the plane z(t) = z0 + β t.
+TEST(Relativity, DopplerAndTimeAovsOfApproachingPlane) {
+    for (double b : {0.5, 0.9}) {
+        Scene scene(emitterPlane(Spectrum::constant(1), Vec3(0, 0, b), -5));
+        FirstHit first;
+        traceRay(scene, {0.0, Vec3()}, Vec3(0, 0, -1), {550}, 1, &first);
+        EXPECT_NEAR(first.doppler, std::sqrt((1 + b) / (1 - b)), 1e-9);
+        double s = 5 / (1 - b);
+        EXPECT_NEAR(first.depth, s, 1e-5 * s);
+        EXPECT_NEAR(first.time, -s, 1e-5 * s);
+    }
+}
