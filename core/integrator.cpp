@@ -47,7 +47,9 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         ConeHit hit;
         out.rays += int(scene_.groups().size());
         if (!query_.intersect(ray, &hit)) {
-            double w = prev.specular ? 1.0 : powerHeuristic(prev.pdf, prev.environmentPdf);
+            double w = prev.specular || !settings_.lightSampling
+                           ? 1.0
+                           : powerHeuristic(prev.pdf, prev.environmentPdf);
             L += beta * environmentRadiance(lambda) * w;
             break;
         }
@@ -73,7 +75,8 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         Vec3 woLocal = frame.toLocal(h.wo);
 
         // Step 5: next-event estimation.
-        if (!bsdf.isDelta()) L += beta * sampleDirectLight(h, bsdf, frame, restLambda, sampler, out.rays);
+        if (settings_.lightSampling && !bsdf.isDelta())
+            L += beta * sampleDirectLight(h, bsdf, frame, restLambda, sampler, out.rays);
 
         // Step 3: sample a rest-frame direction and leave the rest frame.
         double uc = sampler.get1D(), u1 = sampler.get1D(), u2 = sampler.get1D();
@@ -109,7 +112,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const RestFrameHit& h,
     if (dot(h.wo, h.geometry.ng) <= 0 && !mat.emitsFromBack())
         return SampledSpectrum(restLambda.size(), 0.0);
     SampledSpectrum Le = mat.emitted(h.geometry.uv, restLambda);
-    if (prev.specular) return Le;
+    if (prev.specular || !settings_.lightSampling) return Le;
     // The hit's light-sampling pdf, in the frame the direction was sampled in.
     double cosL = std::abs(dot(h.wo, h.geometry.ng));
     const TriangleLight& tl = scene_.triangleLights()[scene_.lights()[mesh.firstLight + h.prim].index];

@@ -13,6 +13,10 @@ namespace terrell {
 struct IntegratorSettings {
     int maxDepth = 8;          // bounces; 1 = direct lighting only
     int rouletteDepth = 3;     // Russian roulette from this depth on
+    // Next-event estimation with MIS (default). Off, emitters are found by BSDF sampling
+    // alone: a second, independent estimator of the same integral, which the tests compare
+    // against the first to check every light-sampling pdf and frame conversion.
+    bool lightSampling = true;
 };
 
 // What the first visible surface tells the AOVs.

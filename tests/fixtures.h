@@ -74,7 +74,7 @@ struct Rendered {
 };
 
 inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
-                            int maxDepth = 8, uint64_t seed = 1) {
+                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true) {
     Scene scene(std::move(desc));
     Camera camera(cam, w, h, 0.0);
     AovSet aovs;
@@ -84,6 +84,7 @@ inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
     s.spp = spp;
     s.seed = seed;
     s.integrator.maxDepth = maxDepth;
+    s.integrator.lightSampling = lightSampling;
     render(scene, camera, s, film);
     return {film.xyz(), film.alpha(), w, h};
 }

@@ -346,3 +346,43 @@ TEST(Relativity, DopplerAndTimeAovsOfApproachingPlane) {
         EXPECT_NEAR(first.time, -s, 1e-5 * s);
     }
 }
+
+// Next-event estimation (light sampled in the emitter's rest frame, pdf converted with dΩ ν²,
+// radiance with L λ⁵, shadow ray along the light cone) against BSDF sampling alone, which
+// finds emitters only by hitting them: two independent estimators of one integral must agree,
+// for moving emitters, moving receivers, both, and the sky seen from a moving body.
+TEST(Relativity, LightSamplingAgreesWithBsdfSamplingUnderMotion) {
+    struct Case { Vec3 floorBeta, lampBeta; bool sky; const char* what; };
+    for (const Case& c : {Case{{}, {0.5, 0, 0}, false, "moving lamp"},
+                          Case{{0.4, 0.3, 0}, {}, false, "moving floor"},
+                          Case{{-0.5, 0, 0}, {0, 0.6, 0}, true, "both, and sky"},
+                          Case{{0.7, 0, 0}, {}, true, "sky only"}}) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.7));
+        d.materials.push_back(emitterMaterial(Spectrum::blackbody(5500, 3.0)));
+        MeshDesc floor = rectangleZ(-500, 500, -500, 500, 0, true, 0);
+        floor.velocity = c.floorBeta;
+        d.meshes.push_back(floor);
+        if (std::string(c.what) != "sky only") {
+            MeshDesc lamp = rectangleZ(-2, 2, -2, 2, 1, false, 1);
+            lamp.pivot = Vec3(0, 0, 1);
+            lamp.velocity = c.lampBeta;
+            d.meshes.push_back(lamp);
+        }
+        if (c.sky) {
+            d.hasEnvironment = true;
+            d.environment = Spectrum::constant(0.5);
+        }
+        CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
+        auto mean = [&](bool nee) {
+            Rendered r = renderScene(d, cam, 4, 4, 4096, 1, 7, nee);
+            double m = 0;
+            for (int y = 0; y < 4; ++y)
+                for (int x = 0; x < 4; ++x) m += r.Y(x, y) / 16;
+            return m;
+        };
+        double withNee = mean(true), bsdfOnly = mean(false);
+        EXPECT_GT(withNee, 0.01) << c.what;
+        EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly) << c.what;
+    }
+}

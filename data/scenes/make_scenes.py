@@ -194,30 +194,63 @@ def checker_cube(b, name, size, face_mats, white, n=3):
     return b.add_mesh(name, primitives=prims), tris
 
 
-def penrose_sphere():
-    """A checkered sphere crossing the view at β = 0.9 (+X) beside a static twin.
-    Its outline stays a circle (Penrose–Terrell) while it appears rotated: seen nearly
-    side-on, the side that trails (−X, yellow meridian) turns towards the camera."""
+def emitter(b, name, temperature, scale):
+    """Pure blackbody emitter (reflectance 0): what it looks like depends only on its Doppler
+    factor D (a blackbody of temperature D·T, radiance × D⁴), not on how it is lit."""
+    return b.add_material(name, base_color=(0, 0, 0, 1),
+                          terrell={"bsdf": "lambert", "reflectance": 0.0,
+                                   "emission": {"blackbody": temperature, "scale": scale}})
+
+
+def penrose_sphere(static=False):
+    """A checkered sphere crossing the view at β = 0.9 beside a static twin.
+
+    Its outline stays a circle (Penrose–Terrell) while it appears rotated by the aberration
+    angle: we see the side that trails. Why the spheres glow instead of being lit: a body at
+    β = 0.9 is lit in its rest frame from ahead (aberration brings every static source
+    forward), and it is the hemisphere behind it that the camera sees, so a lit sphere would
+    show a black disc with a bright rim. A pure blackbody emitter looks like a blackbody of
+    temperature D·T, so the velocity is tilted towards the camera just enough (β·d = 1/γ − 1
+    at the sphere, d the camera ray) that D = 1 at its centre: the same colour and brightness
+    as the static twin, and only the geometry (circle, rotation) differs.
+    `static`: the moving sphere at rest where it is seen (the c → ∞ picture), for comparison."""
     b = GltfBuilder()
-    beta = [0.9, 0.0, 0.0]
-    cam = (0.0, 1.5, 7.5)
-    r = 1.1
+    cam = (0.0, 1.5, 7.0)
+    r = 1.2
+    q_moving = (-1.5, r + 0.05, 0.0)          # where the moving sphere is seen at t_c = 0
+    # unit velocity in the XZ plane with u·d = (1/γ − 1)/β, d the camera ray to q_moving
+    beta_mag = 0.9
+    d = [q_moving[i] - cam[i] for i in range(3)]
+    dn = math.sqrt(sum(c * c for c in d))
+    d = [c / dn for c in d]
+    target = (math.sqrt(1 - beta_mag ** 2) - 1) / beta_mag
+    # solve d_x cos a + d_z sin a = target for the angle a of u = (cos a, 0, sin a)
+    rho, phi = math.hypot(d[0], d[2]), math.atan2(d[2], d[0])
+    a = phi + math.acos(target / rho)
+    beta = [beta_mag * math.cos(a), 0.0, beta_mag * math.sin(a)]
+    if beta[0] < 0:
+        a = phi - math.acos(target / rho)
+        beta = [beta_mag * math.cos(a), 0.0, beta_mag * math.sin(a)]
+    beta = [round(c, 4) for c in beta]
+
     floor, _ = checker_floor(b, "Floor", 30, 24, 1.0, (0.55, 0.38))
     wall = lambert(b, "Backdrop", value=0.6)
-    mats = [lambert(b, "SphereWhite", value=0.8), lambert(b, "SphereBlue", rgb=(0.08, 0.16, 0.55)),
-            lambert(b, "SphereRed", rgb=(0.75, 0.08, 0.06)),
-            lambert(b, "SphereYellow", rgb=(0.85, 0.7, 0.08))]
+    mats = [emitter(b, "GlowWhite", 6500, 0.85), emitter(b, "GlowDim", 6500, 0.12),
+            emitter(b, "GlowWarm", 1900, 2.0), emitter(b, "GlowCool", 12000, 1.0)]
     ball, _ = checker_sphere(b, "Sphere", r, mats)
     b.add_node("Floor", mesh=floor)
     b.add_node("Backdrop", mesh=b.add_mesh("Backdrop", quad((-15, 0, -6), (30, 0, 0), (0, 10, 0)), wall))
-    q_moving = (-1.45, r + 0.05, 0.0)          # where the moving sphere is seen at t_c = 0
-    b.add_node("MovingSphere", mesh=ball, translation=seen_at(q_moving, beta, cam), velocity=beta)
-    b.add_node("StaticSphere", mesh=ball, translation=[1.55, r + 0.05, 0.0])
-    b.add_node("Lamp", light=b.add_light("Lamp", "point", spectrum={"cie": "D65", "scale": 60.0}),
-               translation=[-1.0, 5.0, 6.0])
-    camera = b.add_camera("Camera", yfov=0.62, aspect=16 / 9)
-    b.add_node("Camera", camera=camera, **look_at(cam, (0.05, 1.05, 0)))
-    b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.35})
+    if static:
+        b.add_node("MovingSphere", mesh=ball, translation=list(q_moving))
+    else:
+        b.add_node("MovingSphere", mesh=ball, translation=seen_at(q_moving, beta, cam),
+                   velocity=beta)
+    b.add_node("StaticSphere", mesh=ball, translation=[1.5, r + 0.05, 0.0])
+    b.add_node("Lamp", light=b.add_light("Lamp", "point", spectrum={"cie": "D65", "scale": 40.0}),
+               translation=[-1.0, 6.0, 5.0])
+    camera = b.add_camera("Camera", yfov=0.6, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 1.1, 0)))
+    b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.3})
     return b
 
 
