@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/sfarti2009.h"
+
 namespace terrell {
 
 namespace {
@@ -14,8 +16,10 @@ void scaleRadiance(SampledSpectrum& s, const FrameChange& fc) {
 }
 }  // namespace
 
-PathIntegrator::PathIntegrator(const Scene& scene, const IntegratorSettings& settings)
-    : scene_(scene), settings_(settings), query_(scene), eps_(rayEpsilon(scene)) {}
+PathIntegrator::PathIntegrator(const Scene& scene, const IntegratorSettings& settings,
+                               double cameraTime)
+    : scene_(scene), settings_(settings), query_(scene, settings.model, cameraTime),
+      eps_(rayEpsilon(scene)) {}
 
 Vec3 PathIntegrator::viewerSideNormal(const RestFrameHit& h) {
     const Vec3& ns = h.geometry.ns;
@@ -34,51 +38,55 @@ SampledSpectrum PathIntegrator::environmentRadiance(const SampledWavelengths& l)
 }
 
 PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths& cameraLambda,
-                                 Sampler& sampler) const {
+                                 Sampler& sampler, SnapshotCoverage* coverage) const {
     const int n = cameraLambda.size();
     PathSample out{SampledSpectrum(n, 0.0), {}};
     SampledSpectrum& L = out.radiance;
     SampledSpectrum beta(n, 1.0);
     SampledWavelengths lambda = cameraLambda;  // world-frame λ of the current segment
-    WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}};
+    WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}, 0};
     PreviousVertex prev;
+    double pathLength = 0;  // S, the world light path so far (snapshot acceptance)
 
     for (int depth = 0;; ++depth) {
         ConeHit hit;
         out.rays += int(scene_.groups().size());
-        if (!query_.intersect(ray, &hit)) {
+        if (!query_.intersect(ray, &hit, std::numeric_limits<double>::infinity(), pathLength,
+                              depth == 0 ? coverage : nullptr)) {
             double w = prev.specular || !settings_.lightSampling
                            ? 1.0
                            : powerHeuristic(prev.pdf, prev.environmentPdf);
             L += beta * environmentRadiance(lambda) * w;
             break;
         }
+        pathLength += hit.s;
 
-        // Step 1: into the rest frame of the body hit; λ_rest = λ/a, radiance × a⁻⁵.
-        RestFrameHit h = makeRestFrameHit(scene_, ray, hit);
-        SampledWavelengths restLambda = across(lambda, h.entered);
-        scaleRadiance(beta, h.entered);
+        // Step 1: into the frame the body is shaded in, by the model's Doppler rule.
+        RestFrameHit h = makeRestFrameHit(scene_, ray, hit, shadesInRestFrame(hit.group),
+                                          settings_.model.doppler == DopplerModel::Paper);
+        h.pathLength = pathLength;
+        SurfaceShift shift = enterSurface(h, lambda, beta);
         const RestMesh& mesh = scene_.meshes()[h.mesh];
         const Material& mat = scene_.materialOf(mesh);
-        if (depth == 0) {
-            out.first = {true, h.s, h.geometry.ns, mesh.node, 1.0 / h.entered.rho, h.event.t};
-        }
+        if (depth == 0) out.first = {true, h.s, h.geometry.ns, mesh.node, shift.doppler, h.event.t};
 
-        // Step 4: emission of the body, evaluated at rest-frame wavelengths.
-        if (mat.isEmissive()) L += beta * emittedAtHit(h, restLambda, prev);
+        // Step 4: emission of the body, at its own wavelengths.
+        if (mat.isEmissive()) L += beta * emittedAtHit(h, shift.lambda, prev) * shift.factor;
         if (depth >= settings_.maxDepth) break;
 
-        // Step 2: shade in the rest frame.
-        Bsdf bsdf = mat.bsdf(h.geometry, restLambda, cameraLambda);
-        lambda = restLambda;  // carries a possible termination of secondary wavelengths
+        // Step 2: shade.
+        Bsdf bsdf = mat.bsdf(h.geometry, shift.lambda, cameraLambda);
+        if (shift.lambda.secondaryTerminated() && !lambda.secondaryTerminated())
+            lambda.terminateSecondary();
         Frame frame(h.geometry.ns);
         Vec3 woLocal = frame.toLocal(h.wo);
 
         // Step 5: next-event estimation.
         if (settings_.lightSampling && !bsdf.isDelta())
-            L += beta * sampleDirectLight(h, bsdf, frame, restLambda, sampler, out.rays);
+            L += beta * sampleDirectLight(h, bsdf, frame, shift.lambda, sampler, out.rays) *
+                 shift.factor;
 
-        // Step 3: sample a rest-frame direction and leave the rest frame.
+        // Step 3: sample a direction and leave the body's frame.
         double uc = sampler.get1D(), u1 = sampler.get1D(), u2 = sampler.get1D();
         auto bs = bsdf.sample(woLocal, uc, u1, u2);
         if (!bs || bs->pdf <= 0 || bs->f.isBlack()) break;
@@ -88,9 +96,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         bool reflects = dot(wi, h.geometry.ng) * dot(h.wo, h.geometry.ng) > 0;
         if (reflects == bs->transmission) break;
 
-        FrameChange leave = scene_.groups()[h.group].boost().lookToWorld(wi);
-        lambda = across(restLambda, leave);
-        scaleRadiance(beta, leave);
+        FrameChange leave = leaveSurface(h, wi, bs->delta, shift, lambda, beta);
         prev = {bs->delta, bs->pdf, leave.rho,
                 bs->delta ? 0.0 : environmentDirectionPdf(wi, viewerSideNormal(h))};
         ray = h.spawn(leave.direction, wi, eps_);
@@ -104,6 +110,51 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     return out;
 }
 
+bool PathIntegrator::shadesInRestFrame(int group) const {
+    return settings_.model.doppler == DopplerModel::Exact &&
+           !scene_.groups()[group].boost().isIdentity();
+}
+
+const Boost& PathIntegrator::shadingBoost(const RestFrameHit& h) const {
+    static const Boost identity;
+    return shadesInRestFrame(h.group) ? scene_.groups()[h.group].boost() : identity;
+}
+
+PathIntegrator::SurfaceShift PathIntegrator::enterSurface(const RestFrameHit& h,
+                                                         const SampledWavelengths& lambda,
+                                                         SampledSpectrum& beta) const {
+    const Boost& body = scene_.groups()[h.group].boost();
+    if (body.isIdentity() || settings_.model.doppler == DopplerModel::None) return {lambda, 1.0, 1.0};
+    if (settings_.model.doppler == DopplerModel::Exact) {
+        // physics.md 4.4 step 1: λ_rest = λ/ρ, radiance × ρ⁻⁵; everything after is rest-frame.
+        scaleRadiance(beta, h.entered);
+        return {across(lambda, h.entered), 1.0, 1.0 / h.entered.rho};
+    }
+    // The paper (physics.md 5): the body re-emits towards the receiver what it receives,
+    // unshifted in its own frame: λ_object = D_p λ_received, radiance × D_p.
+    double Dp = sfarti2009::dopplerFactorPaper(body.beta(), h.wo);
+    return {lambda.scaled(Dp), Dp, Dp};
+}
+
+FrameChange PathIntegrator::leaveSurface(const RestFrameHit& h, const Vec3& wi, bool delta,
+                                         const SurfaceShift& shift, SampledWavelengths& lambda,
+                                         SampledSpectrum& beta) const {
+    if (shadesInRestFrame(h.group)) {
+        // physics.md 4.4 step 3: λ_world = λ_rest / b, radiance × b⁻⁵.
+        FrameChange leave = scene_.groups()[h.group].boost().lookToWorld(wi);
+        lambda = across(shift.lambda, leave);
+        scaleRadiance(beta, leave);
+        return leave;
+    }
+    // Paper: a specular bounce passes the light on unshifted (3.3, 4.2); a diffuse one is the
+    // body re-emitting at its own wavelengths with the headlight factor D_p (3.6, 4.1).
+    if (!delta && shift.factor != 1.0) {
+        lambda = shift.lambda;
+        beta *= shift.factor;
+    }
+    return {wi, 1.0};
+}
+
 SampledSpectrum PathIntegrator::emittedAtHit(const RestFrameHit& h,
                                              const SampledWavelengths& restLambda,
                                              const PreviousVertex& prev) const {
@@ -112,7 +163,9 @@ SampledSpectrum PathIntegrator::emittedAtHit(const RestFrameHit& h,
     if (dot(h.wo, h.geometry.ng) <= 0 && !mat.emitsFromBack())
         return SampledSpectrum(restLambda.size(), 0.0);
     SampledSpectrum Le = mat.emitted(h.geometry.uv, restLambda);
-    if (prev.specular || !settings_.lightSampling) return Le;
+    // Emitters outside the light list (moving ones under non-exact geometry) are found by
+    // BSDF sampling alone.
+    if (prev.specular || !settings_.lightSampling || mesh.firstLight < 0) return Le;
     // The hit's light-sampling pdf, in the frame the direction was sampled in.
     double cosL = std::abs(dot(h.wo, h.geometry.ng));
     const TriangleLight& tl = scene_.triangleLights()[scene_.lights()[mesh.firstLight + h.prim].index];
@@ -171,13 +224,13 @@ SampledSpectrum PathIntegrator::directFromPunctual(const RestFrameHit& h, const 
     }
     if (spot == 0) return zero;
     // The incident photon seen in the rest frame (physics.md 4.3): E_rest(λ) = ρ³ E_world(ρ λ).
-    FrameChange fc = scene_.groups()[h.group].boost().lookToRest(dWorld);
+    FrameChange fc = shadingBoost(h).lookToRest(dWorld);
     Vec3 wi = fc.direction;
     SampledSpectrum f = bsdf.f(frame.toLocal(h.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, h.geometry.ns));
     if (f.isBlack()) return zero;
     rays += int(scene_.groups().size());
-    if (query_.occluded(h.spawn(dWorld, wi, eps_), sMax * (1 - 1e-7))) return zero;
+    if (query_.occluded(h.spawn(dWorld, wi, eps_), sMax * (1 - 1e-7), h.pathLength)) return zero;
     SampledWavelengths worldLambda = fc.rho == 1.0 ? restLambda : restLambda.scaled(fc.rho);
     SampledSpectrum E = light.spectrum.sample(worldLambda) * (invDist2 * spot);
     if (fc.rho != 1.0) E *= fc.rho * fc.rho * fc.rho;
@@ -214,7 +267,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const RestFrameHit& h, const 
 
     // Emitter frame -> world -> shading frame; ρ multiplies to ν_shading/ν_emitter.
     FrameChange toWorld = lightGroup.boost().lookToWorld(lookLight);
-    FrameChange toShading = then(toWorld, scene_.groups()[h.group].boost().lookToRest(toWorld.direction));
+    FrameChange toShading = then(toWorld, shadingBoost(h).lookToRest(toWorld.direction));
     Vec3 wi = toShading.direction;
     SampledSpectrum f = bsdf.f(frame.toLocal(h.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, h.geometry.ns));
@@ -225,7 +278,8 @@ SampledSpectrum PathIntegrator::directFromTriangle(const RestFrameHit& h, const 
     // its distance): exact in every frame, unlike shortening the ray by a margin that the
     // origin offset and the frame changes would have to be converted into.
     ConeHit blocker;
-    if (query_.intersect(h.spawn(toWorld.direction, wi, eps_), &blocker, sMax * (1 + 1e-3)) &&
+    if (query_.intersect(h.spawn(toWorld.direction, wi, eps_), &blocker, sMax * (1 + 1e-3),
+                         h.pathLength) &&
         !(blocker.mesh == tl.mesh && blocker.prim == tl.prim) && blocker.s < sMax * (1 - 1e-3))
         return zero;
 
@@ -256,9 +310,9 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const RestFrameHit& h, con
     SampledSpectrum f = bsdf.f(frame.toLocal(h.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, h.geometry.ns));
     if (f.isBlack()) return zero;
-    FrameChange leave = scene_.groups()[h.group].boost().lookToWorld(wi);
+    FrameChange leave = shadingBoost(h).lookToWorld(wi);
     rays += int(scene_.groups().size());
-    if (query_.occluded(h.spawn(leave.direction, wi, eps_), std::numeric_limits<double>::infinity()))
+    if (query_.occluded(h.spawn(leave.direction, wi, eps_), std::numeric_limits<double>::infinity(), h.pathLength))
         return zero;
     SampledSpectrum Lenv = environmentRadiance(across(restLambda, leave));
     scaleRadiance(Lenv, leave);

@@ -4,6 +4,7 @@
 // rest frame (3). For a scene at rest every frame change is the identity.
 #pragma once
 #include "core/camera.h"
+#include "core/model.h"
 #include "core/intersect.h"
 #include "core/rest_frame_hit.h"
 #include "core/sampler.h"
@@ -17,6 +18,7 @@ struct IntegratorSettings {
     // alone: a second, independent estimator of the same integral, which the tests compare
     // against the first to check every light-sampling pdf and frame conversion.
     bool lightSampling = true;
+    ModelSettings model;       // geometry strategy and Doppler rule (core/model.h)
 };
 
 // What the first visible surface tells the AOVs.
@@ -37,10 +39,13 @@ struct PathSample {
 
 class PathIntegrator {
 public:
-    PathIntegrator(const Scene& scene, const IntegratorSettings& settings);
+    PathIntegrator(const Scene& scene, const IntegratorSettings& settings, double cameraTime = 0);
 
-    // cameraLambda may have its secondary wavelengths terminated (dispersion).
-    PathSample trace(const CameraRay& ray, SampledWavelengths& cameraLambda, Sampler& sampler) const;
+    // cameraLambda may have its secondary wavelengths terminated (dispersion). coverage, when
+    // given, receives the snapshot statistics of the camera ray.
+    PathSample trace(const CameraRay& ray, SampledWavelengths& cameraLambda, Sampler& sampler,
+                     SnapshotCoverage* coverage = nullptr) const;
+    const VisibilityQuery& query() const { return query_; }
 
 private:
     struct PreviousVertex {
@@ -49,6 +54,24 @@ private:
         double rhoToWorld = 1;    // ν_world / ν_vertex of the photon on the segment
         double environmentPdf = 0; // pdf with which sky sampling there picks the direction
     };
+
+    // What the Doppler rule makes of a hit: the wavelengths the surface is shaded and emits
+    // at, the factor on its emission and direct light (the paper's D_p; the exact rule puts
+    // ρ⁻⁵ into the throughput instead), and the AOV's D.
+    struct SurfaceShift {
+        SampledWavelengths lambda;
+        double factor = 1;
+        double doppler = 1;
+    };
+    bool shadesInRestFrame(int group) const;
+    // The boost from the world to the frame a hit is shaded in (identity unless exact Doppler).
+    const Boost& shadingBoost(const RestFrameHit& h) const;
+    SurfaceShift enterSurface(const RestFrameHit& h, const SampledWavelengths& lambda,
+                              SampledSpectrum& beta) const;
+    // Direction and ρ of the next segment in the world; updates its λ and the throughput.
+    FrameChange leaveSurface(const RestFrameHit& h, const Vec3& wi, bool delta,
+                             const SurfaceShift& shift, SampledWavelengths& lambda,
+                             SampledSpectrum& beta) const;
 
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
     // Sky sampling: cosine-weighted about the normal on the side the path arrived from.
@@ -74,7 +97,7 @@ private:
 
     const Scene& scene_;
     IntegratorSettings settings_;
-    LightConeQuery query_;
+    VisibilityQuery query_;
     double eps_;
 };
 

@@ -2,26 +2,24 @@
 
 #include <cmath>
 
+#include "core/sfarti2009.h"
+
 namespace terrell {
 
 namespace {
-void setRay(RTCRay& r, const Vec3& o, const Vec3& d, float tfar) {
+void setRay(RTCRay& r, const Vec3& o, const Vec3& d, double tnear, double tfar) {
     r.org_x = float(o.x);
     r.org_y = float(o.y);
     r.org_z = float(o.z);
     r.dir_x = float(d.x);
     r.dir_y = float(d.y);
     r.dir_z = float(d.z);
-    r.tnear = 0.0f;
-    r.tfar = tfar;
+    r.tnear = float(tnear);
+    r.tfar = std::isfinite(tfar) ? float(tfar) : std::numeric_limits<float>::infinity();
     r.time = 0.0f;
     r.mask = 0xFFFFFFFFu;
     r.id = 0;
     r.flags = 0;
-}
-
-float toFloatDistance(double sigma) {
-    return std::isfinite(sigma) ? float(sigma) : std::numeric_limits<float>::infinity();
 }
 }  // namespace
 
@@ -29,58 +27,166 @@ double rayEpsilon(const Scene& scene) {
     return 1e-5 * std::max(1.0, scene.boundsRadius() + length(scene.boundsCenter()));
 }
 
-void LightConeQuery::toGroup(const WorldRay& ray, int g, Vec3* restOrigin,
-                             FrameChange* fc) const {
-    const Boost& boost = scene_.groups()[g].boost();
-    *fc = boost.lookToRest(ray.direction);
-    *restOrigin = g == ray.originGroup ? ray.originRest : boost.toRest(ray.origin).x;
+VisibilityQuery::VisibilityQuery(const Scene& scene, const ModelSettings& model, double cameraTime)
+    : scene_(scene), model_(model), cameraTime_(cameraTime) {
+    if (model.geometry != GeometryModel::Snapshot) return;
+    // Snapshots must reach back over the longest light path the scene can hold a body on:
+    // from the camera region across the scene and back, twice its diameter plus its distance.
+    double extent = 2 * scene.boundsRadius();
+    double reach = 2 * extent + length(scene.boundsCenter()) + extent;
+    delta_ = model.sliceDt > 0 ? model.sliceDt : extent / 128;
+    epsilon_ = model.epsilon >= 0 ? model.epsilon : delta_ / 2;
+    slices_ = sfarti2009::sliceCount(reach, delta_, model.maxSlices, &capped_);
 }
 
-bool LightConeQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax) const {
+void VisibilityQuery::toGroup(const WorldRay& ray, int g, double placement, Vec3* origin,
+                              FrameChange* fc) const {
+    const Boost& boost = scene_.groups()[g].boost();
+    if (model_.geometry == GeometryModel::Exact || boost.isIdentity()) {
+        *fc = boost.lookToRest(ray.direction);
+        *origin = g == ray.originGroup ? ray.originRest : boost.toRest(ray.origin).x;
+        return;
+    }
+    // A world-frame shape placed at `placement`: move the ray by −β t instead of the body.
+    *fc = {ray.direction, 1.0};
+    *origin = g == ray.originGroup
+                  ? ray.originRest + boost.beta() * (ray.originPlacement - placement)
+                  : ray.origin.x - boost.beta() * placement;
+}
+
+bool VisibilityQuery::queryGroup(int g, const Vec3& o, const Vec3& d, double tnear, double tfar,
+                                 ConeHit* hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    setRay(rh.ray, o, d, tnear, tfar);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_.groups()[g].rtc(), &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    hit->group = g;
+    hit->mesh = scene_.groups()[g].meshOfGeometry(rh.hit.geomID);
+    hit->prim = int(rh.hit.primID);
+    hit->u = rh.hit.u;
+    hit->v = rh.hit.v;
+    hit->sigma = rh.ray.tfar;
+    hit->restOrigin = o;
+    return true;
+}
+
+bool VisibilityQuery::occludedGroup(int g, const Vec3& o, const Vec3& d, double tnear,
+                                    double tfar) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r;
+    setRay(r, o, d, tnear, tfar);
+    rtcOccluded1(scene_.groups()[g].rtc(), &ctx, &r);
+    return r.tfar < 0;
+}
+
+bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, double S,
+                                SnapshotCoverage* coverage) const {
     bool found = false;
     double best = sMax;
     const auto& groups = scene_.groups();
+    bool snapshot = model_.geometry == GeometryModel::Snapshot;
     for (int g = 0; g < int(groups.size()); ++g) {
-        Vec3 o;
-        FrameChange fc;
-        toGroup(ray, g, &o, &fc);
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        RTCRayHit rh;
-        setRay(rh.ray, o, fc.direction, toFloatDistance(best * fc.rho));
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(groups[g].rtc(), &ctx, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-        double s = double(rh.ray.tfar) / fc.rho;
-        if (s >= best) continue;
-        best = s;
-        found = true;
-        hit->group = g;
-        hit->mesh = groups[g].meshOfGeometry(rh.hit.geomID);
-        hit->prim = int(rh.hit.primID);
-        hit->u = rh.hit.u;
-        hit->v = rh.hit.v;
-        hit->s = s;
-        hit->sigma = rh.ray.tfar;
-        hit->toRest = fc;
-        hit->restOrigin = o;
+        bool moving = !groups[g].boost().isIdentity();
+        if (!snapshot || !moving) {
+            double placement = cameraTime_;
+            Vec3 o;
+            FrameChange fc;
+            toGroup(ray, g, placement, &o, &fc);
+            ConeHit h;
+            if (!queryGroup(g, o, fc.direction, 0.0, best * fc.rho, &h)) continue;
+            double s = h.sigma / fc.rho;
+            if (s >= best) continue;
+            best = s;
+            found = true;
+            *hit = h;
+            hit->s = s;
+            hit->toRest = fc;
+            hit->placement = placement;
+            continue;
+        }
+        // Snapshot j shows the body at t_j = t_c − jδ; only hits at S + s ∈ (jδ − ε, jδ + ε)
+        // count, so each snapshot is queried on that window of the ray alone.
+        int jLo = std::max(0, int(std::floor((S - epsilon_) / delta_)));
+        for (int j = jLo; j < slices_; ++j) {
+            double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
+            if (hi <= 0) continue;
+            if (lo >= best && !coverage) break;
+            double placement = sfarti2009::sliceTime(cameraTime_, j, delta_);
+            Vec3 o;
+            FrameChange fc;
+            toGroup(ray, g, placement, &o, &fc);
+            ConeHit h;
+            // Coverage counts every snapshot with a hit in its window, behind the nearest too.
+            double tnear = std::max(0.0, lo), tfar = coverage ? hi : std::min(hi, best);
+            if (!groups[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
+            if (queryGroup(g, o, ray.direction, tnear, tfar, &h)) {
+                if (coverage) ++coverage->acceptedSlices;
+                if (h.sigma < best) {
+                    best = h.sigma;
+                    found = true;
+                    *hit = h;
+                    hit->s = h.sigma;
+                    hit->toRest = fc;
+                    hit->placement = placement;
+                }
+            }
+        }
     }
+    if (coverage && snapshot) coverage->lost = exactSeesMovingBody(ray, sMax) &&
+                                               (!found || groups[hit->group].boost().isIdentity());
     return found;
 }
 
-bool LightConeQuery::occluded(const WorldRay& ray, double sMax) const {
+bool VisibilityQuery::exactSeesMovingBody(const WorldRay& ray, double sMax) const {
+    const auto& reference = scene_.referenceGroups();
+    double best = sMax;
+    bool moving = false;
+    for (int g = 0; g < int(reference.size()); ++g) {
+        const Boost& boost = reference[g].boost();
+        FrameChange fc = boost.lookToRest(ray.direction);
+        ConeHit h;
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh;
+        setRay(rh.ray, boost.toRest(ray.origin).x, fc.direction, 0.0, best * fc.rho);
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(reference[g].rtc(), &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+        double s = rh.ray.tfar / fc.rho;
+        if (s < best) {
+            best = s;
+            moving = !boost.isIdentity();
+        }
+    }
+    return moving;
+}
+
+bool VisibilityQuery::occluded(const WorldRay& ray, double sMax, double S) const {
     const auto& groups = scene_.groups();
+    bool snapshot = model_.geometry == GeometryModel::Snapshot;
     for (int g = 0; g < int(groups.size()); ++g) {
         Vec3 o;
         FrameChange fc;
-        toGroup(ray, g, &o, &fc);
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        RTCRay r;
-        setRay(r, o, fc.direction, toFloatDistance(sMax * fc.rho));
-        rtcOccluded1(groups[g].rtc(), &ctx, &r);
-        if (r.tfar < 0) return true;
+        if (!snapshot || groups[g].boost().isIdentity()) {
+            toGroup(ray, g, cameraTime_, &o, &fc);
+            if (occludedGroup(g, o, fc.direction, 0.0, sMax * fc.rho)) return true;
+            continue;
+        }
+        int jLo = std::max(0, int(std::floor((S - epsilon_) / delta_)));
+        for (int j = jLo; j < slices_; ++j) {
+            double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
+            if (hi <= 0) continue;
+            if (lo >= sMax) break;
+            toGroup(ray, g, sfarti2009::sliceTime(cameraTime_, j, delta_), &o, &fc);
+            double tnear = std::max(0.0, lo), tfar = std::min(hi, sMax);
+            if (!groups[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
+            if (occludedGroup(g, o, ray.direction, tnear, tfar)) return true;
+        }
     }
     return false;
 }

@@ -13,14 +13,15 @@ namespace {
 constexpr int kTile = 16;
 
 struct Counters {
-    uint64_t samples = 0, rays = 0, nonFinite = 0;
+    uint64_t samples = 0, rays = 0, nonFinite = 0, lost = 0, smeared = 0;
 };
 }  // namespace
 
 RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                    Film& film, const ProgressCallback& progress, const std::atomic<bool>* cancel) {
     auto start = std::chrono::steady_clock::now();
-    PathIntegrator integrator(scene, settings.integrator);
+    PathIntegrator integrator(scene, settings.integrator, camera.time());
+    const bool snapshot = settings.integrator.model.geometry == GeometryModel::Snapshot;
     const int w = film.width(), h = film.height();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const int tiles = tilesX * tilesY;
@@ -58,7 +59,16 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
                             SampledWavelengths lambda =
                                 SampledWavelengths::sampleVisible(uLambda, settings.wavelengths);
                             double px = x + sampler.get1D(), py = y + sampler.get1D();
-                            PathSample ps = integrator.trace(camera.generateRay(px, py), lambda, sampler);
+                            // Snapshot statistics from each pixel's first sample: the
+                            // share of pixels with holes or smear (physics.md 5).
+                            SnapshotCoverage cover;
+                            SnapshotCoverage* coverage = snapshot && s == 0 ? &cover : nullptr;
+                            PathSample ps = integrator.trace(camera.generateRay(px, py), lambda,
+                                                             sampler, coverage);
+                            if (coverage) {
+                                c.lost += cover.lost;
+                                c.smeared += cover.acceptedSlices > 1;
+                            }
                             XYZ xyz = cie::toXYZ(ps.radiance, lambda);
                             if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
                                 ++c.nonFinite;
@@ -88,6 +98,8 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
         stats.cameraSamples += c.samples;
         stats.rays += c.rays;
         stats.nonFiniteSamples += c.nonFinite;
+        stats.lostPixels += c.lost;
+        stats.smearedPixels += c.smeared;
     }
     stats.cancelled = cancel && cancel->load();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -24,6 +24,8 @@ struct RenderStats {
     uint64_t cameraSamples = 0;
     uint64_t rays = 0;             // BVH queries, primary + secondary + shadow, per group
     uint64_t nonFiniteSamples = 0; // NaN/Inf estimates: counted, written as zero
+    uint64_t lostPixels = 0;       // snapshot: a moving body on the ray, no snapshot accepted
+    uint64_t smearedPixels = 0;    // snapshot: hits accepted on more than one snapshot
     bool cancelled = false;
 };
 

@@ -1,5 +1,7 @@
 #include "core/rest_frame_hit.h"
 
+#include "core/sfarti2009.h"
+
 namespace terrell {
 
 namespace {
@@ -21,7 +23,8 @@ Vec3 triangleNormal(const RestMesh& m, int prim) {
     return n;
 }
 
-RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const ConeHit& hit) {
+RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const ConeHit& hit,
+                              bool restFrame, bool paperNormals) {
     const RestMesh& m = scene.meshes()[hit.mesh];
     RestFrameHit h;
     h.group = hit.group;
@@ -29,8 +32,11 @@ RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const Con
     h.prim = hit.prim;
     h.s = hit.s;
     h.event = {ray.origin.t - hit.s, ray.origin.x + ray.direction * hit.s};
+    h.placement = hit.placement;
     h.entered = hit.toRest;
-    h.wo = -hit.toRest.direction;
+    const Boost& body = scene.groups()[hit.group].boost();
+    if (scene.geometry() != GeometryModel::Exact && restFrame) h.entered = body.lookToRest(ray.direction);
+    h.wo = -h.entered.direction;
 
     uint32_t i0 = m.indices[3 * hit.prim], i1 = m.indices[3 * hit.prim + 1],
              i2 = m.indices[3 * hit.prim + 2];
@@ -61,8 +67,12 @@ RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const Con
             if (det != 0) g.dpdu = ((p1 - p0) * dv2 - (p2 - p0) * dv1) / det;
         }
     }
-    Vec3 ns = scene.materialOf(m).shadingNormal(g);
-    g.ns = ns;
+    if (paperNormals && !body.isIdentity()) {
+        // The paper shades the moving body in the world frame with (2.5)'s normal.
+        g.ns = sfarti2009::normal(g.ns, body.beta());
+        if (dot(g.ns, g.ng) < 0) g.ns = -g.ns;
+    }
+    g.ns = scene.materialOf(m).shadingNormal(g);
     return h;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/sfarti2009.h"
 #include "core/texture.h"
 
 namespace terrell {
@@ -22,7 +23,7 @@ double triangleArea(const RestMesh& m, int prim) {
 }
 }  // namespace
 
-Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
+Scene::Scene(SceneDesc desc, GeometryModel geometry) : desc_(std::move(desc)), geometry_(geometry) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
@@ -63,6 +64,9 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
         m.material = d.material;
         m.group = g;
         Vec3 shift = groups_[g].restShift(d.pivot);
+        bool contract = geometry != GeometryModel::Exact && geometry != GeometryModel::Galilean;
+        std::vector<float> originalPositions;
+        if (geometry == GeometryModel::Snapshot) originalPositions = d.positions;
         m.positions = std::move(d.positions);
         for (size_t k = 0; k + 2 < m.positions.size(); k += 3) {
             Vec3 p(m.positions[k], m.positions[k + 1], m.positions[k + 2]);
@@ -70,7 +74,8 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
                 lo[c] = std::min(lo[c], p[c]);
                 hi[c] = std::max(hi[c], p[c]);
             }
-            p += shift;
+            if (geometry == GeometryModel::Exact) p += shift;
+            else if (contract) p = sfarti2009::contractAboutPivot(p, d.pivot, d.velocity);
             m.positions[k] = float(p.x);
             m.positions[k + 1] = float(p.y);
             m.positions[k + 2] = float(p.z);
@@ -81,10 +86,21 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
         m.indices = std::move(d.indices);
         triangleCount_ += m.indices.size() / 3;
         meshes_.push_back(std::move(m));
-        groups_[g].addMesh(device_, meshes_.back(), int(mi));
+        groups_[g].addMesh(device_, meshes_.back().positions, meshes_.back().indices, int(mi));
+        if (geometry == GeometryModel::Snapshot) {
+            // The exact model's rest-frame BVHs as a reference: what the snapshots should
+            // have shown, for the share of pixels that lost their hit.
+            while (referenceGroups_.size() <= size_t(g))
+                referenceGroups_.emplace_back(device_, groups_[referenceGroups_.size()].boost().beta());
+            std::vector<float> rest = originalPositions;
+            for (size_t k = 0; k + 2 < rest.size(); k += 3)
+                for (int c = 0; c < 3; ++c) rest[k + c] = float(rest[k + c] + shift[c]);
+            referenceGroups_[g].addMesh(device_, rest, meshes_.back().indices, int(mi));
+        }
     }
     desc_.meshes.clear();  // moved into meshes_
     for (auto& g : groups_) g.commit();
+    for (auto& g : referenceGroups_) g.commit();
     if (!meshes_.empty()) {
         center_ = (lo + hi) * 0.5;
         radius_ = std::max(1e-3, 0.5 * length(hi - lo));
@@ -110,6 +126,9 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
         RestMesh& m = meshes_[mi];
         const Material& mat = materialOf(m);
         if (!mat.isEmissive()) continue;
+        // Outside the exact model a moving emitter has no rest frame to be sampled in at a
+        // known time; it is found by BSDF sampling alone (and so left out of the light list).
+        if (geometry != GeometryModel::Exact && !groups_[m.group].boost().isIdentity()) continue;
         m.firstLight = int(lights_.size());
         double sides = mat.emitsFromBack() ? 2 : 1;
         for (int t = 0; t < m.triangleCount(); ++t) {
@@ -135,6 +154,7 @@ Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
 
 Scene::~Scene() {
     groups_.clear();
+    referenceGroups_.clear();
     if (device_) rtcReleaseDevice(device_);
 }
 

@@ -8,19 +8,25 @@
 
 #include "core/lights.h"
 #include "core/material.h"
+#include "core/model.h"
 #include "core/velocity_group.h"
 
 namespace terrell {
 
 class Scene {
 public:
-    explicit Scene(SceneDesc desc);
+    // The geometry model decides the shape each group's BVH holds: the rest shape (exact),
+    // the Lorentz-contracted shape about each pivot (snapshot, contracted) or the authored
+    // shape (galilean); the non-exact BVHs are world-frame shapes at t = 0, moved by β t.
+    explicit Scene(SceneDesc desc, GeometryModel geometry = GeometryModel::Exact);
     ~Scene();
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
     const SceneDesc& desc() const { return desc_; }
     const std::vector<VelocityGroup>& groups() const { return groups_; }
+    // Under the snapshot model only: the exact model's rest-frame BVHs, same indices.
+    const std::vector<VelocityGroup>& referenceGroups() const { return referenceGroups_; }
     const std::vector<RestMesh>& meshes() const { return meshes_; }
     const Material& material(int index) const {
         return index >= 0 ? materials_[index] : materials_.back();  // last = glTF default
@@ -45,12 +51,14 @@ public:
     double boundsRadius() const { return radius_; }
     size_t triangleCount() const { return triangleCount_; }
     bool hasMotion() const;
+    GeometryModel geometry() const { return geometry_; }
 
 private:
     SceneDesc desc_;
+    GeometryModel geometry_;
     RTCDevice device_ = nullptr;
     std::vector<RestMesh> meshes_;
-    std::vector<VelocityGroup> groups_;
+    std::vector<VelocityGroup> groups_, referenceGroups_;
     std::vector<TextureDesc> colourTextures_;
     std::vector<Material> materials_;
     std::vector<TriangleLight> triangleLights_;

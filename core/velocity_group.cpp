@@ -1,5 +1,6 @@
 #include "core/velocity_group.h"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -11,7 +12,7 @@ VelocityGroup::VelocityGroup(RTCDevice device, const Vec3& beta) : boost_(beta) 
 }
 
 VelocityGroup::VelocityGroup(VelocityGroup&& o) noexcept
-    : boost_(o.boost_), scene_(o.scene_), meshIds_(std::move(o.meshIds_)) {
+    : boost_(o.boost_), scene_(o.scene_), meshIds_(std::move(o.meshIds_)), lo_(o.lo_), hi_(o.hi_) {
     o.scene_ = nullptr;
 }
 
@@ -25,16 +26,22 @@ Vec3 VelocityGroup::restShift(const Vec3& pivot) const {
     return boost_.beta() * (coeff * dot(boost_.beta(), pivot));
 }
 
-unsigned VelocityGroup::addMesh(RTCDevice device, const RestMesh& mesh, int meshIndex) {
+unsigned VelocityGroup::addMesh(RTCDevice device, const std::vector<float>& positions,
+                                const std::vector<uint32_t>& indices, int meshIndex) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    size_t nv = mesh.positions.size() / 3, nt = mesh.indices.size() / 3;
+    size_t nv = positions.size() / 3, nt = indices.size() / 3;
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
     auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), nt));
     if (!v || !idx) throw std::runtime_error("Embree could not allocate a geometry buffer");
-    std::memcpy(v, mesh.positions.data(), nv * 3 * sizeof(float));
-    std::memcpy(idx, mesh.indices.data(), nt * 3 * sizeof(uint32_t));
+    std::memcpy(v, positions.data(), nv * 3 * sizeof(float));
+    std::memcpy(idx, indices.data(), nt * 3 * sizeof(uint32_t));
+    for (size_t k = 0; k < nv; ++k)
+        for (int c = 0; c < 3; ++c) {
+            lo_[c] = std::min(lo_[c], double(positions[3 * k + c]));
+            hi_[c] = std::max(hi_[c], double(positions[3 * k + c]));
+        }
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
@@ -44,5 +51,21 @@ unsigned VelocityGroup::addMesh(RTCDevice device, const RestMesh& mesh, int mesh
 }
 
 void VelocityGroup::commit() { rtcCommitScene(scene_); }
+
+bool VelocityGroup::segmentMayHit(const Vec3& o, const Vec3& d, double t0, double t1) const {
+    for (int c = 0; c < 3; ++c) {
+        if (d[c] == 0) {
+            if (o[c] < lo_[c] || o[c] > hi_[c]) return false;
+            continue;
+        }
+        double inv = 1 / d[c];
+        double a = (lo_[c] - o[c]) * inv, b = (hi_[c] - o[c]) * inv;
+        if (a > b) std::swap(a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
 
 }  // namespace terrell

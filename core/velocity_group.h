@@ -12,12 +12,13 @@
 
 namespace terrell {
 
-// A mesh as the renderer uses it: rest-frame positions of its group.
+// A mesh as the renderer uses it, with positions in the frame of its group's BVH (the rest
+// frame under the exact model, see Scene) and its rest-frame normals.
 struct RestMesh {
     int node = -1;
     int material = -1;
     int group = 0;
-    std::vector<float> positions;  // rest frame of the group
+    std::vector<float> positions;  // the group's BVH frame
     std::vector<float> normals, tangents, uvs;
     std::vector<uint32_t> indices;
     int firstLight = -1;  // index of its first triangle light, -1 when not emissive
@@ -35,14 +36,20 @@ public:
     VelocityGroup(const VelocityGroup&) = delete;
     ~VelocityGroup();
 
-    // Adds a mesh (world-axis rest shape at its pivot) and returns its rest-frame copy's
-    // Embree geometry id, which is also its index in meshIds().
-    unsigned addMesh(RTCDevice device, const RestMesh& mesh, int meshIndex);
+    // Adds a mesh (its positions as the BVH is to hold them) and returns its Embree geometry
+    // id; meshOfGeometry() maps the id back to meshIndex.
+    unsigned addMesh(RTCDevice device, const std::vector<float>& positions,
+                     const std::vector<uint32_t>& indices, int meshIndex);
     void commit();
 
     const Boost& boost() const { return boost_; }
     RTCScene rtc() const { return scene_; }
     int meshOfGeometry(unsigned geomId) const { return meshIds_[geomId]; }
+    // Bounds of everything added, in the BVH's frame.
+    const Vec3& boundsMin() const { return lo_; }
+    const Vec3& boundsMax() const { return hi_; }
+    // Whether the segment o + t d, t in [t0, t1], can meet the bounds (slab test).
+    bool segmentMayHit(const Vec3& o, const Vec3& d, double t0, double t1) const;
 
     // Where a node authored with pivot p0 sits in this rest frame, relative to its world-matrix
     // placement (physics.md 2).
@@ -52,6 +59,7 @@ private:
     Boost boost_;
     RTCScene scene_ = nullptr;
     std::vector<int> meshIds_;
+    Vec3 lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
 };
 
 }  // namespace terrell

@@ -183,7 +183,7 @@ TEST(Relativity, MovingSphereSilhouetteMatchesRetardedTimeQuadratic) {
         CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 1.2);
         Scene scene(std::move(d));
         Camera camera(cam, 96, 96, c.tc);
-        LightConeQuery query(scene);
+        VisibilityQuery query(scene, ModelSettings{}, c.tc);
         double g = 1 / std::sqrt(1 - dot(c.beta, c.beta));
         Vec3 u = length(c.beta) > 0 ? normalize(c.beta) : Vec3(1, 0, 0);
         int hits = 0, mismatches = 0;

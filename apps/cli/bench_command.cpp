@@ -116,7 +116,7 @@ int benchCommand(const std::vector<std::string>& argv) {
             },
             std::plus<size_t>());
     };
-    LightConeQuery query(scene);
+    VisibilityQuery query(scene, ModelSettings{}, camera.time());
     auto cone = [&]() {
         return tbb::parallel_reduce(
             tbb::blocked_range<size_t>(0, n, 1024), size_t(0),

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/cli/progress.h"
 #include "apps/cli/scene_setup.h"
+#include "core/intersect.h"
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "io/exr_writer.h"
@@ -55,6 +57,21 @@ const char* const kRenderHelp =
     "  --frame-dt DT            camera time between frames (default 0)\n"
     "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
     "\n"
+    "model (see README.md, 'Two models'):\n"
+    "  --model NAME             lorentz (default): exact special relativity; sfarti2009: the 2009\n"
+    "                           paper's prescription (= --geometry snapshot --doppler paper)\n"
+    "  --geometry G             where moving bodies are seen: exact (backward light cone),\n"
+    "                           snapshot (the paper's fused Lorentz-contracted snapshots),\n"
+    "                           contracted (contracted at the camera time, no light delay),\n"
+    "                           galilean (at the camera time, no relativity)\n"
+    "  --doppler D              per-bounce shift: exact (rest-frame shading, D^5 radiance), paper\n"
+    "                           (specular unshifted, diffuse and emitters by D_p with radiance x D_p),\n"
+    "                           none. An explicit --geometry/--doppler overrides --model\n"
+    "  --slice-dt DELTA         snapshot spacing delta (default: scene extent / 128)\n"
+    "  --epsilon EPS            snapshot acceptance |S - j delta| < EPS (default delta/2; smaller\n"
+    "                           leaves holes, larger smears)\n"
+    "  --max-slices N           cap on the number of snapshots (default 2048; a warning says when hit)\n"
+    "\n"
     "  -q, --quiet              no progress bar and no summary\n"
     "  -h, --help               this text\n"
     "\n"
@@ -75,6 +92,12 @@ struct RenderOptions {
 RenderOptions parse(const std::vector<std::string>& argv) {
     RenderOptions o;
     o.settings.spp = 64;
+    // --model sets both strategies; an explicit --geometry/--doppler overrides, in any order.
+    ModelSettings model;
+    std::optional<GeometryModel> geometry;
+    std::optional<DopplerModel> doppler;
+    std::optional<double> sliceDt, epsilon;
+    std::optional<int> maxSlices;
     Args a(argv);
     while (!a.done()) {
         std::string arg = a.next();
@@ -99,6 +122,16 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else if (arg == "--camera") o.camera = a.value(arg);
         else if (arg == "--time") o.time = parseDouble(arg, a.value(arg));
         else if (arg == "--frames") o.frames = parseInt(arg, a.value(arg), 1, 100000);
+        else if (arg == "--model") model = ModelSettings::named(a.value(arg));
+        else if (arg == "--geometry") geometry = parseGeometryModel(arg, a.value(arg));
+        else if (arg == "--doppler") doppler = parseDopplerModel(arg, a.value(arg));
+        else if (arg == "--slice-dt") {
+            sliceDt = parseDouble(arg, a.value(arg));
+            if (!(*sliceDt > 0)) throw InputError(arg + ": '" + std::to_string(*sliceDt) + "': must be > 0");
+        } else if (arg == "--epsilon") {
+            epsilon = parseDouble(arg, a.value(arg));
+            if (!(*epsilon >= 0)) throw InputError(arg + ": '" + std::to_string(*epsilon) + "': must be >= 0");
+        } else if (arg == "--max-slices") maxSlices = parseInt(arg, a.value(arg), 1, 1 << 20);
         else if (arg == "--frame-dt") o.frameDt = parseDouble(arg, a.value(arg));
         else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
@@ -108,6 +141,15 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else throw InputError("'" + arg + "': only one scene per render");
     }
     if (o.scene.empty()) throw InputError("render: no scene given (see 'terrell help render')");
+    if (geometry) model.geometry = *geometry;
+    if (doppler) model.doppler = *doppler;
+    if (sliceDt) model.sliceDt = *sliceDt;
+    if (epsilon) model.epsilon = *epsilon;
+    if (maxSlices) model.maxSlices = *maxSlices;
+    if ((sliceDt || epsilon || maxSlices) && model.geometry != GeometryModel::Snapshot)
+        throw InputError(std::string(sliceDt ? "--slice-dt" : epsilon ? "--epsilon" : "--max-slices") +
+                         ": only meaningful with --geometry snapshot (or --model sfarti2009)");
+    o.settings.integrator.model = model;
     if (o.output.empty())
         o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
     auto ext = [](const std::string& p) { return std::filesystem::path(p).extension().string(); };
@@ -134,14 +176,25 @@ std::string frameName(const std::string& path, int frame, int frames) {
 
 ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocioConfig,
                       const std::string& cameraName, const Scene& scene, const RenderStats& stats,
-                      double time) {
+                      double time, const VisibilityQuery& query) {
     ImageOutput out;
     out.exrPath = frameName(o.output, frame, o.frames);
     out.pngPath = frameName(o.preview, frame, o.frames);
     out.colorspace = o.colorspace;
     out.halfFloat = o.half;
     out.strings["terrell:scene"] = o.scene;
-    out.strings["terrell:model"] = "lorentz";
+    const ModelSettings& model = o.settings.integrator.model;
+    out.strings["terrell:model"] = model.modelName();
+    out.strings["terrell:geometry"] = name(model.geometry);
+    out.strings["terrell:doppler"] = name(model.doppler);
+    if (model.geometry == GeometryModel::Snapshot) {
+        out.doubles["terrell:sliceDt"] = query.sliceDt();
+        out.doubles["terrell:epsilon"] = query.epsilon();
+        out.ints["terrell:slices"] = query.sliceCount();
+        double pixels = double(o.width) * o.height;
+        out.doubles["terrell:lostPixelShare"] = stats.lostPixels / pixels;
+        out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
+    }
     out.strings["terrell:camera"] = cameraName;
     out.strings["terrell:aovs"] = o.aovs.names();
     out.strings["terrell:ocioConfig"] = ocioConfig;
@@ -185,6 +238,18 @@ void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& sc
                  o.frames > 1 ? (", " + std::to_string(o.frames) + " frames").c_str() : "",
                  stats.seconds, buildSeconds, mrays, msamples, files.c_str(), o.colorspace.c_str(),
                  o.half ? ", half" : "");
+    const ModelSettings& model = o.settings.integrator.model;
+    std::fprintf(stderr, " Model %s (geometry %s, Doppler %s).", model.modelName().c_str(),
+                 name(model.geometry), name(model.doppler));
+    if (model.geometry == GeometryModel::Snapshot) {
+        VisibilityQuery q(scene, model, o.time);
+        double pixels = double(o.width) * o.height * o.frames;
+        std::fprintf(stderr,
+                     " Snapshot fusion: %d snapshots, delta %.4g, epsilon %.4g; %.2f%% of pixels lost "
+                     "their hit, %.2f%% were hit on more than one snapshot.",
+                     q.sliceCount(), q.sliceDt(), q.epsilon(), 100.0 * stats.lostPixels / pixels,
+                     100.0 * stats.smearedPixels / pixels);
+    }
     if (stats.nonFiniteSamples)
         std::fprintf(stderr, " %llu non-finite samples were dropped (written as zero).",
                      (unsigned long long)stats.nonFiniteSamples);
@@ -217,8 +282,17 @@ int renderCommand(const std::vector<std::string>& argv) {
     resolveResolution(camDesc, &o.width, &o.height);
 
     auto t0 = std::chrono::steady_clock::now();
-    Scene scene(std::move(desc));
+    Scene scene(std::move(desc), o.settings.integrator.model.geometry);
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (o.settings.integrator.model.geometry == GeometryModel::Snapshot && !o.quiet) {
+        VisibilityQuery q(scene, o.settings.integrator.model, o.time);
+        if (q.slicesCapped())
+            std::fprintf(stderr,
+                         "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
+                         "to cover the scene; capped (--max-slices): light paths longer than %.4g "
+                         "see no moving body\n",
+                         q.sliceDt(), q.sliceCount(), q.sliceCount() * q.sliceDt());
+    }
 
     // A motion picture is the paper's sequence of snapshots t'_0 + k δ: one scene, one BVH per
     // velocity group, only the camera time changes.
@@ -236,7 +310,8 @@ int renderCommand(const std::vector<std::string>& argv) {
             ProgressBar bar(label, o.quiet);
             stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); });
         }
-        ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time);
+        ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time,
+                                    VisibilityQuery(scene, o.settings.integrator.model, time));
         writeImages(film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
@@ -245,6 +320,8 @@ int renderCommand(const std::vector<std::string>& argv) {
         total.cameraSamples += stats.cameraSamples;
         total.nonFiniteSamples += stats.nonFiniteSamples;
         total.sppCompleted = stats.sppCompleted;
+        total.lostPixels += stats.lostPixels;
+        total.smearedPixels += stats.smearedPixels;
     }
     if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written);
     return 0;

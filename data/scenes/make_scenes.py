@@ -22,9 +22,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, cylinder, grid_plane,  # noqa: E402
-                          half_torus, look_at, merge, partition, plane, quad, quat_axis_angle,
-                          transform, triangle_count, uv_sphere)
+from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, box_arch, cylinder,  # noqa: E402
+                          grid_plane, half_torus, look_at, merge, partition, plane, quad,
+                          quat_axis_angle, transform, triangle_count, uv_sphere)
 
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 TEST_DATA = os.path.join(REPO, "tests", "data")
@@ -202,6 +202,22 @@ def emitter(b, name, temperature, scale):
                                    "emission": {"blackbody": temperature, "scale": scale}})
 
 
+def unshifted_velocity(q, camera, speed):
+    """Velocity of magnitude `speed` in the XZ plane, moving right (+X) and towards a camera
+    on +Z, tilted so that the Doppler factor D = 1/(γ (1 + β·d)) of a body seen at q is 1:
+    β·d = 1/γ − 1, d the unit camera ray to q. (Moving purely across the line of sight,
+    D = 1/γ = 0.44 at β = 0.9 and the body would look dim and red.)"""
+    d = [q[i] - camera[i] for i in range(3)]
+    n = math.sqrt(sum(c * c for c in d))
+    target = (math.sqrt(1 - speed ** 2) - 1) / speed       # u·d for the unit direction u
+    rho, phi = math.hypot(d[0], d[2]) / n, math.atan2(d[2], d[0])
+    for sign in (1, -1):                                   # d_x cos a + d_z sin a = target
+        a = phi + sign * math.acos(target / rho)
+        if math.cos(a) > 0:
+            return [round(speed * math.cos(a), 4), 0.0, round(speed * math.sin(a), 4)]
+    raise ValueError("no such velocity")
+
+
 def penrose_sphere(static=False):
     """A checkered sphere crossing the view at β = 0.9 beside a static twin.
 
@@ -218,20 +234,7 @@ def penrose_sphere(static=False):
     cam = (0.0, 1.5, 7.0)
     r = 1.2
     q_moving = (-1.5, r + 0.05, 0.0)          # where the moving sphere is seen at t_c = 0
-    # unit velocity in the XZ plane with u·d = (1/γ − 1)/β, d the camera ray to q_moving
-    beta_mag = 0.9
-    d = [q_moving[i] - cam[i] for i in range(3)]
-    dn = math.sqrt(sum(c * c for c in d))
-    d = [c / dn for c in d]
-    target = (math.sqrt(1 - beta_mag ** 2) - 1) / beta_mag
-    # solve d_x cos a + d_z sin a = target for the angle a of u = (cos a, 0, sin a)
-    rho, phi = math.hypot(d[0], d[2]), math.atan2(d[2], d[0])
-    a = phi + math.acos(target / rho)
-    beta = [beta_mag * math.cos(a), 0.0, beta_mag * math.sin(a)]
-    if beta[0] < 0:
-        a = phi - math.acos(target / rho)
-        beta = [beta_mag * math.cos(a), 0.0, beta_mag * math.sin(a)]
-    beta = [round(c, 4) for c in beta]
+    beta = unshifted_velocity(q_moving, cam, 0.9)
 
     floor, _ = checker_floor(b, "Floor", 30, 24, 1.0, (0.55, 0.38))
     wall = lambert(b, "Backdrop", value=0.6)
@@ -456,10 +459,213 @@ def bad_files(out):
     write_json(os.path.join(out, "missing_image.gltf"), loader_texture(uri="nothere.png"))
 
 
-DEMOS = {"penrose-sphere": penrose_sphere}
+
+def glow(b, name, rgb, scale=1.0):
+    """Pure emitter with an RGB-upsampled spectrum (D65-based, zero outside 300-830 nm)."""
+    return b.add_material(name, base_color=(0, 0, 0, 1), emissive=tuple(rgb),
+                          terrell={"bsdf": "lambert", "reflectance": 0.0,
+                                   "emission": {"rgb": list(rgb), "scale": scale}})
 
 
-def main():
+def terrell_cube(static=False):
+    """A cube with one colour per face passing the camera at β = 0.9 beside its static twin.
+    Seen moving, it looks rotated (Terrell): the face that trails (−X, green) turns towards
+    the camera and the front face (+Z, white/yellow) is foreshortened, with straight edges
+    slightly bowed. As for penrose-sphere, the faces glow (a body at β = 0.9 is lit from ahead
+    in its frame, and we see its back) and the velocity is tilted so that D = 1 at its centre;
+    the cube is turned about Y so that its own +X axis is the direction of motion."""
+    b = GltfBuilder()
+    # A long lens from far away: the cube spans only a few degrees, so the Doppler factor
+    # varies little across it (D ≈ 0.85 .. 1.2) and the face colours stay readable.
+    cam = (0.0, 4.6, 17.0)
+    size = 1.6
+    q_moving = (-1.45, size / 2 + 0.05, 0.0)
+    beta = unshifted_velocity(q_moving, cam, 0.9)
+    heading = math.atan2(beta[2], beta[0])            # +X of the cube along β
+    turn = quat_axis_angle((0, 1, 0), -heading)
+    floor, _ = checker_floor(b, "Floor", 30, 24, 1.0, (0.55, 0.38))
+    wall = lambert(b, "Backdrop", value=0.6)
+    white = glow(b, "GlowWhite", (0.85, 0.85, 0.85))
+    faces = [glow(b, "GlowRed", (0.9, 0.08, 0.05)),      # +X leading
+             glow(b, "GlowGreen", (0.1, 0.8, 0.1)),      # −X trailing
+             glow(b, "GlowBlue", (0.1, 0.25, 0.95)),     # +Y top
+             glow(b, "GlowCyan", (0.05, 0.6, 0.7)),      # −Y bottom
+             glow(b, "GlowYellow", (0.9, 0.7, 0.05)),    # +Z front
+             glow(b, "GlowMagenta", (0.75, 0.1, 0.7))]   # −Z back
+    cube, _ = checker_cube(b, "Cube", size, faces, white)
+    b.add_node("Floor", mesh=floor)
+    b.add_node("Backdrop", mesh=b.add_mesh("Backdrop", quad((-15, 0, -6), (30, 0, 0), (0, 10, 0)), wall))
+    if static:
+        b.add_node("MovingCube", mesh=cube, translation=list(q_moving), rotation=turn)
+    else:
+        b.add_node("MovingCube", mesh=cube, translation=seen_at(q_moving, beta, cam),
+                   rotation=turn, velocity=beta)
+    b.add_node("StaticCube", mesh=cube, translation=[1.45, size / 2 + 0.05, 0.0], rotation=turn)
+    b.add_node("Lamp", light=b.add_light("Lamp", "point", spectrum={"cie": "D65", "scale": 40.0}),
+               translation=[-1.0, 6.0, 5.0])
+    camera = b.add_camera("Camera", yfov=0.24, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 0.85, 0)))
+    b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.3})
+    return b
+
+
+def arch_flight(static=False):
+    """A row of arches on a checkered ground, flying towards the camera at β = 0.8 (the
+    paper's Fig. 7). The arches AND the ground move, as one rigid body: the paper's
+    flight-through is the world streaming past the camera, i.e. the camera flying through a
+    world at rest; a static ground under moving arches would be a different (and odd) scene,
+    with the ground showing no aberration while the arches on it do.
+
+    The whole world is ONE node whose mesh is laid out in its rest frame with the pivot at the
+    origin, so the camera event (t_c = 0, (0, 1.6, 0)) sits at rest coordinates (0, 1.6, 0)
+    (β·camera = 0): the mesh below is exactly the world as it is at rest around the camera.
+    Seen at t_c = 0, aberration squeezes the whole forward hemisphere of that rest frame into
+    a cone of half-angle 2·atan(sqrt((1−β)/(1+β))) = 37° about the view axis: the arches look
+    far away and crowded towards the centre, and the arch just passed (behind the camera in
+    the rest frame, at 143°) is still in view, swept around the frame. Approaching, they are
+    blue-shifted and bright (the light the camera sees left them at λ_rest = 3 λ), so the sky
+    is a blackbody (defined at all λ) and kept dim.
+    `static`: the same world at rest."""
+    b = GltfBuilder()
+    beta = [0.0, 0.0, 0.8]
+    cam = (0.0, 1.6, 0.0)
+    arch_z = [6.0 - 6.0 * k for k in range(9)]           # rest frame: 6 m behind .. 42 m ahead
+    tones = [(0.72, 0.36, 0.22), (0.78, 0.66, 0.46)]     # terracotta / sandstone
+    mats = [lambert(b, "ArchA", rgb=tones[0]), lambert(b, "ArchB", rgb=tones[1])]
+    arch = box_arch(span=5.0, height=4.8, thickness=0.5, depth=0.8, pillar_width=0.5)
+    groups = [[], []]
+    for k, z in enumerate(arch_z):
+        groups[k % 2].append(transform(arch, translation=(0.0, 0.0, z)))
+    prims = [b.add_primitive(merge(*g), m) for g, m in zip(groups, mats)]
+    ground = grid_plane(20, 120, 10, 60, 0.0, 2.0)
+    ground = transform(ground, translation=(0.0, 0.0, -30.0))
+    parts = partition(ground, lambda u, v: (math.floor(u) + math.floor(v)) % 2, 2)
+    gmats = [lambert(b, "GroundLight", value=0.6), lambert(b, "GroundDark", value=0.3)]
+    prims += [b.add_primitive(g, m) for g, m in zip(parts, gmats)]
+    world = b.add_mesh("World", primitives=prims)
+    b.add_node("World", mesh=world, translation=[0, 0, 0], velocity=None if static else beta)
+    camera = b.add_camera("Camera", yfov=1.0, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 1.9, -10.0)))
+    # a low sun behind the camera's left shoulder (world-static, like the sky)
+    sun = b.add_light("Sun", "directional", spectrum={"blackbody": 5800, "scale": 0.25})
+    b.add_node("Sun", light=sun, **look_at((-4.0, 3.0, 6.0), (0.0, 0.0, 0.0)))
+    b.set_scene(camera="Camera", environment={"blackbody": 9000, "scale": 0.08})
+    return b
+
+
+def disc(radius, segments=32, center=(0, 0, 0)):
+    """Flat disc in the XY plane facing +Z (a triangle fan)."""
+    cx, cy, cz = center
+    pos = [(cx, cy, cz)] + [(cx + radius * math.cos(2 * math.pi * k / segments),
+                              cy + radius * math.sin(2 * math.pi * k / segments), cz)
+                             for k in range(segments)]
+    idx = []
+    for k in range(segments):
+        idx += [0, 1 + k, 1 + (k + 1) % segments]
+    uvs = [(0.5 + (p[0] - cx) / (2 * radius), 0.5 + (p[1] - cy) / (2 * radius)) for p in pos]
+    return {"positions": pos, "normals": [(0.0, 0.0, 1.0)] * len(pos), "uvs": uvs,
+            "indices": idx}
+
+
+def car_headlights(static=False):
+    """A simple car with two emissive headlights coming down a road towards a camera at the
+    roadside at β = 0.6, at dusk (the paper's Fig. 8). The headlights are blackbodies of
+    3000 K in the car's frame; ahead of the car (towards the camera) they are seen with
+    D ≈ 1.9, as blackbodies of ≈ 5800 K, and their light on the road ahead is beamed forward
+    (searchlight effect): the pool of light in front of the car is bluer and far brighter than
+    at rest. The approaching car also looks stretched along the road (its rear is seen as it
+    was earlier, farther away) and its front lit by a sky it sees blue-shifted.
+    The car is ONE node: every part is baked into one rest-frame mesh about one pivot.
+    `static`: the car at rest where it is seen."""
+    b = GltfBuilder()
+    beta = [0.0, 0.0, 0.6]
+    cam = (3.4, 1.25, 8.0)
+    q_car = (0.0, 0.0, -5.0)              # the car's pivot (ground, mid-car) is seen here
+    # constant-reflectance (grey) paint: its colour then comes only from the light and the
+    # Doppler shift, not from how an RGB-upsampled reflectance extrapolates into the infrared
+    paint = lambert(b, "CarPaint", value=0.35)
+    glass = lambert(b, "CabinGlass", rgb=(0.05, 0.06, 0.08))
+    rubber = lambert(b, "Tyre", value=0.04)
+    chrome = lambert(b, "Bumper", value=0.15)
+    lamp = b.add_material("Headlight", base_color=(0, 0, 0, 1), emissive=(1.0, 0.7, 0.4),
+                          terrell={"bsdf": "lambert", "reflectance": 0.0,
+                                   "emission": {"blackbody": 3000, "scale": 50.0}})
+    body = merge(box((1.8, 0.62, 4.2), (0, 0.62, 0)),            # y 0.31 .. 0.93
+                 box((1.66, 0.1, 3.9), (0, 0.98, 0)))
+    cabin = box((1.56, 0.5, 2.1), (0, 1.28, -0.35))
+    bumper = merge(box((1.84, 0.16, 0.14), (0, 0.4, 2.13)), box((1.84, 0.16, 0.14), (0, 0.4, -2.13)))
+    wheel = cylinder(0.34, 0.24, 32)
+    axle_x = quat_axis_angle((0, 0, 1), math.pi / 2)
+    wheels = merge(*[transform(wheel, (sx * 0.84, 0.34, sz * 1.38), axle_x)
+                     for sx in (-1, 1) for sz in (-1, 1)])
+    dip = quat_axis_angle((1, 0, 0), math.radians(15))        # beams dipped 15° to the road
+    lights = merge(*[transform(disc(0.13, 24), (sx * 0.6, 0.72, 2.13), dip) for sx in (-1, 1)])
+    parts = [(body, paint), (cabin, glass), (bumper, chrome), (wheels, rubber), (lights, lamp)]
+    car = b.add_mesh("Car", primitives=[b.add_primitive(g, m) for g, m in parts])
+
+    asphalt = lambert(b, "Asphalt", value=0.12)
+    paint_w = lambert(b, "RoadPaint", value=0.7)
+    verge = lambert(b, "Verge", rgb=(0.10, 0.16, 0.06))
+    b.add_node("Verge", mesh=b.add_mesh("Verge", plane(200, 200, y=-0.002), verge))
+    b.add_node("Road", mesh=b.add_mesh("Road", plane(7.0, 200.0), asphalt))
+    dashes = merge(*[quad((-0.07, 0.002, z + 1.5), (0.14, 0, 0), (0, 0, -3.0))
+                     for z in range(-90, 20, 6)])
+    edges = merge(*[quad((sx * 3.2 - 0.06, 0.002, 30.0), (0.12, 0, 0), (0, 0, -130.0))
+                    for sx in (-1, 1)])
+    b.add_node("Markings", mesh=b.add_mesh("Markings", merge(dashes, edges), paint_w))
+    if static:
+        b.add_node("Car", mesh=car, translation=list(q_car))
+    else:
+        b.add_node("Car", mesh=car, translation=seen_at(q_car, beta, cam), velocity=beta)
+    camera = b.add_camera("Camera", yfov=0.42, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.2, 0.6, -4.0)))
+    b.set_scene(camera="Camera", environment={"blackbody": 12000, "scale": 0.05})
+    return b
+
+
+def doppler_spheres(static=False, betas=(-0.6, -0.3, 0.0, 0.3, 0.6)):
+    """Five identical white spheres (lambert, constant reflectance 0.8) in a row, moving
+    along the camera's view axis: β < 0 receding, β > 0 approaching (velocity +Z, towards the
+    camera), lit by a static blackbody spot light beside the camera and a dim sky.
+    A photon from the lamp (near the camera) that comes back from a sphere has its frequency
+    multiplied by (1 + β)/(1 − β) (the double, "radar" Doppler shift: once into the sphere's
+    frame, once back), so a sphere lit by a blackbody of T looks lit by one of T (1+β)/(1−β):
+    approaching spheres blue and brighter, receding ones red and dimmer.
+    `static`: all spheres at rest where they are seen."""
+    b = GltfBuilder()
+    cam = (0.0, 1.4, 8.0)
+    r = 0.5
+    white = lambert(b, "White", value=0.8)
+    ball = b.add_mesh("Sphere", uv_sphere(r, 48, 24), white)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(40, 40), lambert(b, "Floor", value=0.35)))
+    for k, bz in enumerate(betas):
+        q = ((k - (len(betas) - 1) / 2) * 1.5, r + 0.15, 0.0)
+        name = "Sphere%+.1f" % bz if bz else "Sphere0"
+        beta = [0.0, 0.0, bz]
+        if static or bz == 0:
+            b.add_node(name, mesh=ball, translation=list(q))
+        else:
+            b.add_node(name, mesh=ball, translation=seen_at(q, beta, cam), velocity=beta)
+    spot = b.add_light("Lamp", "spot", inner=0.25, outer=0.45,
+                       spectrum={"blackbody": 5000, "scale": 25.0})
+    b.add_node("Lamp", light=spot, **look_at((0.6, 2.4, 7.6), (0.0, 0.5, 0.0)))
+    camera = b.add_camera("Camera", yfov=0.45, aspect=16 / 9)
+    b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 0.6, 0.0)))
+    b.set_scene(camera="Camera", environment={"blackbody": 6500, "scale": 0.03})
+    return b
+
+DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
+         "arch-flight": arch_flight, "car-headlights": car_headlights,
+         "doppler-spheres": doppler_spheres}
+
+
+def main(argv):
+    if len(argv) == 2 and argv[0] == "--static-twins":
+        # c → ∞ comparisons: every moving body at rest where the camera sees it at t_c = 0
+        os.makedirs(argv[1], exist_ok=True)
+        for name, fn in DEMOS.items():
+            fn(static=True).write(os.path.join(argv[1], name + "-static.gltf"))
+        return
     os.makedirs(TEST_DATA, exist_ok=True)
     default_scene().write(os.path.join(HERE, "default.gltf"))
     for name, fn in DEMOS.items():
@@ -476,4 +682,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

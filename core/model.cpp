@@ -1,0 +1,58 @@
+#include "core/model.h"
+
+#include "core/error.h"
+
+namespace terrell {
+
+ModelSettings ModelSettings::named(const std::string& model) {
+    ModelSettings m;
+    if (model == "lorentz") return m;
+    if (model == "sfarti2009") {
+        m.geometry = GeometryModel::Snapshot;
+        m.doppler = DopplerModel::Paper;
+        return m;
+    }
+    throw InputError("--model: '" + model + "': unknown model (known: lorentz, sfarti2009)");
+}
+
+std::string ModelSettings::modelName() const {
+    if (geometry == GeometryModel::Exact && doppler == DopplerModel::Exact) return "lorentz";
+    if (geometry == GeometryModel::Snapshot && doppler == DopplerModel::Paper) return "sfarti2009";
+    return "custom";
+}
+
+GeometryModel parseGeometryModel(const std::string& option, const std::string& v) {
+    if (v == "exact") return GeometryModel::Exact;
+    if (v == "snapshot") return GeometryModel::Snapshot;
+    if (v == "contracted") return GeometryModel::Contracted;
+    if (v == "galilean") return GeometryModel::Galilean;
+    throw InputError(option + ": '" + v + "': unknown (known: exact, snapshot, contracted, galilean)");
+}
+
+DopplerModel parseDopplerModel(const std::string& option, const std::string& v) {
+    if (v == "exact") return DopplerModel::Exact;
+    if (v == "paper") return DopplerModel::Paper;
+    if (v == "none") return DopplerModel::None;
+    throw InputError(option + ": '" + v + "': unknown (known: exact, paper, none)");
+}
+
+const char* name(GeometryModel m) {
+    switch (m) {
+    case GeometryModel::Exact: return "exact";
+    case GeometryModel::Snapshot: return "snapshot";
+    case GeometryModel::Contracted: return "contracted";
+    case GeometryModel::Galilean: return "galilean";
+    }
+    return "?";
+}
+
+const char* name(DopplerModel m) {
+    switch (m) {
+    case DopplerModel::Exact: return "exact";
+    case DopplerModel::Paper: return "paper";
+    case DopplerModel::None: return "none";
+    }
+    return "?";
+}
+
+}  // namespace terrell

@@ -1,0 +1,359 @@
+// The terrell CLI as a user meets it: the binary (TERRELL_CLI) is run in a child process for a
+// table of bad invocations — each must exit 1 with ONE line on stderr naming the option or key
+// and the value, and write no image — and for a few good ones: a tiny render, `help render`,
+// and bit-identical pixels whatever the thread count. Outputs go to TERRELL_TEST_OUT/cli.
+#include <gtest/gtest.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace terrell {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCli = TERRELL_CLI;
+const std::string kData = TERRELL_TEST_DATA;
+const std::string kOut = std::string(TERRELL_TEST_OUT) + "/cli";
+
+// ---------------------------------------------------------------------------------------
+// Running the binary
+
+struct RunResult {
+    int exitCode = -1;  // -1 when killed by a signal
+    int signal = 0;
+    bool timedOut = false;
+    std::string out, err;
+};
+
+std::string describe(const std::vector<std::string>& args) {
+    std::string s = "terrell";
+    for (const auto& a : args) s += " " + (a.find(' ') == std::string::npos ? a : "'" + a + "'");
+    return s;
+}
+
+// fork/exec with stdout and stderr captured, in kOut, without $OCIO (so the shipped config is
+// the default); killed after timeoutSeconds.
+RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30) {
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e)
+        if (std::strncmp(*e, "OCIO=", 5) != 0) env.emplace_back(*e);
+    std::vector<char*> argv{const_cast<char*>(kCli.c_str())}, envp;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    for (auto& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
+
+    RunResult r;
+    int outPipe[2], errPipe[2];
+    if (pipe(outPipe) != 0 || pipe(errPipe) != 0) {
+        r.err = std::string("pipe: ") + std::strerror(errno);
+        return r;
+    }
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(outPipe[1], 1);
+        dup2(errPipe[1], 2);
+        close(outPipe[0]), close(outPipe[1]), close(errPipe[0]), close(errPipe[1]);
+        if (chdir(kOut.c_str()) != 0) _exit(126);
+        execve(argv[0], argv.data(), envp.data());
+        _exit(127);
+    }
+    close(outPipe[1]);
+    close(errPipe[1]);
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeoutSeconds);
+    pollfd fds[2] = {{outPipe[0], POLLIN, 0}, {errPipe[0], POLLIN, 0}};
+    std::string* sinks[2] = {&r.out, &r.err};
+    int open = 2;
+    while (open > 0) {
+        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                        deadline - std::chrono::steady_clock::now()).count();
+        if (left <= 0) {
+            r.timedOut = true;
+            kill(pid, SIGKILL);
+            break;
+        }
+        if (poll(fds, 2, int(left)) < 0 && errno != EINTR) break;
+        for (int i = 0; i < 2; ++i) {
+            if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            char buf[4096];
+            ssize_t n = read(fds[i].fd, buf, sizeof buf);
+            if (n > 0) {
+                sinks[i]->append(buf, size_t(n));
+            } else {
+                close(fds[i].fd);
+                fds[i].fd = -1;
+                --open;
+            }
+        }
+    }
+    for (auto& f : fds)
+        if (f.fd >= 0) close(f.fd);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    return r;
+}
+
+std::string outFile(const std::string& name) { return kOut + "/" + name; }
+
+std::string safeName(std::string n) {
+    for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return n;
+}
+
+// Files the bad rows need: a text file that is no scene, and a .glb cut short.
+void makeInputs() {
+    fs::create_directories(kOut);
+    std::ofstream(outFile("notes.txt")) << "These are notes, not a glTF scene.\n";
+    std::ifstream in(kData + "/loader_hierarchy.glb", std::ios::binary);
+    std::vector<char> glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(glb.size(), 200u);
+    std::ofstream(outFile("truncated_cli.glb"), std::ios::binary).write(glb.data(), 200);
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad invocations: exit 1, one line on stderr with every part, no image written.
+
+struct BadInvocation {
+    std::string name;
+    std::vector<std::string> args;   // after "render"; {scene} and {out} are substituted
+    std::vector<std::string> parts;  // each must appear in the one stderr line
+    std::string mustNotExist;        // a file that must not be created (besides the -o file)
+};
+
+BadInvocation row(std::string name, std::vector<std::string> args, std::vector<std::string> parts,
+                  std::string mustNotExist = "") {
+    return {std::move(name), std::move(args), std::move(parts), std::move(mustNotExist)};
+}
+
+// Every row renders a 16 x 16, 1 spp image of a tiny scene if it is (wrongly) accepted, so a
+// missing check costs milliseconds, not minutes. Later options override earlier ones.
+const std::vector<std::string> kTiny = {"--width", "16", "--height", "16", "--spp", "1"};
+
+std::vector<BadInvocation> badInvocations() {
+    const std::string furnace = kData + "/furnace_lambert.gltf";
+    std::vector<BadInvocation> rows = {
+        row("spp_zero", {"--spp", "0"}, {"--spp", "0"}),
+        row("spp_not_a_number", {"--spp", "abc"}, {"--spp", "abc"}),
+        row("width_negative", {"--width", "-1"}, {"--width", "-1"}),
+        row("height_zero", {"--height", "0"}, {"--height", "0"}),
+        row("wavelengths_17", {"--wavelengths", "17"}, {"--wavelengths", "17"}),
+        row("max_depth_zero", {"--max-depth", "0"}, {"--max-depth", "0"}),
+        row("velocity_speed_of_light", {"--velocity", "Car=1,0,0"}, {"--velocity", "Car=1,0,0"}),
+        row("velocity_no_equals", {"--velocity", "Car"}, {"--velocity", "Car"}),
+        row("velocity_two_numbers", {"--velocity", "Car=0.1,0.2"}, {"--velocity", "Car=0.1,0.2"}),
+        row("velocity_not_numbers", {"--velocity", "Car=a,b,c"}, {"--velocity", "Car=a,b,c"}),
+        row("velocity_no_such_node", {"--velocity", "Nobody=0.1,0,0"}, {"--velocity", "Nobody"}),
+        row("colorspace_unknown", {"--colorspace", "Nope"}, {"--colorspace", "Nope"}),
+        row("ocio_config_missing", {"--ocio-config", "/nonexistent.ocio"},
+            {"--ocio-config", "/nonexistent.ocio"}),
+        row("aov_unknown", {"--aov", "bogus"}, {"--aov", "bogus"}),
+        row("camera_unknown", {"--camera", "Nope"}, {"--camera", "Nope"}),
+        row("output_not_exr", {"-o", "{out}/out.png"}, {"output", "out.png"}, "{out}/out.png"),
+        // Unwritable output must be refused before rendering: the row asks for 100000 spp at
+        // 256 x 256, which would run for many minutes, so a quick exit 1 shows the order.
+        row("output_unwritable",
+            {"--width", "256", "--height", "256", "--spp", "100000", "-o", "/nonexistent-dir/x.exr"},
+            {"output", "/nonexistent-dir/x.exr"}, "/nonexistent-dir/x.exr"),
+        row("unknown_option", {"--frobnicate", "3"}, {"--frobnicate"}),
+        row("missing_value", {"--spp"}, {"--spp", "missing"}),
+    };
+    for (auto& r : rows) r.args.insert(r.args.begin(), furnace);
+    rows.push_back(row("scene_missing", {kData + "/no_such_scene.gltf"}, {"no_such_scene.gltf"}));
+    rows.push_back(row("scene_not_gltf", {"{out}/notes.txt"}, {"notes.txt"}));
+    rows.push_back(row("scene_truncated_glb", {"{out}/truncated_cli.glb"}, {"truncated_cli.glb"}));
+    rows.push_back(row("no_scene", {"--spp", "2"}, {"no scene"}));
+    return rows;
+}
+
+// One row per file in tests/data/bad/ (the loader's table): exit 1, one line naming the file.
+std::vector<BadInvocation> badSceneFiles() {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(kData + "/bad"))
+        if (e.is_regular_file()) files.push_back(e.path().filename().string());
+    std::sort(files.begin(), files.end());
+    std::vector<BadInvocation> rows;
+    for (const auto& f : files) rows.push_back(row(f, {kData + "/bad/" + f}, {f}));
+    return rows;
+}
+
+std::string substitute(std::string s) {
+    for (size_t at; (at = s.find("{out}")) != std::string::npos;) s.replace(at, 5, kOut);
+    return s;
+}
+
+void checkBadInvocation(const BadInvocation& row) {
+    makeInputs();
+    const std::string exr = outFile("bad_" + safeName(row.name) + ".exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", "-o", exr};
+    args.insert(args.end(), kTiny.begin(), kTiny.end());
+    for (const auto& a : row.args) args.push_back(substitute(a));
+    const std::string mustNotExist = substitute(row.mustNotExist);
+    if (!mustNotExist.empty()) fs::remove(mustNotExist);
+
+    RunResult r = runCli(args);
+    SCOPED_TRACE(describe(args) + "\nstderr: " + r.err);
+    ASSERT_FALSE(r.timedOut) << "still running after 30 s (the bad option was not refused)";
+    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal;
+    EXPECT_EQ(r.exitCode, 1) << "exit status";
+    ASSERT_FALSE(r.err.empty()) << "nothing on stderr";
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr is not one line";
+    EXPECT_EQ(r.err.back(), '\n');
+    EXPECT_EQ(r.err.rfind("terrell: error: ", 0), 0u) << "does not start with 'terrell: error: '";
+    for (const auto& part : row.parts) {
+        EXPECT_NE(r.err.find(substitute(part)), std::string::npos)
+            << "expected \"" << part << "\" in the message";
+    }
+    EXPECT_FALSE(fs::exists(exr)) << exr << " was written";
+    if (!mustNotExist.empty()) {
+        EXPECT_FALSE(fs::exists(mustNotExist)) << mustNotExist << " was written";
+    }
+}
+
+void PrintTo(const BadInvocation& row, std::ostream* os) { *os << row.name; }
+
+class CliBadInvocation : public ::testing::TestWithParam<BadInvocation> {};
+TEST_P(CliBadInvocation, ExitsOneWithOneLineNamingOptionAndValue) { checkBadInvocation(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadInvocation, ::testing::ValuesIn(badInvocations()),
+                         [](const auto& info) { return info.param.name; });
+
+class CliBadSceneFile : public ::testing::TestWithParam<BadInvocation> {};
+TEST_P(CliBadSceneFile, ExitsOneWithOneLineNamingTheFile) { checkBadInvocation(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadSceneFile, ::testing::ValuesIn(badSceneFiles()),
+                         [](const auto& info) { return safeName(info.param.name); });
+
+// ---------------------------------------------------------------------------------------
+// Good invocations
+
+TEST(CliRender, TinyFurnaceRenderExitsZeroAndWritesTheExr) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("furnace_tiny.exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr,
+                                     "--width", "16", "--height", "16", "--spp", "2"};
+    RunResult r = runCli(args);
+    ASSERT_FALSE(r.timedOut) << describe(args);
+    EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    ASSERT_TRUE(fs::exists(exr)) << describe(args);
+    Imf::InputFile in(exr.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    EXPECT_EQ(dw.max.x - dw.min.x + 1, 16);
+    EXPECT_EQ(dw.max.y - dw.min.y + 1, 16);
+    for (const char* c : {"R", "G", "B"}) EXPECT_NE(in.header().channels().findChannel(c), nullptr) << c;
+    // The summary is the last stderr line and names the file written.
+    EXPECT_NE(r.err.find("furnace_tiny.exr"), std::string::npos) << r.err;
+}
+
+TEST(CliHelp, HelpRenderExitsZeroAndListsTheOptions) {
+    RunResult r = runCli({"help", "render"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("usage: terrell render"), std::string::npos) << r.out;
+    for (const char* opt : {"--spp", "--width", "--height", "--wavelengths", "--max-depth", "--seed",
+                            "--threads", "--camera", "--velocity", "--colorspace", "--ocio-config",
+                            "--aov", "--output", "--preview"})
+        EXPECT_NE(r.out.find(opt), std::string::npos) << "help render does not mention " << opt;
+}
+
+std::vector<char> fileBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every channel, read as 32-bit float, in one vector per channel (name order).
+std::vector<std::pair<std::string, std::vector<float>>> readChannels(const std::string& path) {
+    Imf::InputFile in(path.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    std::vector<std::pair<std::string, std::vector<float>>> out;
+    for (auto c = in.header().channels().begin(); c != in.header().channels().end(); ++c)
+        out.emplace_back(c.name(), std::vector<float>(size_t(w) * size_t(h)));
+    Imf::FrameBuffer fb;
+    for (auto& [name, data] : out) {
+        char* base = reinterpret_cast<char*>(data.data()) -
+                     (size_t(dw.min.x) + size_t(dw.min.y) * size_t(w)) * sizeof(float);
+        fb.insert(name.c_str(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * size_t(w)));
+    }
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    return out;
+}
+
+// Zeroes the value of the double attribute NAME in an EXR header held in memory (attribute
+// layout: name\0 type\0 int32 size, value).
+void maskDoubleAttribute(std::vector<char>& exr, const std::string& name) {
+    const std::string key = name + std::string("\0double\0", 8);
+    auto at = std::search(exr.begin(), exr.end(), key.begin(), key.end());
+    if (at == exr.end()) return;
+    size_t value = size_t(at - exr.begin()) + key.size() + 4;
+    if (value + 8 <= exr.size()) std::fill(exr.begin() + value, exr.begin() + value + 8, 0);
+}
+
+TEST(CliDeterminism, SameSeedGivesIdenticalImageWithOneOrTwoThreads) {
+    fs::create_directories(kOut);
+    std::string files[2];
+    for (int t = 1; t <= 2; ++t) {
+        files[t - 1] = outFile("cornell_threads" + std::to_string(t) + ".exr");
+        fs::remove(files[t - 1]);
+        std::vector<std::string> args = {"render", kData + "/cornell.gltf", "-o", files[t - 1],
+                                         "--width", "32", "--height", "32", "--spp", "4",
+                                         "--seed", "3", "--threads", std::to_string(t), "-q",
+                                         "--aov", "alpha,depth,normal,object,doppler,time"};
+        RunResult r = runCli(args);
+        ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        ASSERT_TRUE(fs::exists(files[t - 1]));
+    }
+    std::vector<char> bytes[2] = {fileBytes(files[0]), fileBytes(files[1])};
+    if (bytes[0] == bytes[1]) {
+        RecordProperty("compared", "file bytes");
+        return;
+    }
+    // The header carries the wall-clock terrell:renderSeconds; blank its 8-byte value and the
+    // files must then be identical byte for byte.
+    for (auto& b : bytes) maskDoubleAttribute(b, "terrell:renderSeconds");
+    if (bytes[0] == bytes[1]) {
+        RecordProperty("compared", "file bytes, except the value of terrell:renderSeconds");
+        return;
+    }
+    // Something else differs: say whether it is the pixels.
+    ADD_FAILURE() << "the EXR files differ in more than terrell:renderSeconds";
+    auto a = readChannels(files[0]), b = readChannels(files[1]);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t c = 0; c < a.size(); ++c) {
+        ASSERT_EQ(a[c].first, b[c].first);
+        ASSERT_EQ(a[c].second.size(), b[c].second.size());
+        size_t differing = 0, first = 0;
+        for (size_t i = 0; i < a[c].second.size(); ++i)
+            if (std::memcmp(&a[c].second[i], &b[c].second[i], sizeof(float)) != 0 && !differing++)
+                first = i;
+        EXPECT_EQ(differing, 0u) << "channel " << a[c].first << ": " << differing
+                                 << " pixels differ, first at index " << first << " ("
+                                 << a[c].second[first] << " vs " << b[c].second[first] << ")";
+    }
+}
+
+}  // namespace
+}  // namespace terrell
