@@ -39,13 +39,25 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
     std::mutex progressMutex;
     auto lastReport = std::chrono::steady_clock::now();
 
+    // A signal (cancel) or the time limit stops the render between tiles; the pixels keep
+    // what they received, so the image stays valid with fewer samples.
+    // The time limit never cuts the first pass, so a timed render is always a whole image.
+    std::atomic<bool> outOfTime{false};
     int firstSample = 0;
+    auto stopped = [&]() {
+        if (cancel && cancel->load()) return true;
+        if (settings.timeLimit > 0 && firstSample > 0 && !outOfTime.load() &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+                settings.timeLimit)
+            outOfTime = true;
+        return outOfTime.load();
+    };
     for (int passSpp : passes) {
-        if (cancel && cancel->load()) break;
+        if (stopped()) break;
         tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
             Counters& c = counters.local();
             for (int tile = r.begin(); tile != r.end(); ++tile) {
-                if (cancel && cancel->load()) return;
+                if (stopped()) return;
                 int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
                 for (int y = y0; y < std::min(y0 + kTile, h); ++y)
                     for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
@@ -90,7 +102,7 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
                 }
             }
         });
-        if (cancel && cancel->load()) break;
+        if (stopped()) break;
         firstSample += passSpp;
         stats.sppCompleted = firstSample;
     }
@@ -102,6 +114,7 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
         stats.smearedPixels += c.smeared;
     }
     stats.cancelled = cancel && cancel->load();
+    stats.timedOut = outOfTime.load();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return stats;
 }

@@ -13,6 +13,7 @@ namespace terrell {
 
 struct RenderSettings {
     int spp = 16;
+    double timeLimit = 0;  // seconds; 0 = none. The render stops between tiles when it is up.
     int wavelengths = 4;
     uint64_t seed = 0;
     IntegratorSettings integrator;
@@ -26,7 +27,8 @@ struct RenderStats {
     uint64_t nonFiniteSamples = 0; // NaN/Inf estimates: counted, written as zero
     uint64_t lostPixels = 0;       // snapshot: a moving body on the ray, no snapshot accepted
     uint64_t smearedPixels = 0;    // snapshot: hits accepted on more than one snapshot
-    bool cancelled = false;
+    bool cancelled = false;        // stopped by the caller's flag (a signal)
+    bool timedOut = false;         // stopped by the time limit
 };
 
 // fraction in [0,1]; called from worker threads, serialised, at most every few ms.

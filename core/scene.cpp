@@ -1,19 +1,36 @@
 #include "core/scene.h"
 
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "core/sfarti2009.h"
 #include "core/texture.h"
 
 namespace terrell {
 
 namespace {
-void embreeError(void*, RTCError code, const char* message) {
-    // Reported by throwing from the build calls below; keep the last message for the text.
-    (void)code;
-    (void)message;
+// Embree reports errors and asks permission for every allocation through these callbacks;
+// the scene turns what they recorded into exceptions after each build step.
+void onEmbreeError(void* user, RTCError code, const char* message) {
+    auto* m = static_cast<Scene::BuildMonitor*>(user);
+    std::lock_guard<std::mutex> lock(m->mutex);
+    if (m->error.empty())
+        m->error = std::string(message ? message : "unknown error") + " (code " +
+                   std::to_string(int(code)) + ")";
+}
+
+bool onEmbreeMemory(void* user, ssize_t bytes, bool post) {
+    auto* m = static_cast<Scene::BuildMonitor*>(user);
+    long long total = m->bytes += bytes;
+    if (bytes > 0 && !post && m->limit > 0 && total > m->limit) {
+        m->bytes -= bytes;  // the allocation is refused, so it is not counted
+        m->exceeded = true;
+        return false;
+    }
+    return true;
 }
 
 double triangleArea(const RestMesh& m, int prim) {
@@ -23,10 +40,34 @@ double triangleArea(const RestMesh& m, int prim) {
 }
 }  // namespace
 
-Scene::Scene(SceneDesc desc, GeometryModel geometry) : desc_(std::move(desc)), geometry_(geometry) {
+void Scene::BuildMonitor::check() const {
+    if (exceeded)
+        throw InputError("memory limit of " + std::to_string(limit >> 20) +
+                         " MiB exceeded while building the scene (mesh data and BVHs)");
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!error.empty()) throw std::runtime_error("Embree: " + error);
+}
+
+Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
+    : desc_(std::move(desc)), geometry_(geometry), monitor_(std::make_unique<BuildMonitor>()) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
-    rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+    rtcSetDeviceErrorFunction(device_, onEmbreeError, monitor_.get());
+    if (memoryLimit > 0) {
+        monitor_->limit = (long long)memoryLimit;
+        // Our own copy of the meshes counts against the limit as well as Embree's buffers.
+        long long own = 0;
+        for (const auto& m : desc_.meshes)
+            own += (long long)(m.positions.size() + m.normals.size() + m.tangents.size() +
+                               m.uvs.size()) * sizeof(float) +
+                   (long long)m.indices.size() * sizeof(uint32_t);
+        monitor_->bytes = own;
+        if (own > monitor_->limit) {
+            monitor_->exceeded = true;
+            monitor_->check();
+        }
+        rtcSetDeviceMemoryMonitorFunction(device_, onEmbreeMemory, monitor_.get());
+    }
 
     // Colour textures are decoded from sRGB once; which ones are colour is the materials' say.
     std::vector<bool> isColour(desc_.textures.size(), false);
@@ -86,7 +127,13 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry) : desc_(std::move(desc)), g
         m.indices = std::move(d.indices);
         triangleCount_ += m.indices.size() / 3;
         meshes_.push_back(std::move(m));
-        groups_[g].addMesh(device_, meshes_.back().positions, meshes_.back().indices, int(mi));
+        try {
+            groups_[g].addMesh(device_, meshes_.back().positions, meshes_.back().indices, int(mi));
+        } catch (const std::runtime_error&) {
+            monitor_->check();  // a refused allocation is the memory limit's to report
+            throw;
+        }
+        monitor_->check();
         if (geometry == GeometryModel::Snapshot) {
             // The exact model's rest-frame BVHs as a reference: what the snapshots should
             // have shown, for the share of pixels that lost their hit.
@@ -101,6 +148,7 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry) : desc_(std::move(desc)), g
     desc_.meshes.clear();  // moved into meshes_
     for (auto& g : groups_) g.commit();
     for (auto& g : referenceGroups_) g.commit();
+    monitor_->check();
     if (!meshes_.empty()) {
         center_ = (lo + hi) * 0.5;
         radius_ = std::max(1e-3, 0.5 * length(hi - lo));

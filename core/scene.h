@@ -3,6 +3,9 @@
 #pragma once
 #include <embree3/rtcore.h>
 
+#include <atomic>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -18,7 +21,10 @@ public:
     // The geometry model decides the shape each group's BVH holds: the rest shape (exact),
     // the Lorentz-contracted shape about each pivot (snapshot, contracted) or the authored
     // shape (galilean); the non-exact BVHs are world-frame shapes at t = 0, moved by β t.
-    explicit Scene(SceneDesc desc, GeometryModel geometry = GeometryModel::Exact);
+    // memoryLimit (bytes, 0 = none) bounds the mesh data and Embree's allocations together;
+    // exceeding it throws InputError.
+    explicit Scene(SceneDesc desc, GeometryModel geometry = GeometryModel::Exact,
+                   size_t memoryLimit = 0);
     ~Scene();
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
@@ -53,9 +59,20 @@ public:
     bool hasMotion() const;
     GeometryModel geometry() const { return geometry_; }
 
+    // What Embree's callbacks record while the scene is built.
+    struct BuildMonitor {
+        std::atomic<long long> bytes{0};
+        long long limit = 0;
+        std::atomic<bool> exceeded{false};
+        mutable std::mutex mutex;
+        std::string error;
+        void check() const;  // throws what was recorded
+    };
+
 private:
     SceneDesc desc_;
     GeometryModel geometry_;
+    std::unique_ptr<BuildMonitor> monitor_;  // outlives the device that calls into it
     RTCDevice device_ = nullptr;
     std::vector<RestMesh> meshes_;
     std::vector<VelocityGroup> groups_, referenceGroups_;

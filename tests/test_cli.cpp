@@ -124,14 +124,23 @@ std::string safeName(std::string n) {
     return n;
 }
 
+// Writes a file atomically (temp name, then rename), so CTest's parallel processes never
+// read another's half-written copy.
+void writeAtomically(const std::string& path, const char* data, size_t size) {
+    const std::string tmp = path + ".tmp" + std::to_string(getpid());
+    std::ofstream(tmp, std::ios::binary).write(data, std::streamsize(size));
+    fs::rename(tmp, path);
+}
+
 // Files the bad rows need: a text file that is no scene, and a .glb cut short.
 void makeInputs() {
     fs::create_directories(kOut);
-    std::ofstream(outFile("notes.txt")) << "These are notes, not a glTF scene.\n";
+    const std::string notes = "These are notes, not a glTF scene.\n";
+    writeAtomically(outFile("notes.txt"), notes.data(), notes.size());
     std::ifstream in(kData + "/loader_hierarchy.glb", std::ios::binary);
     std::vector<char> glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     ASSERT_GT(glb.size(), 200u);
-    std::ofstream(outFile("truncated_cli.glb"), std::ios::binary).write(glb.data(), 200);
+    writeAtomically(outFile("truncated_cli.glb"), glb.data(), 200);
 }
 
 // ---------------------------------------------------------------------------------------

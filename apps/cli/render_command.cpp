@@ -2,6 +2,8 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -72,17 +74,30 @@ const char* const kRenderHelp =
     "                           leaves holes, larger smears)\n"
     "  --max-slices N           cap on the number of snapshots (default 2048; a warning says when hit)\n"
     "\n"
+    "limits and safety:\n"
+    "  --time-limit SECONDS     stop after this long (the first pass always completes) and write\n"
+    "                           the image with the samples it has; its spp is in the metadata\n"
+    "  --max-memory MIB         refuse scenes whose mesh data and BVHs need more than MIB MiB\n"
+    "  --allow-external-files   allow buffer, image and spectrum URIs outside the scene's folder\n"
+    "  Ctrl-C (SIGINT) or SIGTERM stops the render and writes the partial image (exit status 130).\n"
+    "\n"
     "  -q, --quiet              no progress bar and no summary\n"
     "  -h, --help               this text\n"
     "\n"
-    "Exit status: 0 on success, 1 for a bad scene, option or file (one line on stderr says which).\n";
+    "Exit status: 0 on success, 1 for a bad scene, option or file (one line on stderr says which),\n"
+    "130 when interrupted.\n";
 
 namespace {
+
+// SIGINT/SIGTERM stop the render between tiles; what was rendered is written (exit 130).
+std::atomic<bool> interrupted{false};
+extern "C" void onSignal(int) { interrupted.store(true); }
 
 struct RenderOptions {
     std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
     AovSet aovs;
     bool half = false, quiet = false;
+    size_t maxMemory = 0;  // bytes
     int width = 0, height = 0, threads = 0, frames = 1;
     double time = 0, frameDt = 0;
     LoadOptions load;
@@ -135,6 +150,13 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else if (arg == "--frame-dt") o.frameDt = parseDouble(arg, a.value(arg));
         else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
+        else if (arg == "--allow-external-files") o.load.allowExternalFiles = true;
+        else if (arg == "--time-limit") {
+            o.settings.timeLimit = parseDouble(arg, a.value(arg));
+            if (!(o.settings.timeLimit > 0))
+                throw InputError(arg + ": '" + std::to_string(o.settings.timeLimit) + "': must be > 0 seconds");
+        } else if (arg == "--max-memory")
+            o.maxMemory = size_t(parseInt(arg, a.value(arg), 1, 1 << 24)) << 20;
         else if (!arg.empty() && arg[0] == '-')
             throw InputError(arg + ": unknown option (see 'terrell help render')");
         else if (o.scene.empty()) o.scene = arg;
@@ -204,6 +226,9 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
     out.ints["terrell:maxDepth"] = o.settings.integrator.maxDepth;
     out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
     out.ints["terrell:frame"] = frame;
+    out.ints["terrell:sppRequested"] = o.settings.spp;
+    out.ints["terrell:interrupted"] = stats.cancelled ? 1 : 0;
+    out.ints["terrell:timeLimited"] = stats.timedOut ? 1 : 0;
     out.doubles["terrell:renderSeconds"] = stats.seconds;
     out.doubles["terrell:cameraTime"] = time;
     out.ints["terrell:velocityGroups"] = int(scene.groups().size());
@@ -269,6 +294,8 @@ int renderCommand(const std::vector<std::string>& argv) {
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                         size_t(o.threads));
 
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
     // Everything that can fail on input fails before the render starts.
     checkWritable(frameName(o.output, 0, o.frames));
     if (!o.preview.empty()) checkWritable(frameName(o.preview, 0, o.frames));
@@ -282,7 +309,14 @@ int renderCommand(const std::vector<std::string>& argv) {
     resolveResolution(camDesc, &o.width, &o.height);
 
     auto t0 = std::chrono::steady_clock::now();
-    Scene scene(std::move(desc), o.settings.integrator.model.geometry);
+    std::unique_ptr<Scene> built;
+    try {
+        built = std::make_unique<Scene>(std::move(desc), o.settings.integrator.model.geometry,
+                                        o.maxMemory);
+    } catch (const InputError& e) {
+        throw InputError(o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20) + ": " + e.what());
+    }
+    const Scene& scene = *built;
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (o.settings.integrator.model.geometry == GeometryModel::Snapshot && !o.quiet) {
         VisibilityQuery q(scene, o.settings.integrator.model, o.time);
@@ -308,7 +342,8 @@ int renderCommand(const std::vector<std::string>& argv) {
                                                    std::to_string(o.frames)
                                              : "render";
             ProgressBar bar(label, o.quiet);
-            stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); });
+            stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); },
+                           &interrupted);
         }
         ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time,
                                     VisibilityQuery(scene, o.settings.integrator.model, time));
@@ -322,8 +357,18 @@ int renderCommand(const std::vector<std::string>& argv) {
         total.sppCompleted = stats.sppCompleted;
         total.lostPixels += stats.lostPixels;
         total.smearedPixels += stats.smearedPixels;
+        total.timedOut = total.timedOut || stats.timedOut;
+        if (stats.cancelled) {
+            total.cancelled = true;
+            break;  // the partial frame is written; no further frames
+        }
     }
     if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written);
+    if (total.cancelled) {
+        std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
+                     total.sppCompleted);
+        return 130;
+    }
     return 0;
 }
 

@@ -2,10 +2,19 @@
 """Builds the shipped scenes and the loader's test data with gltf_builder.py.
 
     python3 data/scenes/make_scenes.py        (from anywhere; paths are relative to the repo)
+    python3 data/scenes/make_scenes.py --static-twins DIR
+                                              only writes DIR/<demo>-static.gltf: each demo
+                                              with its moving bodies at rest where they are
+                                              seen at t_c = 0 (the c → ∞ picture, to compare)
 
 Writes
     data/scenes/default.gltf              newcomer's static scene (lambert, mirror, glass, gold,
                                           blackbody area light, sky, camera "Camera")
+    data/scenes/penrose-sphere.gltf       demo: checkered sphere at β = 0.9 + static twin
+    data/scenes/terrell-cube.gltf         demo: coloured cube at β = 0.9 + static twin
+    data/scenes/arch-flight.gltf          demo: arches and ground flying at the camera, β = 0.8
+    data/scenes/car-headlights.gltf       demo: car with emissive headlights at β = 0.6, dusk
+    data/scenes/doppler-spheres.gltf      demo: white spheres at β = −0.4 .. +0.4 along the view
     tests/data/furnace_lambert.gltf       closed lambert sphere (0.8) in a uniform sky of 1
     tests/data/furnace_mirror.gltf        the same sphere as a perfect mirror
     tests/data/cornell.gltf               tiny Cornell-like box: emissive ceiling quad + point light
@@ -584,7 +593,7 @@ def car_headlights(static=False):
     # constant-reflectance (grey) paint: its colour then comes only from the light and the
     # Doppler shift, not from how an RGB-upsampled reflectance extrapolates into the infrared
     paint = lambert(b, "CarPaint", value=0.35)
-    glass = lambert(b, "CabinGlass", rgb=(0.05, 0.06, 0.08))
+    glass = lambert(b, "CabinGlass", value=0.06)
     rubber = lambert(b, "Tyre", value=0.04)
     chrome = lambert(b, "Bumper", value=0.15)
     lamp = b.add_material("Headlight", base_color=(0, 0, 0, 1), emissive=(1.0, 0.7, 0.4),
@@ -623,36 +632,41 @@ def car_headlights(static=False):
     return b
 
 
-def doppler_spheres(static=False, betas=(-0.6, -0.3, 0.0, 0.3, 0.6)):
+def doppler_spheres(static=False, betas=(-0.4, -0.2, 0.0, 0.2, 0.4)):
     """Five identical white spheres (lambert, constant reflectance 0.8) in a row, moving
     along the camera's view axis: β < 0 receding, β > 0 approaching (velocity +Z, towards the
-    camera), lit by a static blackbody spot light beside the camera and a dim sky.
-    A photon from the lamp (near the camera) that comes back from a sphere has its frequency
-    multiplied by (1 + β)/(1 − β) (the double, "radar" Doppler shift: once into the sphere's
-    frame, once back), so a sphere lit by a blackbody of T looks lit by one of T (1+β)/(1−β):
-    approaching spheres blue and brighter, receding ones red and dimmer.
+    camera), under a static blackbody lamp straight above the row and a dim sky.
+    The lamp's photon arrives in a sphere's frame blue-shifted by γ (it travels across β) and
+    leaves towards the camera with D = 1/(γ (1 − β)), so a sphere lit by a blackbody of T
+    looks lit by one of T / (1 − β): approaching spheres blue and brighter, receding ones
+    red and dimmer: 4600 K .. 10800 K for a 6500 K lamp, radiance at 550 nm × 0.2 .. × 5.
+    (A lamp beside the camera would give the radar factor (1 + β)/(1 − β) instead; and at
+    β = ±0.6 the range is × 0.09 .. × 14 even from above: no un-tone-mapped exposure shows
+    both ends.) Aberration moves the lamp forward in each sphere's frame as well:
+    approaching spheres are lit more from the camera's side, receding ones more from behind.
     `static`: all spheres at rest where they are seen."""
     b = GltfBuilder()
-    cam = (0.0, 1.4, 8.0)
+    cam = (0.0, 1.5, 9.0)
     r = 0.5
     white = lambert(b, "White", value=0.8)
     ball = b.add_mesh("Sphere", uv_sphere(r, 48, 24), white)
     b.add_node("Floor", mesh=b.add_mesh("Floor", plane(40, 40), lambert(b, "Floor", value=0.35)))
     for k, bz in enumerate(betas):
-        q = ((k - (len(betas) - 1) / 2) * 1.5, r + 0.15, 0.0)
-        name = "Sphere%+.1f" % bz if bz else "Sphere0"
+        q = ((k - (len(betas) - 1) / 2) * 1.4, r + 0.15, 0.0)
+        name = "Sphere%+.1f" % bz if bz else "Sphere0"     # e.g. "Sphere-0.4"
         beta = [0.0, 0.0, bz]
         if static or bz == 0:
             b.add_node(name, mesh=ball, translation=list(q))
         else:
             b.add_node(name, mesh=ball, translation=seen_at(q, beta, cam), velocity=beta)
-    spot = b.add_light("Lamp", "spot", inner=0.25, outer=0.45,
-                       spectrum={"blackbody": 5000, "scale": 25.0})
-    b.add_node("Lamp", light=spot, **look_at((0.6, 2.4, 7.6), (0.0, 0.5, 0.0)))
-    camera = b.add_camera("Camera", yfov=0.45, aspect=16 / 9)
+    spot = b.add_light("Lamp", "spot", inner=0.6, outer=0.9,
+                       spectrum={"blackbody": 6500, "scale": 30.0})
+    b.add_node("Lamp", light=spot, **look_at((0.0, 5.0, 2.0), (0.0, 0.0, 0.0), up=(0, 0, -1)))
+    camera = b.add_camera("Camera", yfov=0.42, aspect=16 / 9)
     b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 0.6, 0.0)))
-    b.set_scene(camera="Camera", environment={"blackbody": 6500, "scale": 0.03})
+    b.set_scene(camera="Camera", environment={"blackbody": 6500, "scale": 0.02})
     return b
+
 
 DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
          "arch-flight": arch_flight, "car-headlights": car_headlights,
