@@ -10,6 +10,7 @@ endif()
 
 option(TERRELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TERRELL_TESTS "Build the test suite" ON)
+option(TERRELL_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang only)" OFF)
 
 # Every dependency comes from Debian 12 (see README.md and ../shared/debian12-notes.md).
 find_package(embree 3 CONFIG REQUIRED)
@@ -77,4 +78,8 @@ if(TERRELL_TESTS)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600)
+endif()
+
+if(TERRELL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,12 +1,16 @@
 # Two commands for a fresh Debian 12 machine: `make render` and `make test` (README.md).
-BUILD ?= build
+BUILD       ?= build
+ASAN_BUILD  ?= build-asan
+FUZZ_BUILD  ?= build-fuzz
+FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
-         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev
-SCENE ?= data/scenes/default.gltf
+         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev \
+         clang-14 libclang-rt-14-dev
+SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
-.PHONY: setup configure build render test clean
+.PHONY: setup configure build render check test test-sanitize fuzz bench clean
 
 # Installs missing Debian packages when run as root; otherwise prints the exact line and stops.
 setup:
@@ -31,8 +35,25 @@ render: build
 	@mkdir -p out
 	$(TERRELL) render $(SCENE) -o out/default.exr --preview out/default.png
 
-test: build
+# The Release suite alone (a minute or two): what to run while developing.
+check: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# Everything CI runs: the Release suite, the suite again under AddressSanitizer and
+# UndefinedBehaviorSanitizer, and the scene-loader fuzzer for FUZZ_SECONDS.
+test: check test-sanitize fuzz
+
+test-sanitize: setup
+	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRELL_SANITIZE=ON
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+fuzz: setup
+	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+bench: build
+	$(TERRELL) bench $(SCENE)
+
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) out

@@ -65,7 +65,7 @@ struct MeshDesc {
     std::string nodeName;
     int material = -1;        // into SceneDesc::materials; -1 = glTF default material
     Vec3 velocity;            // β in world axes, |β| < 1 (inherited or from --velocity)
-    Vec3 pivot;               // translation of the node's world matrix
+    Vec3 pivot;               // world translation of the node that sets the velocity (the body's pivot)
     std::vector<float> positions;   // xyz per vertex, world axes
     std::vector<float> normals;     // xyz per vertex, or empty (flat shading)
     std::vector<float> tangents;    // xyzw per vertex, or empty

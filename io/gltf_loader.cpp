@@ -328,7 +328,7 @@ private:
                           const std::string& path);
     int loadTexture(int index, const std::string& path);
     void walkScene();
-    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity);
+    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot);
     void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                   const std::string& path);
     void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
@@ -1145,13 +1145,17 @@ void Loader::walkScene() {
             if (!isChild[i]) roots.push_back(int(i));
     }
 
+    // A body is the subtree below the node that sets its velocity: all of it is authored as
+    // one rest-frame shape, and its pivot event is that node's (physics.md 2). Children that
+    // inherit the velocity inherit the pivot too, so a multi-node body stays rigid.
     struct Item {
         int node;
         Mat4 parent;
         Vec3 velocity;
+        Vec3 pivot;
     };
     std::vector<Item> stack;
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Mat4(), Vec3()});
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Mat4(), Vec3(), Vec3()});
     std::vector<char> visited(nn, 0);
     while (!stack.empty()) {
         Item item = stack.back();
@@ -1163,9 +1167,10 @@ void Loader::walkScene() {
         const auto& n = model_.nodes[i];
         const Mat4 world = item.parent * localMatrix(i);
         Vec3 beta = item.velocity;
-        nodeVelocity(i, &beta);
+        Vec3 pivot = item.pivot;
+        if (nodeVelocity(i, &beta) || lengthSquared(beta) == 0) pivot = world.translation();
 
-        if (n.mesh >= 0) addMesh(int(i), world, beta);
+        if (n.mesh >= 0) addMesh(int(i), world, beta, pivot);
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
         if (n.camera >= 0) addCamera(int(i), world, beta);
         auto le = n.extensions.find("KHR_lights_punctual");
@@ -1181,13 +1186,13 @@ void Loader::walkScene() {
                 warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
         if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
         for (auto c = n.children.rbegin(); c != n.children.rend(); ++c)
-            stack.push_back({*c, world, beta});
+            stack.push_back({*c, world, beta, pivot});
     }
 
     if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
 }
 
-void Loader::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity) {
+void Loader::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot) {
     const auto& node = model_.nodes[size_t(nodeIndex)];
     if (size_t(node.mesh) >= model_.meshes.size())
         fail(nodePath(size_t(nodeIndex)) + ".mesh", std::to_string(node.mesh) + ": no such mesh");
@@ -1233,7 +1238,7 @@ void Loader::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity) {
         d.nodeName = node.name;
         d.material = prim.material;
         d.velocity = velocity;
-        d.pivot = world.translation();
+        d.pivot = pivot;
 
         AccessorData pos = readAccessor(posIndex, pp + ".attributes.POSITION", false);
         if (pos.components != 3) fail(indexed("accessors", size_t(posIndex), model_.accessors[size_t(posIndex)].name) + ".type", "POSITION must be VEC3");

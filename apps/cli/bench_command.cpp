@@ -1,6 +1,9 @@
-// terrell bench: throughput of our light-cone query and of the full path tracer against bare
-// Embree traversal of the very same rays, measured in one run and reported as ratios (these
-// machines are noisy; absolute numbers are only indicative).
+// terrell bench: throughput measured in one run and reported as ratios (these machines are
+// noisy; absolute numbers are only indicative):
+//   1. bare Embree traversal of the primary rays against our visibility query of the same rays;
+//   2. the full path tracer, static scene against moving, exact model against the paper's;
+//   3. for a moving scene, the paper's snapshot fusion over a range of δ: time against accuracy
+//      (alpha coverage error against the exact silhouette) and its holes and smear.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -23,21 +26,39 @@ namespace terrell::cli {
 const char* const kBenchHelp =
     "usage: terrell bench SCENE.gltf|.glb [options]\n"
     "\n"
-    "Traces the same primary rays three ways in one run and prints throughput and ratios:\n"
-    "  embree   bare rtcIntersect1 on each velocity group's scene (world-frame rays)\n"
-    "  cone     terrell's light-cone query (physics.md 4.1): boost, intersect, map back\n"
-    "  path     full spectral path tracing (NEE, MIS, all bounces) of the same pixels\n"
-    "Each timing is the best of --repeat runs, interleaved so drift hits all alike.\n"
+    "Measures, in one run (best of --repeat, interleaved so drift hits all alike):\n"
+    "  rays      the same primary rays traced by bare rtcIntersect1 and by terrell's visibility\n"
+    "            query (physics.md 4.1: boost, intersect, map back), per velocity group\n"
+    "  paths     full spectral path tracing: the scene at rest, as it moves under the exact\n"
+    "            model (lorentz) and under the paper's (sfarti2009)\n"
+    "  snapshot  for a moving scene: snapshot fusion at several slice spacings delta (epsilon =\n"
+    "            delta/2), its time and its alpha error against the exact silhouette\n"
     "\n"
-    "  --width W --height H   rays = W x H x spp (default 320 x 240)\n"
-    "  --spp N                primary rays per pixel (default 4)\n"
+    "  --width W --height H   image (default 320 x 240)\n"
+    "  --spp N                samples per pixel (default 4)\n"
     "  --repeat N             runs of each kind (default 3)\n"
     "  --threads N            worker threads (default: all cores)\n"
     "  --camera NAME, --time T, --velocity NAME=bx,by,bz, --max-depth N   as for render\n";
 
 namespace {
-double seconds(std::chrono::steady_clock::time_point t0) {
+double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class F>
+double best(int repeat, F f) {
+    double t = 1e300;
+    for (int k = 0; k < repeat; ++k) {
+        auto t0 = std::chrono::steady_clock::now();
+        f();
+        t = std::min(t, secondsSince(t0));
+    }
+    return t;
+}
+
+SceneDesc atRest(SceneDesc d) {
+    for (auto& m : d.meshes) m.velocity = Vec3();
+    return d;
 }
 }  // namespace
 
@@ -74,10 +95,11 @@ int benchCommand(const std::vector<std::string>& argv) {
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(scenePath, load);
     CameraDesc camDesc = chooseCamera(desc, cameraName, false);
-    Scene scene(std::move(desc));
+    Scene moving(desc), still(atRest(desc));
     Camera camera(camDesc, width, height, time);
+    settings.spp = spp;
 
-    // The same rays for every method, generated once.
+    // 1. The same primary rays for bare Embree and for the visibility query.
     const size_t n = size_t(width) * height * spp;
     std::vector<CameraRay> rays(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
@@ -85,12 +107,11 @@ int benchCommand(const std::vector<std::string>& argv) {
         Sampler s(settings.seed, pixel, i % spp);
         rays[i] = camera.generateRay(double(pixel % width) + s.get1D(), double(pixel / width) + s.get1D());
     });
-
-    auto bare = [&]() {
+    auto bare = [&](const Scene& scene) {
         return tbb::parallel_reduce(
             tbb::blocked_range<size_t>(0, n, 1024), size_t(0),
             [&](const tbb::blocked_range<size_t>& r, size_t hits) {
-                for (size_t i = r.begin(); i != r.end(); ++i) {
+                for (size_t i = r.begin(); i != r.end(); ++i)
                     for (const auto& g : scene.groups()) {
                         RTCIntersectContext ctx;
                         rtcInitIntersectContext(&ctx);
@@ -111,60 +132,94 @@ int benchCommand(const std::vector<std::string>& argv) {
                         rtcIntersect1(g.rtc(), &ctx, &rh);
                         hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                     }
-                }
                 return hits;
             },
             std::plus<size_t>());
     };
-    VisibilityQuery query(scene, ModelSettings{}, camera.time());
-    auto cone = [&]() {
+    auto cone = [&](const Scene& scene, const ModelSettings& model) {
+        VisibilityQuery query(scene, model, camera.time());
         return tbb::parallel_reduce(
             tbb::blocked_range<size_t>(0, n, 1024), size_t(0),
             [&](const tbb::blocked_range<size_t>& r, size_t hits) {
                 for (size_t i = r.begin(); i != r.end(); ++i) {
                     ConeHit h;
-                    hits += query.intersect({rays[i].origin, rays[i].direction, -1, {}}, &h);
+                    hits += query.intersect({rays[i].origin, rays[i].direction, -1, {}, 0}, &h);
                 }
                 return hits;
             },
             std::plus<size_t>());
     };
-    settings.spp = spp;
-    double tBare = 1e300, tCone = 1e300, tPath = 1e300;
-    size_t hitsBare = 0, hitsCone = 0;
-    RenderStats pathStats;
-    for (int k = 0; k < repeat; ++k) {
-        auto t0 = std::chrono::steady_clock::now();
-        hitsBare = bare();
-        tBare = std::min(tBare, seconds(t0));
-        t0 = std::chrono::steady_clock::now();
-        hitsCone = cone();
-        tCone = std::min(tCone, seconds(t0));
-        Film film(width, height, AovSet{});
-        t0 = std::chrono::steady_clock::now();
-        RenderStats st = render(scene, camera, settings, film);
-        double tp = seconds(t0);
-        if (tp < tPath) {
-            tPath = tp;
-            pathStats = st;
+    std::printf("scene %s: %zu triangles, %zu velocity group(s), %d x %d x %d spp = %zu primary rays\n\n",
+                scenePath.c_str(), moving.triangleCount(), moving.groups().size(), width, height, spp, n);
+    std::printf("primary rays (best of %d)         seconds   M queries/s   time vs bare Embree\n", repeat);
+    ModelSettings lorentz, paper = ModelSettings::named("sfarti2009");
+    double tBare = 0, tCone = 0;
+    for (const Scene* sc : {&still, &moving}) {
+        if (sc == &moving && !moving.hasMotion()) break;
+        double queries = double(n) * sc->groups().size();
+        tBare = best(repeat, [&] { bare(*sc); });
+        tCone = best(repeat, [&] { cone(*sc, lorentz); });
+        const char* what = sc == &still ? "at rest" : "moving";
+        std::printf("  bare rtcIntersect1, %-10s %10.4f %13.2f %12.2f\n", what, tBare, queries / tBare / 1e6, 1.0);
+        std::printf("  visibility query, %-12s %10.4f %13.2f %12.2f\n", what, tCone, queries / tCone / 1e6,
+                    tCone / tBare);
+    }
+
+    // 2. Whole paths: static against moving, exact against the paper.
+    std::printf("\npaths (best of %d)                 seconds   M samples/s   queries/sample   time vs at rest\n",
+                repeat);
+    double tStill = 0;
+    auto paths = [&](const char* what, const Scene& scene, const ModelSettings& model) {
+        RenderSettings s = settings;
+        s.integrator.model = model;
+        RenderStats st;
+        double t = best(repeat, [&] {
+            Film film(width, height, AovSet{});
+            st = render(scene, camera, s, film);
+        });
+        if (tStill == 0) tStill = t;
+        std::printf("  %-30s %10.4f %13.3f %16.2f %15.2f\n", what, t, st.cameraSamples / t / 1e6,
+                    double(st.rays) / double(std::max<uint64_t>(1, st.cameraSamples)), t / tStill);
+        return t;
+    };
+    paths("at rest, lorentz", still, lorentz);
+    if (moving.hasMotion()) {
+        paths("moving, lorentz", moving, lorentz);
+        Scene snapshotScene(desc, GeometryModel::Snapshot);
+        paths("moving, sfarti2009 (snapshot)", snapshotScene, paper);
+
+        // 3. Snapshot fusion: speed against accuracy.
+        std::printf("\nsnapshot fusion, epsilon = delta/2 (Doppler off; alpha error against the exact "
+                    "silhouette)\n");
+        std::printf("  %10s %10s %10s %12s %10s %10s\n", "delta", "snapshots", "seconds", "alpha error",
+                    "holes %", "smear %");
+        AovSet alphaOnly;
+        alphaOnly.alpha = true;
+        RenderSettings s = settings;
+        s.integrator.maxDepth = 1;
+        Film exactFilm(width, height, alphaOnly);
+        render(moving, camera, s, exactFilm);
+        std::vector<float> exactAlpha = exactFilm.alpha();
+        VisibilityQuery defaults(snapshotScene, paper, time);
+        for (double f : {4.0, 2.0, 1.0, 0.5, 0.25}) {
+            ModelSettings m = paper;
+            m.doppler = DopplerModel::None;
+            m.sliceDt = defaults.sliceDt() * f;
+            s.integrator.model = m;
+            Film film(width, height, alphaOnly);
+            auto t0 = std::chrono::steady_clock::now();
+            RenderStats st = render(snapshotScene, camera, s, film);
+            double t = secondsSince(t0);
+            std::vector<float> alpha = film.alpha();
+            double err = 0;
+            for (size_t i = 0; i < alpha.size(); ++i) err += std::abs(alpha[i] - exactAlpha[i]);
+            err /= double(alpha.size());
+            VisibilityQuery q(snapshotScene, m, time);
+            double pixels = double(width) * height;
+            std::printf("  %10.4g %10d %10.4f %12.5f %10.2f %10.2f\n", m.sliceDt, q.sliceCount(), t, err,
+                        100 * st.lostPixels / pixels, 100 * st.smearedPixels / pixels);
         }
     }
-    size_t queries = n * scene.groups().size();
-    std::printf("scene %s: %zu triangles, %zu velocity group(s), %dx%d x %d spp = %zu primary rays\n",
-                scenePath.c_str(), scene.triangleCount(), scene.groups().size(), width, height, spp, n);
-    std::printf("%-8s %12s %14s %10s\n", "method", "seconds", "Mrays/s", "vs embree");
-    std::printf("%-8s %12.4f %14.2f %10.2f   (%zu hits)\n", "embree", tBare, queries / tBare / 1e6, 1.0,
-                hitsBare);
-    std::printf("%-8s %12.4f %14.2f %10.2f   (%zu hits)\n", "cone", tCone, queries / tCone / 1e6,
-                tCone / tBare, hitsCone);
-    std::printf("%-8s %12.4f %14.2f %10.2f   (%.3f M samples/s, %.2f BVH queries per sample)\n",
-                "path", tPath, pathStats.rays / tPath / 1e6, tPath / tBare,
-                pathStats.cameraSamples / tPath / 1e6,
-                double(pathStats.rays) / double(std::max<uint64_t>(1, pathStats.cameraSamples)));
-    std::printf("per-query overhead of the light-cone query over bare Embree: %.1f%%\n",
-                100.0 * (tCone / tBare - 1.0));
-    std::printf("path tracer time per BVH query vs bare Embree per ray: %.2fx\n",
-                (tPath / double(pathStats.rays)) / (tBare / double(queries)));
     return 0;
 }
 

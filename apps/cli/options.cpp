@@ -50,7 +50,13 @@ std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std:
     std::vector<double> c;
     std::stringstream ss(rest);
     std::string part;
-    while (std::getline(ss, part, ',')) c.push_back(parseDouble(option, part));
+    while (std::getline(ss, part, ',')) {
+        try {
+            c.push_back(parseDouble(option, part));
+        } catch (const InputError&) {
+            throw InputError(option + ": '" + value + "': '" + part + "' is not a finite number");
+        }
+    }
     if (c.size() != 3 || rest.back() == ',')
         throw InputError(option + ": '" + value + "': expected NAME=bx,by,bz (three numbers)");
     Vec3 beta(c[0], c[1], c[2]);

@@ -297,9 +297,21 @@ int renderCommand(const std::vector<std::string>& argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     // Everything that can fail on input fails before the render starts.
-    checkWritable(frameName(o.output, 0, o.frames));
-    if (!o.preview.empty()) checkWritable(frameName(o.preview, 0, o.frames));
-    ColorPipeline colour(o.ocioConfig);
+    auto named = [](const std::string& option, auto&& f) {
+        try {
+            return f();
+        } catch (const InputError& e) {
+            throw InputError(option + ": " + e.what());
+        }
+    };
+    named("--output", [&] { checkWritable(frameName(o.output, 0, o.frames)); return 0; });
+    if (!o.preview.empty())
+        named("--preview", [&] { checkWritable(frameName(o.preview, 0, o.frames)); return 0; });
+    const char* ocioEnv = std::getenv("OCIO");
+    ColorPipeline colour = named(!o.ocioConfig.empty() ? "--ocio-config"
+                                 : ocioEnv && *ocioEnv ? "$OCIO"
+                                                       : "OpenColorIO config",
+                                 [&] { return ColorPipeline(o.ocioConfig); });
     colour.requireColorspace(o.colorspace);
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(o.scene, o.load);

@@ -26,21 +26,9 @@ for tool in clang clang++ cmake; do
   command -v "$tool" >/dev/null || { echo "$0: $tool not found (apt-get install -y clang-14 libclang-rt-14-dev cmake)" >&2; exit 2; }
 done
 
-# Until the top-level CMakeLists.txt has `if(TERRELL_FUZZ) add_subdirectory(tests/fuzz) endif()`,
-# include tests/fuzz/CMakeLists.txt through a project() hook, deferred to the end of the top-level
-# file so that find_package() and the rgb2spec_table target exist by then.
-EXTRA=()
-if ! grep -q 'add_subdirectory(tests/fuzz)' "$ROOT/CMakeLists.txt"; then
-  HOOK="$BUILD/terrell-fuzz-hook.cmake"
-  cat > "$HOOK" <<HOOK_EOF
-cmake_language(DEFER DIRECTORY "$ROOT" CALL include "$ROOT/tests/fuzz/CMakeLists.txt")
-HOOK_EOF
-  EXTRA+=("-DCMAKE_PROJECT_terrell_INCLUDE=$HOOK")
-fi
-
 echo "== configuring $BUILD (clang, TERRELL_FUZZ=ON)"
 CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
-  -DTERRELL_FUZZ=ON -DTERRELL_TESTS=OFF -DTERRELL_SANITIZE=OFF "${EXTRA[@]}" >"$BUILD/configure.log" \
+  -DTERRELL_FUZZ=ON -DTERRELL_TESTS=OFF -DTERRELL_SANITIZE=OFF >"$BUILD/configure.log" \
   || { cat "$BUILD/configure.log" >&2; exit 2; }
 echo "== building fuzz_loader"
 cmake --build "$BUILD" -j "$JOBS" --target fuzz_loader
@@ -58,13 +46,13 @@ for f in "$ROOT"/data/scenes/*.gltf "$ROOT"/tests/data/*.gltf "$ROOT"/tests/data
          "$ROOT"/tests/data/bad/* "$ROOT"/tests/fuzz/regressions/*; do
   [ -f "$f" ] || continue
   if [ "$(stat -c %s "$f")" -gt "$MAX_LEN" ]; then
-    echo "   (seed ${f#$ROOT/} is longer than FUZZ_MAX_LEN=$MAX_LEN bytes; left out)"
+    echo "   (seed ${f#"$ROOT"/} is longer than FUZZ_MAX_LEN=$MAX_LEN bytes; left out)"
     continue
   fi
   cp "$f" "$CORPUS/seed-$(basename "$(dirname "$f")")-$(basename "$f")"
   seeds=$((seeds + 1))
 done
-echo "== $seeds seeds, corpus $(ls "$CORPUS" | wc -l) files in $CORPUS"
+echo "== $seeds seeds, corpus $(find "$CORPUS" -type f | wc -l) files in $CORPUS"
 
 DICT=()
 [ -f "$ROOT/tests/fuzz/gltf.dict" ] && DICT=("-dict=$ROOT/tests/fuzz/gltf.dict")
