@@ -182,8 +182,12 @@ TEST_F(Hierarchy, VelocityIsInheritedByChildrenThatSetNone) {
     expectVec(meshOf(scene, "Flag").velocity, 0, 0.3, 0);     // its own
     expectVec(meshOf(scene, "Pennant").velocity, 0, 0.3, 0);  // inherits from Flag
     expectVec(meshOf(scene, "Static").velocity, 0, 0, 0);
+    // A body's pivot is the node that sets its velocity: the Wheel (at (1, 3, 3)) belongs to
+    // the Car's rigid body and shares the Car's pivot event; the Flag starts a body of its own.
     expectVec(meshOf(scene, "Car").pivot, 1, 2, 3);
-    expectVec(meshOf(scene, "Wheel").pivot, 1, 3, 3);
+    expectVec(meshOf(scene, "Wheel").pivot, 1, 2, 3);
+    expectVec(meshOf(scene, "Pennant").pivot, meshOf(scene, "Flag").pivot.x,
+              meshOf(scene, "Flag").pivot.y, meshOf(scene, "Flag").pivot.z);
 }
 
 TEST_F(Hierarchy, VelocityOverrideSetsTheNodeAndItsInheritingChildren) {
