@@ -84,6 +84,26 @@ bool VisibilityQuery::occludedGroup(int g, const Vec3& o, const Vec3& d, double 
     return r.tfar < 0;
 }
 
+bool VisibilityQuery::sliceRange(const WorldRay& ray, int g, double S, int* jLo, int* jHi) const {
+    // With τ = jδ and σ = τ − S + u (|u| < ε) the window's points, in the group's BVH frame,
+    // lie on A + τ(β + d) + u d, A = o − β t_c − S d (o the world origin, or the BVH-frame origin
+    // moved back to its placement time). Only the τ where that line, widened by ε, crosses
+    // the group's bounds can hold an accepted hit: one slab test instead of one per snapshot.
+    const VelocityGroup& group = scene_.groups()[g];
+    const Vec3& beta = group.boost().beta();
+    Vec3 o = g == ray.originGroup ? ray.originRest + beta * ray.originPlacement : ray.origin.x;
+    Vec3 A = o - beta * cameraTime_ - ray.direction * S;
+    double t0, t1;
+    if (!group.lineRange(A, beta + ray.direction, epsilon_, &t0, &t1)) return false;
+    // Clamp in double before converting: the interval may be unbounded.
+    double lo = std::max({0.0, std::floor((S - epsilon_) / delta_), std::floor(t0 / delta_) - 1});
+    double hi = std::min(double(slices_ - 1), std::ceil(t1 / delta_) + 1);
+    if (!(lo <= hi)) return false;
+    *jLo = int(lo);
+    *jHi = int(hi);
+    return true;
+}
+
 bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, double S,
                                 SnapshotCoverage* coverage) const {
     bool found = false;
@@ -111,8 +131,9 @@ bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, 
         }
         // Snapshot j shows the body at t_j = t_c − jδ; only hits at S + s ∈ (jδ − ε, jδ + ε)
         // count, so each snapshot is queried on that window of the ray alone.
-        int jLo = std::max(0, int(std::floor((S - epsilon_) / delta_)));
-        for (int j = jLo; j < slices_; ++j) {
+        int jLo, jHi;
+        if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
+        for (int j = jLo; j <= jHi; ++j) {
             double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
             if (hi <= 0) continue;
             if (lo >= best && !coverage) break;
@@ -177,8 +198,9 @@ bool VisibilityQuery::occluded(const WorldRay& ray, double sMax, double S) const
             if (occludedGroup(g, o, fc.direction, 0.0, sMax * fc.rho)) return true;
             continue;
         }
-        int jLo = std::max(0, int(std::floor((S - epsilon_) / delta_)));
-        for (int j = jLo; j < slices_; ++j) {
+        int jLo, jHi;
+        if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
+        for (int j = jLo; j <= jHi; ++j) {
             double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
             if (hi <= 0) continue;
             if (lo >= sMax) break;

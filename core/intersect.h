@@ -69,6 +69,8 @@ private:
                     ConeHit* hit) const;
     bool occludedGroup(int group, const Vec3& origin, const Vec3& dir, double tnear,
                        double tfar) const;
+    // Snapshot indices [jLo, jHi] whose window can meet group g's bounds; false if none.
+    bool sliceRange(const WorldRay& ray, int g, double pathLength, int* jLo, int* jHi) const;
     // Snapshot statistics: is the nearest surface of the exact model a moving body?
     bool exactSeesMovingBody(const WorldRay& ray, double sMax) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace terrell {
@@ -65,6 +66,29 @@ bool VelocityGroup::segmentMayHit(const Vec3& o, const Vec3& d, double t0, doubl
         t1 = std::min(t1, b);
         if (t0 > t1) return false;
     }
+    return true;
+}
+
+}  // namespace terrell
+
+namespace terrell {
+
+bool VelocityGroup::lineRange(const Vec3& o, const Vec3& d, double pad, double* t0, double* t1) const {
+    double a0 = -std::numeric_limits<double>::infinity(), a1 = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c) {
+        double lo = lo_[c] - pad, hi = hi_[c] + pad;
+        if (d[c] == 0) {
+            if (o[c] < lo || o[c] > hi) return false;
+            continue;
+        }
+        double a = (lo - o[c]) / d[c], b = (hi - o[c]) / d[c];
+        if (a > b) std::swap(a, b);
+        a0 = std::max(a0, a);
+        a1 = std::min(a1, b);
+        if (a0 > a1) return false;
+    }
+    *t0 = a0;
+    *t1 = a1;
     return true;
 }
 

@@ -50,6 +50,8 @@ public:
     const Vec3& boundsMax() const { return hi_; }
     // Whether the segment o + t d, t in [t0, t1], can meet the bounds (slab test).
     bool segmentMayHit(const Vec3& o, const Vec3& d, double t0, double t1) const;
+    // The parameter interval [t0, t1] in which the line o + t d meets the bounds grown by pad.
+    bool lineRange(const Vec3& o, const Vec3& d, double pad, double* t0, double* t1) const;
 
     // Where a node authored with pivot p0 sits in this rest frame, relative to its world-matrix
     // placement (physics.md 2).
