@@ -54,19 +54,8 @@ unsigned VelocityGroup::addMesh(RTCDevice device, const std::vector<float>& posi
 void VelocityGroup::commit() { rtcCommitScene(scene_); }
 
 bool VelocityGroup::segmentMayHit(const Vec3& o, const Vec3& d, double t0, double t1) const {
-    for (int c = 0; c < 3; ++c) {
-        if (d[c] == 0) {
-            if (o[c] < lo_[c] || o[c] > hi_[c]) return false;
-            continue;
-        }
-        double inv = 1 / d[c];
-        double a = (lo_[c] - o[c]) * inv, b = (hi_[c] - o[c]) * inv;
-        if (a > b) std::swap(a, b);
-        t0 = std::max(t0, a);
-        t1 = std::min(t1, b);
-        if (t0 > t1) return false;
-    }
-    return true;
+    double a, b;
+    return lineRange(o, d, 0.0, &a, &b) && std::max(a, t0) <= std::min(b, t1);
 }
 
 }  // namespace terrell

@@ -120,6 +120,22 @@ inline double planck(double lambdaNm, double kelvin) {
     return 2 * h * c * c / std::pow(l, 5) / std::expm1(h * c / (l * k * kelvin));
 }
 
+// A large Lambertian plane z = 0 moving with β (in its own plane when β_z = 0) under a static
+// point light of constant intensity.
+inline SceneDesc planeUnderPointLight(const Vec3& beta, double albedo, double intensity,
+                                      const Vec3& light) {
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, albedo));
+    MeshDesc plane = rectangleZ(-500, 500, -500, 500, 0, true, 0);
+    plane.velocity = beta;
+    d.meshes.push_back(plane);
+    LightDesc l;
+    l.position = light;
+    l.spectrum = Spectrum::constant(intensity);
+    d.lights.push_back(l);
+    return d;
+}
+
 inline MaterialDesc emitterMaterial(const Spectrum& emission) {
     MaterialDesc m = constantMaterial(BsdfKind::Lambert, 0.0);
     m.hasSpectralEmission = true;

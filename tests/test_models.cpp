@@ -113,17 +113,8 @@ TEST(Models, PaperDiffuseBounceScalesByDp) {
     Vec3 dC = normalize(target - eye);
     for (Vec3 beta : {Vec3(0.5, 0, 0), Vec3(-0.8, 0, 0), Vec3(0.3, 0.6, 0)}) {
         auto radiance = [&](const Vec3& v, const char* model) {
-            SceneDesc d;
-            d.materials.push_back(constantMaterial(BsdfKind::Lambert, albedo));
-            MeshDesc plane = rectangleZ(-500, 500, -500, 500, 0, true, 0);
-            plane.velocity = v;
-            d.meshes.push_back(plane);
-            LightDesc l;
-            l.position = light;
-            l.spectrum = Spectrum::constant(I);
-            d.lights.push_back(l);
             IntegratorSettings s = settingsFor(model, 1);
-            Scene scene(std::move(d), s.model.geometry);
+            Scene scene(planeUnderPointLight(v, albedo, I, light), s.model.geometry);
             PathIntegrator integrator(scene, s, 0.0);
             Sampler sampler(0, 0, 0);
             SampledWavelengths one = SampledWavelengths::sampleUniform(0.0, 1, 550, 551);

@@ -136,16 +136,7 @@ TEST(Relativity, DiffusePlaneInItsPlaneUnderPointLightClosedForm) {
     for (Vec3 beta : {Vec3(0.5, 0, 0), Vec3(-0.8, 0, 0), Vec3(0.3, 0.6, 0)}) {
         for (Vec3 target : {Vec3(0, 0, 0), Vec3(1.5, 0.7, 0), Vec3(-2, 1, 0)}) {
             auto radiance = [&](const Vec3& v) {
-                SceneDesc d;
-                d.materials.push_back(constantMaterial(BsdfKind::Lambert, albedo));
-                MeshDesc plane = rectangleZ(-500, 500, -500, 500, 0, true, 0);
-                plane.velocity = v;
-                d.meshes.push_back(plane);
-                LightDesc l;
-                l.position = light;
-                l.spectrum = Spectrum::constant(I);
-                d.lights.push_back(l);
-                Scene scene(std::move(d));
+                Scene scene(planeUnderPointLight(v, albedo, I, light));
                 Vec3 eye(0.2, -3, 2.5);
                 return traceRay(scene, {0, eye}, normalize(target - eye), {550}, 1)[0];
             };
