@@ -8,6 +8,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -53,7 +54,8 @@ std::string describe(const std::vector<std::string>& args) {
 
 // fork/exec with stdout and stderr captured, in kOut, without $OCIO (so the shipped config is
 // the default); killed after timeoutSeconds.
-RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30) {
+RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
+                 int interruptAfterMs = -1) {
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)
         if (std::strncmp(*e, "OCIO=", 5) != 0) env.emplace_back(*e);
@@ -84,7 +86,14 @@ RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30) 
     pollfd fds[2] = {{outPipe[0], POLLIN, 0}, {errPipe[0], POLLIN, 0}};
     std::string* sinks[2] = {&r.out, &r.err};
     int open = 2;
+    const auto started = std::chrono::steady_clock::now();
+    bool interrupted = false;
     while (open > 0) {
+        if (interruptAfterMs >= 0 && !interrupted &&
+            std::chrono::steady_clock::now() - started > std::chrono::milliseconds(interruptAfterMs)) {
+            kill(pid, SIGINT);
+            interrupted = true;
+        }
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                         deadline - std::chrono::steady_clock::now()).count();
         if (left <= 0) {
@@ -92,7 +101,8 @@ RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30) 
             kill(pid, SIGKILL);
             break;
         }
-        if (poll(fds, 2, int(left)) < 0 && errno != EINTR) break;
+        int wait = interruptAfterMs >= 0 && !interrupted ? std::min<long>(left, 50) : int(left);
+        if (poll(fds, 2, wait) < 0 && errno != EINTR) break;
         for (int i = 0; i < 2; ++i) {
             if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
             char buf[4096];
@@ -188,6 +198,13 @@ std::vector<BadInvocation> badInvocations() {
             {"--width", "256", "--height", "256", "--spp", "100000", "-o", "/nonexistent-dir/x.exr"},
             {"output", "/nonexistent-dir/x.exr"}, "/nonexistent-dir/x.exr"),
         row("unknown_option", {"--frobnicate", "3"}, {"--frobnicate"}),
+        row("time_limit_zero", {"--time-limit", "0"}, {"--time-limit", "0"}),
+        row("model_unknown", {"--model", "newton"}, {"--model", "newton"}),
+        row("geometry_unknown", {"--geometry", "warped"}, {"--geometry", "warped"}),
+        row("doppler_unknown", {"--doppler", "half"}, {"--doppler", "half"}),
+        row("slice_dt_without_snapshot", {"--slice-dt", "0.1"}, {"--slice-dt", "snapshot"}),
+        row("slice_dt_negative", {"--model", "sfarti2009", "--slice-dt", "-1"}, {"--slice-dt", "-1"}),
+        row("frames_zero", {"--frames", "0"}, {"--frames", "0"}),
         row("missing_value", {"--spp"}, {"--spp", "missing"}),
     };
     for (auto& r : rows) r.args.insert(r.args.begin(), furnace);
@@ -365,4 +382,68 @@ TEST(CliDeterminism, SameSeedGivesIdenticalImageWithOneOrTwoThreads) {
 }
 
 }  // namespace
+// --max-memory bounds the mesh data and Embree's BVHs: the 16k-triangle default scene needs
+// more than 1 MiB, and is refused with one line before anything is rendered or written.
+TEST(CliLimits, MaxMemoryRefusesALargerScene) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("max_memory.exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", kData + "/../../data/scenes/default.gltf", "-o", exr,
+                                     "--max-memory", "1", "--spp", "1", "--width", "16"};
+    RunResult r = runCli(args);
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("--max-memory 1"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("default.gltf"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(exr));
+}
+
+// ---------------------------------------------------------------------------------------
+// No lost work: a time limit ends the render with a valid image; SIGINT writes the partial
+// image with the spp it reached and exits 130.
+
+namespace {
+int intAttribute(const std::string& exr, const char* name) {
+    Imf::InputFile in(exr.c_str());
+    const auto* a = in.header().findTypedAttribute<Imf::IntAttribute>(name);
+    return a ? a->value() : -1;
+}
+}  // namespace
+
+TEST(CliNoLostWork, TimeLimitEndsWithAValidImage) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("time_limited.exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", kData + "/cornell.gltf", "-o", exr, "--width", "64",
+                                     "--height", "64", "--spp", "1000000", "--time-limit", "1"};
+    auto t0 = std::chrono::steady_clock::now();
+    RunResult r = runCli(args, 30);
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_FALSE(r.timedOut) << describe(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_LT(seconds, 15.0);
+    ASSERT_TRUE(fs::exists(exr));
+    EXPECT_EQ(intAttribute(exr, "terrell:timeLimited"), 1);
+    int spp = intAttribute(exr, "terrell:spp");
+    EXPECT_GE(spp, 1);
+    EXPECT_LT(spp, 1000000);
+}
+
+TEST(CliNoLostWork, InterruptWritesThePartialImageAndExits130) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("interrupted.exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", kData + "/cornell.gltf", "-o", exr, "--width", "64",
+                                     "--height", "64", "--spp", "1000000"};
+    RunResult r = runCli(args, 60, 1500);
+    ASSERT_FALSE(r.timedOut) << describe(args);
+    EXPECT_EQ(r.exitCode, 130) << r.err;
+    ASSERT_TRUE(fs::exists(exr)) << r.err;
+    EXPECT_EQ(intAttribute(exr, "terrell:interrupted"), 1);
+    EXPECT_LT(intAttribute(exr, "terrell:spp"), 1000000);
+    EXPECT_EQ(intAttribute(exr, "terrell:sppRequested"), 1000000);
+    for (const auto& e : fs::directory_iterator(kOut))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
 }  // namespace terrell
