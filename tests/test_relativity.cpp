@@ -218,12 +218,14 @@ TEST(Relativity, MovingSphereSilhouetteMatchesRetardedTimeQuadratic) {
 // unit sphere with a plane, so the directions' distances to their best-fit plane are the
 // residual, converted to pixels.
 TEST(Relativity, PenroseCircleOutlineOfMovingSphere) {
-    for (double b : {0.0, 0.9}) {
+    for (Vec3 beta : {Vec3(), Vec3(0.9, 0, 0), Vec3(-0.42, 0.3, 0.42), Vec3(0, -0.5, -0.8)}) {
         SceneDesc d;
         d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
-        // Seen near (1, 0.5, −8) at t_c = 0, i.e. where it was about 8.1 ago.
-        MeshDesc sphere = uvSphere(Vec3(1 + b * 8.1, 0.5, -8), 1.5, 192, 96, true);
-        sphere.velocity = Vec3(b, 0, 0);
+        // Seen near q at t_c = 0: its pivot is where it was |q| earlier.
+        const Vec3 q(1, 0.5, -8);
+        MeshDesc sphere = uvSphere(q + beta * length(q), 1.5, 192, 96, true);
+        sphere.velocity = beta;
+        const double b = length(beta);
         d.meshes.push_back(sphere);
         const int w = 128;
         const double fov = 0.7;
@@ -248,7 +250,7 @@ TEST(Relativity, PenroseCircleOutlineOfMovingSphere) {
                     edge.push_back(camera.generateRay(x + 0.5, fy).direction);
                 }
             }
-        ASSERT_GT(edge.size(), 100u) << "beta " << b;
+        ASSERT_GT(edge.size(), 100u) << "|beta| " << b;
         Vec3 mean;
         for (const Vec3& e : edge) mean += e / double(edge.size());
         double M[3][3] = {};
@@ -270,8 +272,8 @@ TEST(Relativity, PenroseCircleOutlineOfMovingSphere) {
             worst = std::max(worst, dist);
         }
         double radPerPixel = 2 * std::tan(fov / 2) / w;
-        EXPECT_LT(std::sqrt(rms) / radPerPixel, 0.15) << "beta " << b;
-        EXPECT_LT(worst / radPerPixel, 0.6) << "beta " << b;
+        EXPECT_LT(std::sqrt(rms) / radPerPixel, 0.15) << "|beta| " << b;
+        EXPECT_LT(worst / radPerPixel, 0.6) << "|beta| " << b;
     }
 }
 

@@ -178,3 +178,24 @@ TEST(Render, SameImageWhateverTheThreadCount) {
     ASSERT_EQ(one.size(), two.size());
     for (size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "value " << i;
 }
+
+// Degenerate triangles (zero area, repeated vertices) are valid glTF: they render as nothing,
+// as emitters they carry no power, and nothing turns into NaN.
+TEST(Render, DegenerateTrianglesAreHarmless) {
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
+    MaterialDesc lamp = constantMaterial(BsdfKind::Lambert, 0.0);
+    lamp.hasSpectralEmission = true;
+    lamp.emission = Spectrum::constant(3.0);
+    d.materials.push_back(lamp);
+    d.meshes.push_back(rectangleZ(-5, 5, -5, 5, 0, true, 0));
+    MeshDesc bad;
+    bad.material = 1;
+    bad.positions = {0, 0, 1, 1, 0, 1, 2, 0, 1, 0.5f, 0.5f, 1};  // collinear, and a repeat
+    bad.indices = {0, 1, 2, 3, 3, 3, 0, 1, 3};
+    d.meshes.push_back(bad);
+    d.hasEnvironment = true;
+    d.environment = Spectrum::constant(0.5);
+    Rendered r = renderScene(std::move(d), lookAt(Vec3(0, -2, 3), Vec3(), Vec3(0, 0, 1), 0.8), 16, 16, 8);
+    for (float v : r.xyz) ASSERT_TRUE(std::isfinite(v));
+}
