@@ -42,7 +42,12 @@ VisibilityQuery::VisibilityQuery(const Scene& scene, const ModelSettings& model,
 void VisibilityQuery::toGroup(const WorldRay& ray, int g, double placement, Vec3* origin,
                               FrameChange* fc) const {
     const Boost& boost = scene_.groups()[g].boost();
-    if (model_.geometry == GeometryModel::Exact || boost.isIdentity()) {
+    if (boost.isIdentity()) {  // a group at rest: the world ray itself, at no cost
+        *fc = {ray.direction, 1.0};
+        *origin = g == ray.originGroup ? ray.originRest : ray.origin.x;
+        return;
+    }
+    if (model_.geometry == GeometryModel::Exact) {
         *fc = boost.lookToRest(ray.direction);
         *origin = g == ray.originGroup ? ray.originRest : boost.toRest(ray.origin).x;
         return;
@@ -117,13 +122,22 @@ bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, 
             Vec3 o;
             FrameChange fc;
             toGroup(ray, g, placement, &o, &fc);
-            ConeHit h;
-            if (!queryGroup(g, o, fc.direction, 0.0, best * fc.rho, &h)) continue;
-            double s = h.sigma / fc.rho;
-            if (s >= best) continue;
+            // The first hit goes straight into *hit (nothing to keep yet); later groups must
+            // beat it, so they go through a temporary.
+            double s;
+            if (!found) {
+                if (!queryGroup(g, o, fc.direction, 0.0, best * fc.rho, hit)) continue;
+                s = hit->sigma / fc.rho;
+                if (s >= best) continue;
+            } else {
+                ConeHit h;
+                if (!queryGroup(g, o, fc.direction, 0.0, best * fc.rho, &h)) continue;
+                s = h.sigma / fc.rho;
+                if (s >= best) continue;
+                *hit = h;
+            }
             best = s;
             found = true;
-            *hit = h;
             hit->s = s;
             hit->toRest = fc;
             hit->placement = placement;

@@ -10,7 +10,7 @@ Vec3 attribute3(const std::vector<float>& a, uint32_t i, int stride = 3) {
 }
 }  // namespace
 
-Vec3 triangleNormal(const RestMesh& m, int prim) {
+Vec3 computeTriangleNormal(const RestMesh& m, int prim) {
     uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
     Vec3 p0 = m.vertex(i0);
     Vec3 n = cross(m.vertex(i1) - p0, m.vertex(i2) - p0);

@@ -33,8 +33,13 @@ struct RestFrameHit {
 RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const ConeHit& hit,
                               bool restFrame = true, bool paperNormals = false);
 
-// Geometric normal of a triangle in its rest frame, oriented by the vertex normals when the
+// Geometric normal of a triangle in its BVH frame, oriented by the vertex normals when the
 // mesh has them (so the outside of a glass body does not depend on the winding order).
-Vec3 triangleNormal(const RestMesh& mesh, int prim);
+// Computed once per triangle at scene build (RestMesh::faceNormals); this is the lookup.
+Vec3 computeTriangleNormal(const RestMesh& mesh, int prim);
+inline Vec3 triangleNormal(const RestMesh& mesh, int prim) {
+    const float* n = &mesh.faceNormals[3 * size_t(prim)];
+    return {n[0], n[1], n[2]};
+}
 
 }  // namespace terrell

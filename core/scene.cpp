@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/rest_frame_hit.h"
 #include "core/sfarti2009.h"
 #include "core/texture.h"
 
@@ -125,6 +126,11 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
         m.tangents = std::move(d.tangents);
         m.uvs = std::move(d.uvs);
         m.indices = std::move(d.indices);
+        m.faceNormals.resize(m.indices.size());
+        for (int t = 0; t < m.triangleCount(); ++t) {
+            Vec3 n = computeTriangleNormal(m, t);
+            for (int c = 0; c < 3; ++c) m.faceNormals[3 * size_t(t) + c] = float(n[c]);
+        }
         triangleCount_ += m.indices.size() / 3;
         meshes_.push_back(std::move(m));
         try {

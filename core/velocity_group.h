@@ -21,6 +21,7 @@ struct RestMesh {
     std::vector<float> positions;  // the group's BVH frame
     std::vector<float> normals, tangents, uvs;
     std::vector<uint32_t> indices;
+    std::vector<float> faceNormals;  // per triangle, unit, oriented (see triangleNormal)
     int firstLight = -1;  // index of its first triangle light, -1 when not emissive
 
     int triangleCount() const { return int(indices.size() / 3); }

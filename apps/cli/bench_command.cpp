@@ -3,7 +3,7 @@
 //   1. bare Embree traversal of the primary rays against our visibility query of the same rays;
 //   2. the full path tracer, static scene against moving, exact model against the paper's;
 //   3. for a moving scene, the paper's snapshot fusion over a range of δ: time against accuracy
-//      (alpha coverage error against the exact silhouette) and its holes and smear.
+//      (pixels that see another object than under the exact model), its holes and smear.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -32,7 +32,8 @@ const char* const kBenchHelp =
     "  paths     full spectral path tracing: the scene at rest, as it moves under the exact\n"
     "            model (lorentz) and under the paper's (sfarti2009)\n"
     "  snapshot  for a moving scene: snapshot fusion at several slice spacings delta (epsilon =\n"
-    "            delta/2), its time and its alpha error against the exact silhouette\n"
+    "            delta/2), its time and the share of pixels that see another object than the\n"
+    "            exact model, with its holes and smear\n"
     "\n"
     "  --width W --height H   image (default 320 x 240)\n"
     "  --spp N                samples per pixel (default 4)\n"
@@ -189,35 +190,36 @@ int benchCommand(const std::vector<std::string>& argv) {
         paths("moving, sfarti2009 (snapshot)", snapshotScene, paper);
 
         // 3. Snapshot fusion: speed against accuracy.
-        std::printf("\nsnapshot fusion, epsilon = delta/2 (Doppler off; alpha error against the exact "
-                    "silhouette)\n");
-        std::printf("  %10s %10s %10s %12s %10s %10s\n", "delta", "snapshots", "seconds", "alpha error",
+        // Accuracy: the share of pixels whose first visible object differs from the exact
+        // model's (the object AOV of each pixel's first sample).
+        std::printf("\nsnapshot fusion, epsilon = delta/2 (Doppler off; pixels seeing another object "
+                    "than the exact model)\n");
+        std::printf("  %10s %10s %10s %12s %10s %10s\n", "delta", "snapshots", "seconds", "wrong %",
                     "holes %", "smear %");
-        AovSet alphaOnly;
-        alphaOnly.alpha = true;
+        AovSet objectOnly;
+        objectOnly.object = true;
         RenderSettings s = settings;
         s.integrator.maxDepth = 1;
-        Film exactFilm(width, height, alphaOnly);
+        Film exactFilm(width, height, objectOnly);
         render(moving, camera, s, exactFilm);
-        std::vector<float> exactAlpha = exactFilm.alpha();
+        std::vector<float> exactObject = exactFilm.object();
         VisibilityQuery defaults(snapshotScene, paper, time);
         for (double f : {4.0, 2.0, 1.0, 0.5, 0.25}) {
             ModelSettings m = paper;
             m.doppler = DopplerModel::None;
             m.sliceDt = defaults.sliceDt() * f;
             s.integrator.model = m;
-            Film film(width, height, alphaOnly);
+            Film film(width, height, objectOnly);
             auto t0 = std::chrono::steady_clock::now();
             RenderStats st = render(snapshotScene, camera, s, film);
             double t = secondsSince(t0);
-            std::vector<float> alpha = film.alpha();
-            double err = 0;
-            for (size_t i = 0; i < alpha.size(); ++i) err += std::abs(alpha[i] - exactAlpha[i]);
-            err /= double(alpha.size());
+            std::vector<float> object = film.object();
+            double wrong = 0;
+            for (size_t i = 0; i < object.size(); ++i) wrong += object[i] != exactObject[i];
             VisibilityQuery q(snapshotScene, m, time);
             double pixels = double(width) * height;
-            std::printf("  %10.4g %10d %10.4f %12.5f %10.2f %10.2f\n", m.sliceDt, q.sliceCount(), t, err,
-                        100 * st.lostPixels / pixels, 100 * st.smearedPixels / pixels);
+            std::printf("  %10.4g %10d %10.4f %12.2f %10.2f %10.2f\n", m.sliceDt, q.sliceCount(), t,
+                        100 * wrong / pixels, 100 * st.lostPixels / pixels, 100 * st.smearedPixels / pixels);
         }
     }
     return 0;
