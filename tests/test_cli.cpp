@@ -382,19 +382,19 @@ TEST(CliDeterminism, SameSeedGivesIdenticalImageWithOneOrTwoThreads) {
 }
 
 }  // namespace
-// --max-memory bounds the mesh data and Embree's BVHs: the 16k-triangle default scene needs
+// --max-memory bounds the mesh data and Embree's BVHs: the 16k-triangle materials scene needs
 // more than 1 MiB, and is refused with one line before anything is rendered or written.
 TEST(CliLimits, MaxMemoryRefusesALargerScene) {
     fs::create_directories(kOut);
     const std::string exr = outFile("max_memory.exr");
     fs::remove(exr);
-    std::vector<std::string> args = {"render", kData + "/../../data/scenes/default.gltf", "-o", exr,
+    std::vector<std::string> args = {"render", kData + "/../../data/scenes/materials.gltf", "-o", exr,
                                      "--max-memory", "1", "--spp", "1", "--width", "16"};
     RunResult r = runCli(args);
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find("--max-memory 1"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("default.gltf"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("materials.gltf"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(exr));
 }
 

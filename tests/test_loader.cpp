@@ -386,7 +386,7 @@ TEST(Loader, EmbeddedPngTexture) {
 }
 
 TEST(Loader, ShippedScenesLoad) {
-    const std::string scenes[] = {dataFile("../../data/scenes/default.gltf"),
+    const std::string scenes[] = {dataFile("../../data/scenes/materials.gltf"),
                                   dataFile("furnace_lambert.gltf"),
                                   dataFile("furnace_mirror.gltf"), dataFile("cornell.gltf")};
     for (const auto& path : scenes) {

@@ -8,7 +8,7 @@
                                               seen at t_c = 0 (the c → ∞ picture, to compare)
 
 Writes
-    data/scenes/default.gltf              newcomer's static scene (lambert, mirror, glass, gold,
+    data/scenes/materials.gltf            a static material showcase (lambert, mirror, glass, gold,
                                           blackbody area light, sky, camera "Camera")
     data/scenes/penrose-sphere.gltf       demo: checkered sphere at β = 0.9 + static twin
     data/scenes/terrell-cube.gltf         demo: coloured cube at β = 0.9 + static twin
@@ -681,7 +681,7 @@ def main(argv):
             fn(static=True).write(os.path.join(argv[1], name + "-static.gltf"))
         return
     os.makedirs(TEST_DATA, exist_ok=True)
-    default_scene().write(os.path.join(HERE, "default.gltf"))
+    default_scene().write(os.path.join(HERE, "materials.gltf"))
     for name, fn in DEMOS.items():
         fn().write(os.path.join(HERE, name + ".gltf"))
     furnace("lambert").write(os.path.join(TEST_DATA, "furnace_lambert.gltf"))
