@@ -46,6 +46,14 @@ RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const Con
 
     ShadingGeometry& g = h.geometry;
     g.ng = triangleNormal(m, hit.prim);
+    bool contracted = scene.geometry() == GeometryModel::Contracted ||
+                      scene.geometry() == GeometryModel::Snapshot;
+    if (restFrame && contracted && !body.isIdentity()) {
+        // The BVH holds the contracted shape, whose normals are N⊥ + γ N∥ of the rest ones
+        // (covectors, physics.md 6); shading in the rest frame needs the rest normal back.
+        Vec3 u = normalize(body.beta());
+        g.ng = normalize(g.ng - u * (dot(u, g.ng) * (1 - 1 / body.gamma())));
+    }
     g.ns = g.ng;
     if (!m.normals.empty()) {
         Vec3 n = attribute3(m.normals, i0) * b0 + attribute3(m.normals, i1) * b1 +
