@@ -89,6 +89,12 @@ bool VisibilityQuery::occludedGroup(int g, const Vec3& o, const Vec3& d, double 
     return r.tfar < 0;
 }
 
+VisibilityQuery::SliceWindow VisibilityQuery::window(int j, double S) const {
+    // Snapshot j is accepted for ray distances s with |S + s − jδ| < ε (physics.md 5).
+    return {j * delta_ - S - epsilon_, j * delta_ - S + epsilon_,
+            sfarti2009::sliceTime(cameraTime_, j, delta_)};
+}
+
 bool VisibilityQuery::sliceRange(const WorldRay& ray, int g, double S, int* jLo, int* jHi) const {
     // With τ = jδ and σ = τ − S + u (|u| < ε) the window's points, in the group's BVH frame,
     // lie on A + τ(β + d) + u d, A = o − β t_c − S d (o the world origin, or the BVH-frame origin
@@ -148,10 +154,9 @@ bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, 
         int jLo, jHi;
         if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
         for (int j = jLo; j <= jHi; ++j) {
-            double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
+            auto [lo, hi, placement] = window(j, S);
             if (hi <= 0) continue;
             if (lo >= best && !coverage) break;
-            double placement = sfarti2009::sliceTime(cameraTime_, j, delta_);
             Vec3 o;
             FrameChange fc;
             toGroup(ray, g, placement, &o, &fc);
@@ -215,10 +220,10 @@ bool VisibilityQuery::occluded(const WorldRay& ray, double sMax, double S) const
         int jLo, jHi;
         if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
         for (int j = jLo; j <= jHi; ++j) {
-            double lo = j * delta_ - S - epsilon_, hi = j * delta_ - S + epsilon_;
+            auto [lo, hi, placement] = window(j, S);
             if (hi <= 0) continue;
             if (lo >= sMax) break;
-            toGroup(ray, g, sfarti2009::sliceTime(cameraTime_, j, delta_), &o, &fc);
+            toGroup(ray, g, placement, &o, &fc);
             double tnear = std::max(0.0, lo), tfar = std::min(hi, sMax);
             if (!groups[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
             if (occludedGroup(g, o, ray.direction, tnear, tfar)) return true;

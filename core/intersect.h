@@ -69,6 +69,11 @@ private:
                     ConeHit* hit) const;
     bool occludedGroup(int group, const Vec3& origin, const Vec3& dir, double tnear,
                        double tfar) const;
+    // The ray distances [lo, hi] snapshot j accepts after path length S, and its time t_j.
+    struct SliceWindow {
+        double lo, hi, placement;
+    };
+    SliceWindow window(int j, double pathLength) const;
     // Snapshot indices [jLo, jHi] whose window can meet group g's bounds; false if none.
     bool sliceRange(const WorldRay& ray, int g, double pathLength, int* jLo, int* jHi) const;
     // Snapshot statistics: is the nearest surface of the exact model a moving body?
