@@ -6,7 +6,7 @@ FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
          libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev \
-         clang-14 libclang-rt-14-dev
+         clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 

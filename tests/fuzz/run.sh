@@ -23,7 +23,7 @@ MAX_LEN=${FUZZ_MAX_LEN:-131072}
 JOBS=${FUZZ_JOBS:-$(nproc)}
 
 for tool in clang clang++ cmake; do
-  command -v "$tool" >/dev/null || { echo "$0: $tool not found (apt-get install -y clang-14 libclang-rt-14-dev cmake)" >&2; exit 2; }
+  command -v "$tool" >/dev/null || { echo "$0: $tool not found (apt-get install -y clang libclang-rt-14-dev cmake)" >&2; exit 2; }
 done
 
 echo "== configuring $BUILD (clang, TERRELL_FUZZ=ON)"
