@@ -5,16 +5,16 @@ FUZZ_BUILD  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
-         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev \
-         clang libclang-rt-14-dev
+         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev
+FUZZ_DEBS := clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
-.PHONY: setup configure build render check test test-sanitize fuzz bench clean
+.PHONY: setup setup-fuzz configure build render check test test-sanitize fuzz bench clean
 
 # Installs missing Debian packages when run as root; otherwise prints the exact line and stops.
-setup:
-	@missing=$$(for p in $(DEBS); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+define install_debs
+	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
 	    echo "Installing:" $$missing; \
@@ -24,6 +24,14 @@ setup:
 	    echo "  apt-get install -y $$missing"; exit 1; \
 	  fi; \
 	fi
+endef
+
+setup:
+	$(call install_debs,$(DEBS))
+
+# The fuzzer needs clang and its sanitizer/fuzzer runtimes; only `make test` and `make fuzz` do.
+setup-fuzz: setup
+	$(call install_debs,$(FUZZ_DEBS))
 
 configure: setup
 	@[ -f $(BUILD)/CMakeCache.txt ] || cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -49,7 +57,7 @@ test-sanitize: setup
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
-fuzz: setup
+fuzz: setup-fuzz
 	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 bench: build
