@@ -95,6 +95,26 @@ VisibilityQuery::SliceWindow VisibilityQuery::window(int j, double S) const {
             sfarti2009::sliceTime(cameraTime_, j, delta_)};
 }
 
+template <class Visit>
+void VisibilityQuery::forEachSnapshot(const WorldRay& ray, int g, double S, const double& limit,
+                                      bool pastLimit, Visit visit) const {
+    // Snapshot j shows the body at t_j = t_c − jδ; only hits at S + s ∈ (jδ − ε, jδ + ε)
+    // count, so each snapshot is queried on that window of the ray alone.
+    int jLo, jHi;
+    if (!sliceRange(ray, g, S, &jLo, &jHi)) return;
+    for (int j = jLo; j <= jHi; ++j) {
+        auto [lo, hi, placement] = window(j, S);
+        if (hi <= 0) continue;
+        if (lo >= limit && !pastLimit) break;
+        Vec3 o;
+        FrameChange fc;
+        toGroup(ray, g, placement, &o, &fc);
+        double tnear = std::max(0.0, lo), tfar = pastLimit ? hi : std::min(hi, limit);
+        if (!scene_.groups()[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
+        if (visit(o, tnear, tfar, placement)) return;
+    }
+}
+
 bool VisibilityQuery::sliceRange(const WorldRay& ray, int g, double S, int* jLo, int* jHi) const {
     // With τ = jδ and σ = τ − S + u (|u| < ε) the window's points, in the group's BVH frame,
     // lie on A + τ(β + d) + u d, A = o − β t_c − S d (o the world origin, or the BVH-frame origin
@@ -149,33 +169,22 @@ bool VisibilityQuery::intersect(const WorldRay& ray, ConeHit* hit, double sMax, 
             hit->placement = placement;
             continue;
         }
-        // Snapshot j shows the body at t_j = t_c − jδ; only hits at S + s ∈ (jδ − ε, jδ + ε)
-        // count, so each snapshot is queried on that window of the ray alone.
-        int jLo, jHi;
-        if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
-        for (int j = jLo; j <= jHi; ++j) {
-            auto [lo, hi, placement] = window(j, S);
-            if (hi <= 0) continue;
-            if (lo >= best && !coverage) break;
-            Vec3 o;
-            FrameChange fc;
-            toGroup(ray, g, placement, &o, &fc);
-            ConeHit h;
-            // Coverage counts every snapshot with a hit in its window, behind the nearest too.
-            double tnear = std::max(0.0, lo), tfar = coverage ? hi : std::min(hi, best);
-            if (!groups[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
-            if (queryGroup(g, o, ray.direction, tnear, tfar, &h)) {
-                if (coverage) ++coverage->acceptedSlices;
-                if (h.sigma < best) {
-                    best = h.sigma;
-                    found = true;
-                    *hit = h;
-                    hit->s = h.sigma;
-                    hit->toRest = fc;
-                    hit->placement = placement;
-                }
-            }
-        }
+        // Coverage counts every snapshot with a hit in its window, behind the nearest too.
+        forEachSnapshot(ray, g, S, best, coverage != nullptr,
+                        [&](const Vec3& o, double tnear, double tfar, double placement) {
+                            ConeHit h;
+                            if (!queryGroup(g, o, ray.direction, tnear, tfar, &h)) return false;
+                            if (coverage) ++coverage->acceptedSlices;
+                            if (h.sigma < best) {
+                                best = h.sigma;
+                                found = true;
+                                *hit = h;
+                                hit->s = h.sigma;
+                                hit->toRest = {ray.direction, 1.0};
+                                hit->placement = placement;
+                            }
+                            return false;
+                        });
     }
     if (coverage && snapshot) coverage->lost = exactSeesMovingBody(ray, sMax) &&
                                                (!found || groups[hit->group].boost().isIdentity());
@@ -217,17 +226,11 @@ bool VisibilityQuery::occluded(const WorldRay& ray, double sMax, double S) const
             if (occludedGroup(g, o, fc.direction, 0.0, sMax * fc.rho)) return true;
             continue;
         }
-        int jLo, jHi;
-        if (!sliceRange(ray, g, S, &jLo, &jHi)) continue;
-        for (int j = jLo; j <= jHi; ++j) {
-            auto [lo, hi, placement] = window(j, S);
-            if (hi <= 0) continue;
-            if (lo >= sMax) break;
-            toGroup(ray, g, placement, &o, &fc);
-            double tnear = std::max(0.0, lo), tfar = std::min(hi, sMax);
-            if (!groups[g].segmentMayHit(o, ray.direction, tnear, tfar)) continue;
-            if (occludedGroup(g, o, ray.direction, tnear, tfar)) return true;
-        }
+        bool blocked = false;
+        forEachSnapshot(ray, g, S, sMax, false, [&](const Vec3& o, double tnear, double tfar, double) {
+            return blocked = occludedGroup(g, o, ray.direction, tnear, tfar);
+        });
+        if (blocked) return true;
     }
     return false;
 }

@@ -74,6 +74,12 @@ private:
         double lo, hi, placement;
     };
     SliceWindow window(int j, double pathLength) const;
+    // Calls visit(origin, tnear, tfar, placement) for each snapshot of moving group g whose
+    // window can hold a hit nearer than `limit` (re-read each step: intersect lowers it), or
+    // every window when pastLimit; visit returns true to stop.
+    template <class Visit>
+    void forEachSnapshot(const WorldRay& ray, int g, double pathLength, const double& limit,
+                         bool pastLimit, Visit visit) const;
     // Snapshot indices [jLo, jHi] whose window can meet group g's bounds; false if none.
     bool sliceRange(const WorldRay& ray, int g, double pathLength, int* jLo, int* jHi) const;
     // Snapshot statistics: is the nearest surface of the exact model a moving body?
