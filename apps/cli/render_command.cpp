@@ -204,7 +204,7 @@ std::string frameName(const std::string& path, int frame, int frames) {
 
 ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocioConfig,
                       const std::string& cameraName, const Scene& scene, const RenderStats& stats,
-                      double time, const VisibilityQuery& query) {
+                      double time, const VisibilityQuery& snapshots) {
     ImageOutput out;
     out.exrPath = frameName(o.output, frame, o.frames);
     out.pngPath = frameName(o.preview, frame, o.frames);
@@ -216,9 +216,9 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
     out.strings["terrell:geometry"] = name(model.geometry);
     out.strings["terrell:doppler"] = name(model.doppler);
     if (model.geometry == GeometryModel::Snapshot) {
-        out.doubles["terrell:sliceDt"] = query.sliceDt();
-        out.doubles["terrell:epsilon"] = query.epsilon();
-        out.ints["terrell:slices"] = query.sliceCount();
+        out.doubles["terrell:sliceDt"] = snapshots.sliceDt();
+        out.doubles["terrell:epsilon"] = snapshots.epsilon();
+        out.ints["terrell:slices"] = snapshots.sliceCount();
         double pixels = double(o.width) * o.height;
         out.doubles["terrell:lostPixelShare"] = stats.lostPixels / pixels;
         out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
@@ -252,7 +252,7 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
 
 void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& scene,
                   const RenderStats& stats, double buildSeconds,
-                  const std::vector<std::string>& written) {
+                  const std::vector<std::string>& written, const VisibilityQuery& snapshots) {
     double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
     double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
     std::string files = written.size() <= 2 ? written.front() + (written.size() == 2 ? " and " + written.back() : "")
@@ -273,7 +273,7 @@ void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& sc
     std::fprintf(stderr, " Model %s (geometry %s, Doppler %s).", model.modelName().c_str(),
                  name(model.geometry), name(model.doppler));
     if (model.geometry == GeometryModel::Snapshot) {
-        VisibilityQuery q(scene, model, o.time);
+        const VisibilityQuery& q = snapshots;
         double pixels = double(o.width) * o.height * o.frames;
         std::fprintf(stderr,
                      " Snapshot fusion: %d snapshots, delta %.4g, epsilon %.4g; %.2f%% of pixels lost "
@@ -327,17 +327,18 @@ int renderCommand(const std::vector<std::string>& argv) {
     resolveResolution(camDesc, &o.width, &o.height);
 
     auto t0 = std::chrono::steady_clock::now();
-    std::unique_ptr<Scene> built;
-    try {
-        built = std::make_unique<Scene>(std::move(desc), o.settings.integrator.model.geometry,
-                                        o.maxMemory);
-    } catch (const InputError& e) {
-        throw InputError(o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20) + ": " + e.what());
-    }
+    // The only InputError a scene build throws is the memory limit's.
+    std::unique_ptr<Scene> built =
+        named(o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20), [&] {
+            return std::make_unique<Scene>(std::move(desc), o.settings.integrator.model.geometry,
+                                           o.maxMemory);
+        });
     const Scene& scene = *built;
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // The snapshot parameters (δ, ε, count) depend on the scene, not on the camera time.
+    const VisibilityQuery snapshots(scene, o.settings.integrator.model, o.time);
     if (o.settings.integrator.model.geometry == GeometryModel::Snapshot && !o.quiet) {
-        VisibilityQuery q(scene, o.settings.integrator.model, o.time);
+        const VisibilityQuery& q = snapshots;
         if (q.slicesCapped())
             std::fprintf(stderr,
                          "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
@@ -364,7 +365,7 @@ int renderCommand(const std::vector<std::string>& argv) {
                            &interrupted);
         }
         ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time,
-                                    VisibilityQuery(scene, o.settings.integrator.model, time));
+                                    snapshots);
         writeImages(film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
@@ -381,7 +382,7 @@ int renderCommand(const std::vector<std::string>& argv) {
             break;  // the partial frame is written; no further frames
         }
     }
-    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written);
+    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written, snapshots);
     if (total.cancelled) {
         std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
                      total.sppCompleted);
