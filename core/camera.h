@@ -1,5 +1,7 @@
 // Pinhole perspective or orthographic camera, at rest in the world frame (physics.md 1).
 #pragma once
+#include <cmath>
+
 #include "core/lorentz.h"
 #include "core/scene_desc.h"
 
@@ -20,6 +22,11 @@ public:
     CameraRay generateRay(double px, double py) const;
     const CameraDesc& desc() const { return desc_; }
     double time() const { return time_; }
+    // How far from desc().position rays can start: 0 for a pinhole, the image plane's half
+    // diagonal for an orthographic camera.
+    double apertureRadius() const {
+        return desc_.perspective ? 0.0 : std::sqrt(halfW_ * halfW_ + halfH_ * halfH_);
+    }
 
 private:
     CameraDesc desc_;

@@ -1,13 +1,15 @@
 // Unidirectional spectral path tracer with next-event estimation and MIS, following the
-// recipe of physics.md 4.4 for every vertex: enter the rest frame of the body hit (step 1),
-// add its emission (4), estimate direct light (5), sample the next direction and leave the
-// rest frame (3). For a scene at rest every frame change is the identity.
+// recipe of physics.md 4.4 for every vertex: find the hit (the model's visibility strategy),
+// enter the frame the body is shaded in (its Doppler rule, step 1), add its emission (4),
+// estimate direct light (5), sample the next direction and leave (3). The same code serves
+// every combination of the model's switches; for a scene at rest every frame change is the
+// identity and it is a plain path tracer.
 #pragma once
 #include "core/camera.h"
+#include "core/doppler_rule.h"
 #include "core/model.h"
-#include "core/intersect.h"
-#include "core/rest_frame_hit.h"
 #include "core/sampler.h"
+#include "core/visibility.h"
 
 namespace terrell {
 
@@ -18,7 +20,6 @@ struct IntegratorSettings {
     // alone: a second, independent estimator of the same integral, which the tests compare
     // against the first to check every light-sampling pdf and frame conversion.
     bool lightSampling = true;
-    ModelSettings model;       // geometry strategy and Doppler rule (core/model.h)
 };
 
 // What the first visible surface tells the AOVs.
@@ -27,7 +28,7 @@ struct FirstHit {
     double depth = 0;          // world look-back distance s
     Vec3 normal;               // shading normal (rest frame, world axes)
     int object = -1;           // glTF node index
-    double doppler = 1;        // D = ν_camera / ν_rest = 1/ρ
+    double doppler = 1;        // D = ν_camera / ν_body (the model's)
     double time = 0;           // world time of the emission event t_c − s
 };
 
@@ -39,65 +40,49 @@ struct PathSample {
 
 class PathIntegrator {
 public:
-    PathIntegrator(const Scene& scene, const IntegratorSettings& settings, double cameraTime = 0);
+    PathIntegrator(const Scene& scene, const Model& model, const IntegratorSettings& settings);
 
     // cameraLambda may have its secondary wavelengths terminated (dispersion). coverage, when
     // given, receives the snapshot statistics of the camera ray.
     PathSample trace(const CameraRay& ray, SampledWavelengths& cameraLambda, Sampler& sampler,
                      SnapshotCoverage* coverage = nullptr) const;
-    const VisibilityQuery& query() const { return query_; }
 
 private:
     struct PreviousVertex {
-        bool specular = true;     // camera or delta lobe: no MIS against lights
-        double pdf = 0;           // solid-angle pdf of the direction, in that vertex's frame
-        double rhoToWorld = 1;    // ν_world / ν_vertex of the photon on the segment
+        bool specular = true;      // camera or delta lobe: no MIS against lights
+        double pdf = 0;            // solid-angle pdf of the direction, in that vertex's frame
+        double rhoToWorld = 1;     // ν_world / ν_vertex of the photon on the segment
         double environmentPdf = 0; // pdf with which sky sampling there picks the direction
     };
-
-    // What the Doppler rule makes of a hit: the wavelengths the surface is shaded and emits
-    // at, the factor on its emission and direct light (the paper's D_p; the exact rule puts
-    // ρ⁻⁵ into the throughput instead), and the AOV's D.
-    struct SurfaceShift {
-        SampledWavelengths lambda;
-        double factor = 1;
-        double doppler = 1;
+    // A hit and its shading point, with the ray that leaves it along a world direction.
+    struct Vertex {
+        const RestFrameHit& hit;
+        const ShadingPoint& shading;
     };
-    bool shadesInRestFrame(int group) const;
-    // The boost from the world to the frame a hit is shaded in (identity unless exact Doppler).
-    const Boost& shadingBoost(const RestFrameHit& h) const;
-    SurfaceShift enterSurface(const RestFrameHit& h, const SampledWavelengths& lambda,
-                              SampledSpectrum& beta) const;
-    // Direction and ρ of the next segment in the world; updates its λ and the throughput.
-    FrameChange leaveSurface(const RestFrameHit& h, const Vec3& wi, bool delta,
-                             const SurfaceShift& shift, SampledWavelengths& lambda,
-                             SampledSpectrum& beta) const;
 
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
     // Sky sampling: cosine-weighted about the normal on the side the path arrived from.
-    static Vec3 viewerSideNormal(const RestFrameHit& h);
+    static Vec3 viewerSideNormal(const ShadingPoint& p);
     double environmentDirectionPdf(const Vec3& wi, const Vec3& viewerSideNormal) const;
-    SampledSpectrum emittedAtHit(const RestFrameHit& h, const SampledWavelengths& restLambda,
-                                 const PreviousVertex& prev) const;
+    SampledSpectrum emittedAtHit(const Vertex& v, const PreviousVertex& prev) const;
+    WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
     // adds the BVH queries it made to `rays`.
-    SampledSpectrum sampleDirectLight(const RestFrameHit& h, const Bsdf& bsdf, const Frame& frame,
-                                      const SampledWavelengths& restLambda, Sampler& sampler,
-                                      int& rays) const;
-    SampledSpectrum directFromPunctual(const RestFrameHit& h, const LightDesc& light,
-                                       const Bsdf& bsdf, const Frame& frame,
-                                       const SampledWavelengths& restLambda, int& rays) const;
-    SampledSpectrum directFromTriangle(const RestFrameHit& h, const TriangleLight& light,
-                                       double pickPdf, const Bsdf& bsdf, const Frame& frame,
-                                       const SampledWavelengths& restLambda, Sampler& sampler,
+    SampledSpectrum sampleDirectLight(const Vertex& v, const Bsdf& bsdf, const Frame& frame,
+                                      Sampler& sampler, int& rays) const;
+    SampledSpectrum directFromPunctual(const Vertex& v, const LightDesc& light, const Bsdf& bsdf,
+                                       const Frame& frame, int& rays) const;
+    SampledSpectrum directFromTriangle(const Vertex& v, const TriangleLight& light, double pickPdf,
+                                       const Bsdf& bsdf, const Frame& frame, Sampler& sampler,
                                        int& rays) const;
-    SampledSpectrum directFromEnvironment(const RestFrameHit& h, const Bsdf& bsdf,
-                                          const Frame& frame, const SampledWavelengths& restLambda,
+    SampledSpectrum directFromEnvironment(const Vertex& v, const Bsdf& bsdf, const Frame& frame,
                                           Sampler& sampler, int& rays) const;
 
     const Scene& scene_;
+    const VisibilityStrategy& visibility_;
+    const DopplerRule& doppler_;
+    const LightSampler& lights_;
     IntegratorSettings settings_;
-    VisibilityQuery query_;
     double eps_;
 };
 

@@ -2,7 +2,21 @@
 
 #include <cmath>
 
+#include "core/scene.h"
+
 namespace terrell {
+
+LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
+    std::vector<double> power = scene.lightPowers();
+    if (!movingEmitters)
+        for (size_t i = 0; i < power.size(); ++i) {
+            const LightRef& ref = scene.lights()[i];
+            if (ref.type != LightType::Triangle) continue;
+            const RestMesh& m = scene.meshes()[scene.triangleLights()[ref.index].mesh];
+            if (scene.groups()[m.group].isMoving()) power[i] = 0;
+        }
+    distribution_ = Distribution1D(power);
+}
 
 double spotAttenuation(const LightDesc& light, const Vec3& w) {
     if (light.kind != LightKind::Spot) return 1.0;

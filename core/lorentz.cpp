@@ -52,6 +52,12 @@ FrameChange Boost::lookToWorld(const Vec3& w) const {
     return transformLook(w, -beta_, betaLength_, gamma_, coeff_);
 }
 
+Vec3 contractedNormal(const Vec3& n, const Boost& b) {
+    if (b.isIdentity()) return n;
+    Vec3 u = b.beta() / length(b.beta());
+    return normalize(n + u * (dot(u, n) * b.gammaMinusOne()));
+}
+
 double dopplerFactor(const Vec3& beta, const Vec3& worldLook) {
     return 1.0 / Boost(beta).lookToRest(worldLook).rho;
 }

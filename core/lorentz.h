@@ -9,6 +9,7 @@
 // At β = 0 every Boost is the identity and each function returns its input unchanged, exactly.
 #pragma once
 #include "core/vecmath.h"
+#include "spectral/wavelengths.h"
 
 namespace terrell {
 
@@ -23,13 +24,36 @@ struct FrameChange {
     Vec3 direction;     // unit, in the destination frame
     double rho = 1.0;   // ν_to / ν_from for the photon travelling along −direction
 
+    // No shift: the wavelengths and every factor below are exactly the identity.
+    bool unshifted() const { return rho == 1.0; }
     double lambdaScale() const { return 1.0 / rho; }   // λ_to = λ_from · lambdaScale()
-    double radianceFactor() const {                     // L_from = radianceFactor() · L_to
+    // A path's throughput (or a radiance) at λ_from, expressed at λ_to (L λ⁵ invariant,
+    // physics.md 4.3): L_from(λ_from) = radianceFactor() · L_to(λ_to).
+    double radianceFactor() const {
         double r2 = rho * rho;
         return 1.0 / (r2 * r2 * rho);
     }
-    double pdfFactor() const { return rho * rho; }      // p_to = p_from · pdfFactor()
+    // What a receiver in the destination frame gets from a source in the source frame, per
+    // unit wavelength at λ_to, as a multiple of the source's value at λ_from = ρ λ_to:
+    // radiance ρ⁵ (L λ⁵ invariant); the irradiance of a delta (point) light ρ³ (physics.md 4.3,
+    // E⊥,rest(λ) = f³ E⊥,world(f λ) with f = ρ).
+    double receivedRadianceFactor() const {
+        double r2 = rho * rho;
+        return r2 * r2 * rho;
+    }
+    double receivedIrradianceFactor() const { return rho * rho * rho; }
+    double pdfFactor() const { return rho * rho; }      // p_to = p_from · pdfFactor() (dΩ ν²)
 };
+
+// The wavelengths of a path in the destination frame, λ_to = λ_from/ρ (all of them alike,
+// physics.md 4.4), and those of the source a destination-frame λ_to came from, λ_from = ρ λ_to.
+// Unshifted changes return their input, bit for bit.
+inline SampledWavelengths inDestination(const SampledWavelengths& l, const FrameChange& fc) {
+    return fc.unshifted() ? l : l.scaled(fc.lambdaScale());
+}
+inline SampledWavelengths inSource(const SampledWavelengths& l, const FrameChange& fc) {
+    return fc.unshifted() ? l : l.scaled(fc.rho);
+}
 
 // A → B followed by B → C is A → C: frequency ratios multiply.
 inline FrameChange then(const FrameChange& ab, const FrameChange& bc) {
@@ -71,6 +95,11 @@ private:
     double gammaMinusOne_ = 0;
     double coeff_ = 0;  // (γ−1)/β² = γ²/(1+γ), finite at β → 0
 };
+
+// The world-frame normal, at any instant, of a body whose rest-frame normal is n: the body is
+// contracted by 1/γ along β̂, so its normals transform as covectors, N⊥ + γ N∥ normalised
+// (physics.md 6; the paper's (2.5) has N∥/γ instead).
+Vec3 contractedNormal(const Vec3& restNormal, const Boost& boost);
 
 // Doppler factor D = ν_world / ν_rest of a photon reaching the camera along −d from a body
 // of velocity β (physics.md 4.2): D = 1/a. D > 1 is a blue shift.

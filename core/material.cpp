@@ -30,6 +30,7 @@ Material::Material(const MaterialDesc& desc, const std::vector<TextureDesc>& col
         emissionSpectrum_ = Spectrum::rgbIlluminant(desc.emissiveFactor[0], desc.emissiveFactor[1],
                                                     desc.emissiveFactor[2])
                                 .scaled(desc.emissiveStrength);
+        emissionSpectrum_.setName("material '" + desc.name + "' emission");
     }
     emittedLuminance_ = emissive_ ? emissionSpectrum_.luminance() : 0.0;
     bool refracts = desc.bsdf == BsdfKind::Glass ||
@@ -90,6 +91,9 @@ Bsdf Material::bsdf(const ShadingGeometry& g, SampledWavelengths& restLambda,
 SampledSpectrum Material::emitted(const Vec2& uv, const SampledWavelengths& l) const {
     if (!emissive_) return SampledSpectrum(l.size(), 0.0);
     if (emissiveTex_ && !desc_.hasSpectralEmission) {
+        // Each texel is its own RGB illuminant on the same D65 data: counted as the material's
+        // emission (physics.md 7).
+        emissionSpectrum_.countLookups(l);
         auto t = sampleTexture(*emissiveTex_, uv.x, uv.y);
         return sampleRgbIlluminant(t[0] * desc_.emissiveFactor[0], t[1] * desc_.emissiveFactor[1],
                                    t[2] * desc_.emissiveFactor[2], l) *

@@ -1,8 +1,18 @@
 #include "core/model.h"
 
+#include "core/doppler_rule.h"
 #include "core/error.h"
+#include "core/scene.h"
+#include "core/visibility.h"
 
 namespace terrell {
+
+Model::Model(const Scene& scene, const ModelSettings& s, const ViewRange& view)
+    : settings(s), visibility(makeVisibility(scene, s, view)),
+      doppler(makeDopplerRule(scene, s.doppler)),
+      lights(scene, visibility->samplesMovingEmitters()) {}
+
+Model::~Model() = default;
 
 ModelSettings ModelSettings::named(const std::string& model) {
     ModelSettings m;

@@ -1,11 +1,20 @@
-// The physical model of a render: a geometry strategy (where the bodies are seen) and a
-// per-bounce Doppler rule (how wavelengths and radiance change at a moving surface), chosen
-// once per render. `lorentz` is exact special relativity (physics.md 4), `sfarti2009` the
-// seed paper's prescription (physics.md 5); the switches exist for ablation studies.
+// The physical model of a render: a visibility strategy (where the bodies are seen,
+// core/visibility.h) and a Doppler rule (how wavelengths and radiance change at a moving
+// surface, core/doppler_rule.h), chosen once per render as two objects. `lorentz` is exact
+// special relativity (physics.md 4), `sfarti2009` the seed paper's prescription (physics.md 5);
+// every one of the 4 × 3 combinations of the switches is a consistent model, for ablations.
 #pragma once
+#include <memory>
 #include <string>
 
+#include "core/lights.h"
+
 namespace terrell {
+
+class Scene;
+class VisibilityStrategy;
+class DopplerRule;
+struct ViewRange;
 
 enum class GeometryModel {
     Exact,       // backward light cone, one query per velocity group (physics.md 4.1)
@@ -30,6 +39,18 @@ struct ModelSettings {
     // "lorentz" = exact + exact, "sfarti2009" = snapshot + paper. Throws InputError otherwise.
     static ModelSettings named(const std::string& model);
     std::string modelName() const;  // "lorentz", "sfarti2009" or "custom"
+};
+
+// The two strategies and the light selection that goes with them, built once per scene and
+// model (the BVHs are the visibility strategy's) and shared by every frame and thread.
+// Must not outlive its scene.
+struct Model {
+    Model(const Scene& scene, const ModelSettings& settings, const ViewRange& view);
+    ~Model();
+    ModelSettings settings;
+    std::unique_ptr<VisibilityStrategy> visibility;
+    std::unique_ptr<DopplerRule> doppler;
+    LightSampler lights;  // moving emitters only where the visibility can sample them
 };
 
 // Parsing and naming of the switches (InputError names the option and value).

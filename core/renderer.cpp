@@ -17,11 +17,16 @@ struct Counters {
 };
 }  // namespace
 
-RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                   Film& film, const ProgressCallback& progress, const std::atomic<bool>* cancel) {
+ViewRange viewOf(const Camera& camera, double tMin, double tMax) {
+    return {camera.desc().position, camera.apertureRadius(), tMin, tMax};
+}
+
+RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
+                   const RenderSettings& settings, Film& film, const ProgressCallback& progress,
+                   const std::atomic<bool>* cancel) {
     auto start = std::chrono::steady_clock::now();
-    PathIntegrator integrator(scene, settings.integrator, camera.time());
-    const bool snapshot = settings.integrator.model.geometry == GeometryModel::Snapshot;
+    PathIntegrator integrator(scene, model, settings.integrator);
+    const bool snapshot = model.visibility->snapshots() != nullptr;
     const int w = film.width(), h = film.height();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const int tiles = tilesX * tilesY;

@@ -34,8 +34,14 @@ struct RenderStats {
 // fraction in [0,1]; called from worker threads, serialised, at most every few ms.
 using ProgressCallback = std::function<void(double fraction)>;
 
-RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                   Film& film, const ProgressCallback& progress = {},
+// Renders `scene` under `model` (built once for the scene, shared by every frame).
+RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
+                   const RenderSettings& settings, Film& film,
+                   const ProgressCallback& progress = {},
                    const std::atomic<bool>* cancel = nullptr);
+
+// The camera events a render from `camera` starts rays from, over camera times [tMin, tMax].
+ViewRange viewOf(const Camera& camera, double tMin, double tMax);
+inline ViewRange viewOf(const Camera& camera) { return viewOf(camera, camera.time(), camera.time()); }
 
 }  // namespace terrell

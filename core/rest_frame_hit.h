@@ -1,39 +1,41 @@
-// A surface hit expressed where it is shaded: in the rest frame of the body that was hit
-// (physics.md 4.4 step 2). Directions are rest-frame unit vectors.
+// A surface hit as the visibility strategy found it: where it happened in the world, where it
+// is in the BVH that holds the body, and the body's rest-frame geometry there. The Doppler rule
+// (core/doppler_rule.h) decides the frame it is shaded in; side-of-surface questions (which
+// face a ray arrived on, which side a new ray leaves by) are asked in the BVH's frame, where
+// the surface that was hit actually is.
 #pragma once
-#include "core/intersect.h"
+#include "core/lorentz.h"
 #include "core/material.h"
+#include "core/rest_mesh.h"
 
 namespace terrell {
+
+class Scene;
 
 struct RestFrameHit {
     int group = -1, mesh = -1, prim = -1;
     Event event;              // world event of the hit: (t − s, x + s d)
     double s = 0;             // world look-back distance from the ray origin
     double pathLength = 0;    // world light path from the camera to here (S of the paper)
-    double placement = 0;     // time the BVH was placed at (non-exact geometry)
-    Vec3 p;                   // rest-frame position
-    ShadingGeometry geometry; // normals, uv, tangent
-    Vec3 wo;                  // rest-frame direction towards the previous vertex
-    FrameChange entered;      // the incoming ray's frame change world -> rest (ρ = a)
+    double placement = 0;     // time the hit's BVH was placed at (outside the light cone)
+    Vec3 look;                // world look direction d of the ray that found it
+    FrameChange toBvh;        // d in the BVH's frame, ρ = ν_BVH/ν_world (1 outside the light cone)
+    Vec3 pBvh;                // position in the BVH's frame (the rest frame on the light cone)
+    Vec3 ngBvh;               // geometric normal in the BVH's frame
+    ShadingGeometry rest;     // rest-frame normals (normal map applied), uv, tangent
 
-    // BVH-frame origin for a ray leaving towards wi, pushed off the surface on wi's side.
-    Vec3 spawnPoint(const Vec3& wi, double eps) const {
-        return p + geometry.ng * (dot(wi, geometry.ng) > 0 ? eps : -eps);
-    }
-    WorldRay spawn(const Vec3& worldDir, const Vec3& restDir, double eps) const {
-        return {event, worldDir, group, spawnPoint(restDir, eps), placement};
-    }
+    // The ray arrived on the side the geometric normal points to.
+    bool arrivedOnFront() const { return dot(toBvh.direction, ngBvh) < 0; }
 };
 
-// Builds the hit from a visibility hit of `ray` (geometry interpolation). Under non-exact
-// geometry the BVH holds world-frame shapes: with restFrame the direction is still boosted into
-// the body's rest frame (exact Doppler on non-exact geometry); with paperNormals the shading
-// normal of a moving body is the paper's (2.5) instead of the rest-frame one.
-RestFrameHit makeRestFrameHit(const Scene& scene, const WorldRay& ray, const ConeHit& hit,
-                              bool restFrame = true, bool paperNormals = false);
+// The rest-frame shading geometry of mesh point (1 − b1 − b2, b1, b2) of triangle `prim`:
+// geometric normal, interpolated shading normal on its side, uv, tangent, normal map.
+ShadingGeometry restGeometry(const Scene& scene, const RestMesh& mesh, int prim, double b1,
+                             double b2);
+// The rest-frame point itself.
+Vec3 restPoint(const RestMesh& mesh, int prim, double b1, double b2);
 
-// Geometric normal of a triangle in its BVH frame, oriented by the vertex normals when the
+// Geometric normal of a triangle in its rest frame, oriented by the vertex normals when the
 // mesh has them (so the outside of a glass body does not depend on the winding order).
 // Computed once per triangle at scene build (RestMesh::faceNormals); this is the lookup.
 Vec3 computeTriangleNormal(const RestMesh& mesh, int prim);

@@ -7,7 +7,6 @@
 
 #include "core/error.h"
 #include "core/rest_frame_hit.h"
-#include "core/sfarti2009.h"
 #include "core/texture.h"
 
 namespace terrell {
@@ -49,8 +48,8 @@ void Scene::BuildMonitor::check() const {
     if (!error.empty()) throw std::runtime_error("Embree: " + error);
 }
 
-Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
-    : desc_(std::move(desc)), geometry_(geometry), monitor_(std::make_unique<BuildMonitor>()) {
+Scene::Scene(SceneDesc desc, size_t memoryLimit)
+    : desc_(std::move(desc)), monitor_(std::make_unique<BuildMonitor>()) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(device_, onEmbreeError, monitor_.get());
@@ -88,7 +87,8 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
         materials_.emplace_back(m, colourTextures_, desc_.textures);
     materials_.emplace_back(MaterialDesc{}, colourTextures_, desc_.textures);  // glTF default
 
-    // One group per distinct β (physics.md 1): exact equality, as the scene states it.
+    // One group per distinct β (physics.md 1): exact equality, as the scene states it. Each
+    // mesh is kept in its group's rest coordinates (physics.md 2).
     Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
     for (size_t mi = 0; mi < desc_.meshes.size(); ++mi) {
         MeshDesc& d = desc_.meshes[mi];
@@ -98,30 +98,33 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
             if (b.x == d.velocity.x && b.y == d.velocity.y && b.z == d.velocity.z) g = int(k);
         }
         if (g < 0) {
-            groups_.emplace_back(device_, d.velocity);
+            groups_.emplace_back(d.velocity);
             g = int(groups_.size()) - 1;
         }
         RestMesh m;
         m.node = d.node;
         m.material = d.material;
         m.group = g;
+        m.pivot = d.pivot;
         Vec3 shift = groups_[g].restShift(d.pivot);
-        bool contract = geometry != GeometryModel::Exact && geometry != GeometryModel::Galilean;
-        std::vector<float> originalPositions;
-        if (geometry == GeometryModel::Snapshot) originalPositions = d.positions;
+        Vec3 meshLo(1e300, 1e300, 1e300), meshHi(-1e300, -1e300, -1e300);
         m.positions = std::move(d.positions);
         for (size_t k = 0; k + 2 < m.positions.size(); k += 3) {
             Vec3 p(m.positions[k], m.positions[k + 1], m.positions[k + 2]);
             for (int c = 0; c < 3; ++c) {
-                lo[c] = std::min(lo[c], p[c]);
-                hi[c] = std::max(hi[c], p[c]);
+                meshLo[c] = std::min(meshLo[c], p[c]);
+                meshHi[c] = std::max(meshHi[c], p[c]);
             }
-            if (geometry == GeometryModel::Exact) p += shift;
-            else if (contract) p = sfarti2009::contractAboutPivot(p, d.pivot, d.velocity);
+            p += shift;
             m.positions[k] = float(p.x);
             m.positions[k + 1] = float(p.y);
             m.positions[k + 2] = float(p.z);
         }
+        for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], meshLo[c]);
+            hi[c] = std::max(hi[c], meshHi[c]);
+        }
+        groups_[g].add(int(mi), meshLo, meshHi);
         m.normals = std::move(d.normals);
         m.tangents = std::move(d.tangents);
         m.uvs = std::move(d.uvs);
@@ -133,35 +136,14 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
         }
         triangleCount_ += m.indices.size() / 3;
         meshes_.push_back(std::move(m));
-        try {
-            groups_[g].addMesh(device_, meshes_.back().positions, meshes_.back().indices, int(mi));
-        } catch (const std::runtime_error&) {
-            monitor_->check();  // a refused allocation is the memory limit's to report
-            throw;
-        }
-        monitor_->check();
-        if (geometry == GeometryModel::Snapshot) {
-            // The exact model's rest-frame BVHs as a reference: what the snapshots should
-            // have shown, for the share of pixels that lost their hit.
-            while (referenceGroups_.size() <= size_t(g))
-                referenceGroups_.emplace_back(device_, groups_[referenceGroups_.size()].boost().beta());
-            std::vector<float> rest = originalPositions;
-            for (size_t k = 0; k + 2 < rest.size(); k += 3)
-                for (int c = 0; c < 3; ++c) rest[k + c] = float(rest[k + c] + shift[c]);
-            referenceGroups_[g].addMesh(device_, rest, meshes_.back().indices, int(mi));
-        }
     }
     desc_.meshes.clear();  // moved into meshes_
-    for (auto& g : groups_) g.commit();
-    for (auto& g : referenceGroups_) g.commit();
-    monitor_->check();
     if (!meshes_.empty()) {
         center_ = (lo + hi) * 0.5;
         radius_ = std::max(1e-3, 0.5 * length(hi - lo));
     }
 
     // Lights, with power estimates for next-event estimation.
-    std::vector<double> power;
     for (size_t i = 0; i < desc_.lights.size(); ++i) {
         const LightDesc& l = desc_.lights[i];
         double lum = l.spectrum.luminance();
@@ -174,22 +156,19 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
         case LightKind::Directional: p = kPi * radius_ * radius_ * lum; break;
         }
         lights_.push_back({LightType::Punctual, int(i)});
-        power.push_back(p);
+        lightPowers_.push_back(p);
     }
     for (size_t mi = 0; mi < meshes_.size(); ++mi) {
         RestMesh& m = meshes_[mi];
         const Material& mat = materialOf(m);
         if (!mat.isEmissive()) continue;
-        // Outside the exact model a moving emitter has no rest frame to be sampled in at a
-        // known time; it is found by BSDF sampling alone (and so left out of the light list).
-        if (geometry != GeometryModel::Exact && !groups_[m.group].boost().isIdentity()) continue;
         m.firstLight = int(lights_.size());
         double sides = mat.emitsFromBack() ? 2 : 1;
         for (int t = 0; t < m.triangleCount(); ++t) {
             double area = triangleArea(m, t);
             lights_.push_back({LightType::Triangle, int(triangleLights_.size())});
             triangleLights_.push_back({int(mi), t, area});
-            power.push_back(sides * kPi * area * mat.emittedLuminance());
+            lightPowers_.push_back(sides * kPi * area * mat.emittedLuminance());
         }
     }
     if (desc_.hasEnvironment && !desc_.environment.isBlack()) {
@@ -200,21 +179,20 @@ Scene::Scene(SceneDesc desc, GeometryModel geometry, size_t memoryLimit)
         // lights' total so a small lamp keeps at least half of the samples.
         double sky = 4 * kPi * kPi * radius_ * radius_ * desc_.environment.luminance();
         double others = 0;
-        for (double p : power) others += p;
-        power.push_back(others > 0 ? std::min(sky, others) : sky);
+        for (double p : lightPowers_) others += p;
+        lightPowers_.push_back(others > 0 ? std::min(sky, others) : sky);
     }
-    lightDistribution_ = Distribution1D(power);
 }
 
 Scene::~Scene() {
-    groups_.clear();
-    referenceGroups_.clear();
     if (device_) rtcReleaseDevice(device_);
 }
 
+void Scene::checkBuild() const { monitor_->check(); }
+
 bool Scene::hasMotion() const {
     for (const auto& g : groups_)
-        if (!g.boost().isIdentity()) return true;
+        if (g.isMoving()) return true;
     return false;
 }
 

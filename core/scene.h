@@ -1,5 +1,7 @@
-// The render-time scene: velocity groups with their Embree scenes, materials, lights.
-// Built once from a SceneDesc; immutable and shared by all render threads afterwards.
+// The render-time scene: rest-frame meshes grouped by velocity, materials, lights. Built once
+// from a SceneDesc, whatever the model; immutable and shared by all render threads afterwards.
+// The BVHs belong to the visibility strategy a render chooses (core/visibility.h): each places
+// the rest shapes as its geometry needs them, on this scene's Embree device.
 #pragma once
 #include <embree3/rtcore.h>
 
@@ -11,28 +13,23 @@
 
 #include "core/lights.h"
 #include "core/material.h"
-#include "core/model.h"
+#include "core/rest_mesh.h"
+#include "core/scene_desc.h"
 #include "core/velocity_group.h"
 
 namespace terrell {
 
 class Scene {
 public:
-    // The geometry model decides the shape each group's BVH holds: the rest shape (exact),
-    // the Lorentz-contracted shape about each pivot (snapshot, contracted) or the authored
-    // shape (galilean); the non-exact BVHs are world-frame shapes at t = 0, moved by β t.
-    // memoryLimit (bytes, 0 = none) bounds the mesh data and Embree's allocations together;
-    // exceeding it throws InputError.
-    explicit Scene(SceneDesc desc, GeometryModel geometry = GeometryModel::Exact,
-                   size_t memoryLimit = 0);
+    // memoryLimit (bytes, 0 = none) bounds the mesh data and Embree's allocations together,
+    // the BVHs the render's strategies build later included; exceeding it throws InputError.
+    explicit Scene(SceneDesc desc, size_t memoryLimit = 0);
     ~Scene();
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
     const SceneDesc& desc() const { return desc_; }
     const std::vector<VelocityGroup>& groups() const { return groups_; }
-    // Under the snapshot model only: the exact model's rest-frame BVHs, same indices.
-    const std::vector<VelocityGroup>& referenceGroups() const { return referenceGroups_; }
     const std::vector<RestMesh>& meshes() const { return meshes_; }
     const Material& material(int index) const {
         return index >= 0 ? materials_[index] : materials_.back();  // last = glTF default
@@ -41,12 +38,9 @@ public:
 
     const std::vector<LightDesc>& punctualLights() const { return desc_.lights; }
     const std::vector<TriangleLight>& triangleLights() const { return triangleLights_; }
+    // Every light, with the power next-event estimation chooses it by (LightSampler).
     const std::vector<LightRef>& lights() const { return lights_; }
-    const Distribution1D& lightDistribution() const { return lightDistribution_; }
-    // Probability that next-event estimation picks the given light.
-    double lightProbability(size_t lightIndex) const {
-        return lightDistribution_.probability(lightIndex);
-    }
+    const std::vector<double>& lightPowers() const { return lightPowers_; }
     int environmentLightIndex() const { return environmentLight_; }
 
     bool hasEnvironment() const { return desc_.hasEnvironment; }
@@ -57,9 +51,13 @@ public:
     double boundsRadius() const { return radius_; }
     size_t triangleCount() const { return triangleCount_; }
     bool hasMotion() const;
-    GeometryModel geometry() const { return geometry_; }
 
-    // What Embree's callbacks record while the scene is built.
+    // The Embree device BVHs are built on, and the check that turns what its callbacks recorded
+    // during a build (memory limit, errors) into exceptions.
+    RTCDevice device() const { return device_; }
+    void checkBuild() const;
+
+    // What Embree's callbacks record while BVHs are built.
     struct BuildMonitor {
         std::atomic<long long> bytes{0};
         long long limit = 0;
@@ -71,16 +69,15 @@ public:
 
 private:
     SceneDesc desc_;
-    GeometryModel geometry_;
     std::unique_ptr<BuildMonitor> monitor_;  // outlives the device that calls into it
     RTCDevice device_ = nullptr;
     std::vector<RestMesh> meshes_;
-    std::vector<VelocityGroup> groups_, referenceGroups_;
+    std::vector<VelocityGroup> groups_;
     std::vector<TextureDesc> colourTextures_;
     std::vector<Material> materials_;
     std::vector<TriangleLight> triangleLights_;
     std::vector<LightRef> lights_;
-    Distribution1D lightDistribution_;
+    std::vector<double> lightPowers_;
     int environmentLight_ = -1;
     Vec3 center_;
     double radius_ = 1;

@@ -110,6 +110,11 @@ bool acceptSlice(double pathLength, int j, double delta, double epsilon) {
     return std::abs(pathLength - j * delta) < epsilon;
 }
 
+SliceWindow sliceWindow(double pathLength, int j, double delta, double epsilon) {
+    double centre = j * delta - pathLength;
+    return {centre - epsilon, centre + epsilon};
+}
+
 int sliceCount(double sceneExtentLookback, double delta, int cap, bool* capped) {
     int limit = cap < 1 ? 1 : cap;
     double needed;  // slices needed, as a double so that huge L/δ cannot overflow an int

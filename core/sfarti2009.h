@@ -94,6 +94,14 @@ double sliceTime(double cameraTime, int j, double delta);
 // |S − j δ| < ε, strict. ε < δ/2 leaves holes ("missing whole parts"), larger ε blurs.
 bool acceptSlice(double pathLength, int j, double delta, double epsilon);
 
+// The look-back distances s of a ray whose path before it has length S that slice j can
+// accept: |S + s − j δ| < ε, i.e. s in (lo, hi) = (jδ − S − ε, jδ − S + ε). The renderer
+// queries slice j on this window and accepts a hit there by acceptSlice(S + s, ...).
+struct SliceWindow {
+    double lo, hi;
+};
+SliceWindow sliceWindow(double pathLength, int j, double delta, double epsilon);
+
 // Number of slices j = 0 .. n−1 so that the last one reaches the largest light-travel
 // (look-back) distance L of the scene: n = ceil(L/δ) + 1, i.e. (n−1) δ ≥ L; n = 1 for L ≤ 0.
 // Limited to max(cap, 1); *capped (if given) tells whether the limit was hit. δ ≤ 0, a

@@ -456,6 +456,18 @@ SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
     return out;
 }
 
+void Spectrum::countLookups(const SampledWavelengths& lambdas) const {
+    if (!impl_ || !impl_->counted) return;
+    unsigned long long outside = 0;
+    for (int i = 0; i < lambdas.size(); ++i) {
+        bool o;
+        impl_->eval(lambdas[i], o);
+        outside += o;
+    }
+    impl_->lookups.fetch_add(static_cast<unsigned long long>(lambdas.size()), std::memory_order_relaxed);
+    if (outside) impl_->outside.fetch_add(outside, std::memory_order_relaxed);
+}
+
 bool Spectrum::isConstant() const {
     if (!impl_ || scale_ == 0) return true;
     switch (impl_->kind) {

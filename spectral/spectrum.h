@@ -68,6 +68,9 @@ public:
     // Copies and scaled() copies share one set of counters. luminance() and maxValue() do
     // not count.
     SpectrumLookupStats stats() const;
+    // Counts lookups at these wavelengths as sample() would, without evaluating: for spectra
+    // evaluated elsewhere on the same data (textured RGB emission shares rgbIlluminant's D65).
+    void countLookups(const SampledWavelengths& lambdas) const;
     // Renames the spectrum (shared by its copies) in stats() and allSpectrumLookupStats().
     void setName(std::string name);
 

@@ -73,10 +73,15 @@ struct Rendered {
     double Y(int x, int y) const { return xyz[3 * (size_t(y) * width + x) + 1]; }
 };
 
+// The camera events of rays starting at `camera` at time t.
+inline ViewRange viewAt(const Vec3& camera, double t = 0) { return {camera, 0, t, t}; }
+
 inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
-                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true) {
+                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true,
+                            const ModelSettings& modelSettings = {}) {
     Scene scene(std::move(desc));
     Camera camera(cam, w, h, 0.0);
+    Model model(scene, modelSettings, viewOf(camera));
     AovSet aovs;
     aovs.alpha = true;
     Film film(w, h, aovs);
@@ -85,7 +90,7 @@ inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
     s.seed = seed;
     s.integrator.maxDepth = maxDepth;
     s.integrator.lightSampling = lightSampling;
-    render(scene, camera, s, film);
+    render(scene, model, camera, s, film);
     return {film.xyz(), film.alpha(), w, h};
 }
 
@@ -97,10 +102,12 @@ namespace terrell::test {
 // (delta lobes, emitters seen directly, point lights).
 inline std::vector<double> traceRay(const Scene& scene, const Event& origin, const Vec3& dir,
                                     const std::vector<double>& lambdas, int maxDepth = 8,
-                                    FirstHit* first = nullptr) {
+                                    FirstHit* first = nullptr,
+                                    const ModelSettings& modelSettings = {}) {
     IntegratorSettings s;
     s.maxDepth = maxDepth;
-    PathIntegrator integrator(scene, s);
+    Model model(scene, modelSettings, viewAt(origin.x, origin.t));
+    PathIntegrator integrator(scene, model, s);
     Sampler sampler(0, 0, 0);
     std::vector<double> out(lambdas.size());
     for (size_t i = 0; i < lambdas.size(); ++i) {

@@ -205,6 +205,8 @@ std::vector<BadInvocation> badInvocations() {
         row("slice_dt_without_snapshot", {"--slice-dt", "0.1"}, {"--slice-dt", "snapshot"}),
         row("slice_dt_negative", {"--model", "sfarti2009", "--slice-dt", "-1"}, {"--slice-dt", "-1"}),
         row("frames_zero", {"--frames", "0"}, {"--frames", "0"}),
+        row("frames_without_frame_dt", {"--frames", "2"}, {"--frames 2", "--frame-dt"}),
+        row("frame_dt_without_frames", {"--frame-dt", "0.5"}, {"--frame-dt", "--frames"}),
         row("missing_value", {"--spp"}, {"--spp", "missing"}),
     };
     for (auto& r : rows) r.args.insert(r.args.begin(), furnace);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/visibility/light_cone.h"
 #include "fixtures.h"
 
 using namespace terrell;
@@ -174,7 +175,8 @@ TEST(Relativity, MovingSphereSilhouetteMatchesRetardedTimeQuadratic) {
         CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 1.2);
         Scene scene(std::move(d));
         Camera camera(cam, 96, 96, c.tc);
-        VisibilityQuery query(scene, ModelSettings{}, c.tc);
+        LightConeVisibility cone(scene);
+        const VisibilityStrategy& query = cone;
         double g = 1 / std::sqrt(1 - dot(c.beta, c.beta));
         Vec3 u = length(c.beta) > 0 ? normalize(c.beta) : Vec3(1, 0, 0);
         int hits = 0, mismatches = 0;
@@ -319,7 +321,8 @@ TEST(Relativity, ExtremeSpeedRendersWithoutNaNOrInf) {
         Film film(24, 24, aovs);
         RenderSettings s;
         s.spp = 8;
-        RenderStats st = render(scene, camera, s, film);
+        Model model(scene, ModelSettings{}, viewOf(camera));
+        RenderStats st = render(scene, model, camera, s, film);
         EXPECT_EQ(st.nonFiniteSamples, 0u);
         for (const auto& ch : {film.xyz(), film.alpha(), film.depth(), film.normal(0), film.doppler(), film.time()})
             for (float v : ch) ASSERT_TRUE(std::isfinite(v));

@@ -315,6 +315,22 @@ TEST(Sfarti2009, AcceptSliceIsStrict) {
     EXPECT_TRUE(sp::acceptSlice(1.25, 3, 0.5, 0.375));
 }
 
+TEST(Sfarti2009, SliceWindowIsWhereAcceptSliceHolds) {
+    // After a path of S = 0.3, slice j = 2 (jδ = 1, ε = 0.125) accepts look-backs s with
+    // |0.3 + s − 1| < 0.125: s in (0.575, 0.825), by hand.
+    auto [lo, hi] = sp::sliceWindow(0.3, 2, 0.5, 0.125);
+    EXPECT_DOUBLE_EQ(lo, 0.575);
+    EXPECT_DOUBLE_EQ(hi, 0.825);
+    // The window is the acceptance region: inside it acceptSlice holds, just outside not.
+    EXPECT_TRUE(sp::acceptSlice(0.3 + 0.7, 2, 0.5, 0.125));
+    EXPECT_FALSE(sp::acceptSlice(0.3 + 0.5, 2, 0.5, 0.125));
+    EXPECT_FALSE(sp::acceptSlice(0.3 + 0.9, 2, 0.5, 0.125));
+    // Slice 0 at the camera (S = 0) reaches behind the ray's origin: (−ε, ε).
+    auto w0 = sp::sliceWindow(0.0, 0, 0.5, 0.125);
+    EXPECT_EQ(w0.lo, -0.125);
+    EXPECT_EQ(w0.hi, 0.125);
+}
+
 TEST(Sfarti2009, SliceCountArithmeticAndCap) {
     bool capped = true;
     // L = 10, δ = 0.5: j δ must reach 10 → j_max = 20, slices j = 0..20 → 21.

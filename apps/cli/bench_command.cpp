@@ -15,7 +15,7 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/cli/scene_setup.h"
-#include "core/intersect.h"
+#include "core/visibility.h"
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "io/gltf_loader.h"
@@ -98,6 +98,9 @@ int benchCommand(const std::vector<std::string>& argv) {
     CameraDesc camDesc = chooseCamera(desc, cameraName, false);
     Scene moving(desc), still(atRest(desc));
     Camera camera(camDesc, width, height, time);
+    const ViewRange view = viewOf(camera);
+    ModelSettings lorentz, paper = ModelSettings::named("sfarti2009");
+    Model stillExact(still, lorentz, view), movingExact(moving, lorentz, view);
     settings.spp = spp;
 
     // 1. The same primary rays for bare Embree and for the visibility query.
@@ -108,12 +111,12 @@ int benchCommand(const std::vector<std::string>& argv) {
         Sampler s(settings.seed, pixel, i % spp);
         rays[i] = camera.generateRay(double(pixel % width) + s.get1D(), double(pixel / width) + s.get1D());
     });
-    auto bare = [&](const Scene& scene) {
+    auto bare = [&](const Model& model) {
         return tbb::parallel_reduce(
             tbb::blocked_range<size_t>(0, n, 1024), size_t(0),
             [&](const tbb::blocked_range<size_t>& r, size_t hits) {
                 for (size_t i = r.begin(); i != r.end(); ++i)
-                    for (const auto& g : scene.groups()) {
+                    for (const GroupBvh& g : model.visibility->bvhs()) {
                         RTCIntersectContext ctx;
                         rtcInitIntersectContext(&ctx);
                         RTCRayHit rh;
@@ -137,8 +140,8 @@ int benchCommand(const std::vector<std::string>& argv) {
             },
             std::plus<size_t>());
     };
-    auto cone = [&](const Scene& scene, const ModelSettings& model) {
-        VisibilityQuery query(scene, model, camera.time());
+    auto cone = [&](const Model& model) {
+        const VisibilityStrategy& query = *model.visibility;
         return tbb::parallel_reduce(
             tbb::blocked_range<size_t>(0, n, 1024), size_t(0),
             [&](const tbb::blocked_range<size_t>& r, size_t hits) {
@@ -153,14 +156,13 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::printf("scene %s: %zu triangles, %zu velocity group(s), %d x %d x %d spp = %zu primary rays\n\n",
                 scenePath.c_str(), moving.triangleCount(), moving.groups().size(), width, height, spp, n);
     std::printf("primary rays (best of %d)         seconds   M queries/s   time vs bare Embree\n", repeat);
-    ModelSettings lorentz, paper = ModelSettings::named("sfarti2009");
     double tBare = 0, tCone = 0;
-    for (const Scene* sc : {&still, &moving}) {
-        if (sc == &moving && !moving.hasMotion()) break;
-        double queries = double(n) * sc->groups().size();
-        tBare = best(repeat, [&] { bare(*sc); });
-        tCone = best(repeat, [&] { cone(*sc, lorentz); });
-        const char* what = sc == &still ? "at rest" : "moving";
+    for (const Model* m : {&stillExact, &movingExact}) {
+        if (m == &movingExact && !moving.hasMotion()) break;
+        double queries = double(n) * m->visibility->bvhs().size();
+        tBare = best(repeat, [&] { bare(*m); });
+        tCone = best(repeat, [&] { cone(*m); });
+        const char* what = m == &stillExact ? "at rest" : "moving";
         std::printf("  bare rtcIntersect1, %-10s %10.4f %13.2f %12.2f\n", what, tBare, queries / tBare / 1e6, 1.0);
         std::printf("  visibility query, %-12s %10.4f %13.2f %12.2f\n", what, tCone, queries / tCone / 1e6,
                     tCone / tBare);
@@ -170,24 +172,22 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::printf("\npaths (best of %d)                 seconds   M samples/s   queries/sample   time vs at rest\n",
                 repeat);
     double tStill = 0;
-    auto paths = [&](const char* what, const Scene& scene, const ModelSettings& model) {
-        RenderSettings s = settings;
-        s.integrator.model = model;
+    auto paths = [&](const char* what, const Scene& scene, const Model& model) {
         RenderStats st;
         double t = best(repeat, [&] {
             Film film(width, height, AovSet{});
-            st = render(scene, camera, s, film);
+            st = render(scene, model, camera, settings, film);
         });
         if (tStill == 0) tStill = t;
         std::printf("  %-30s %10.4f %13.3f %16.2f %15.2f\n", what, t, st.cameraSamples / t / 1e6,
                     double(st.rays) / double(std::max<uint64_t>(1, st.cameraSamples)), t / tStill);
         return t;
     };
-    paths("at rest, lorentz", still, lorentz);
+    paths("at rest, lorentz", still, stillExact);
     if (moving.hasMotion()) {
-        paths("moving, lorentz", moving, lorentz);
-        Scene snapshotScene(desc, GeometryModel::Snapshot);
-        paths("moving, sfarti2009 (snapshot)", snapshotScene, paper);
+        paths("moving, lorentz", moving, movingExact);
+        Model snapshotModel(moving, paper, view);
+        paths("moving, sfarti2009 (snapshot)", moving, snapshotModel);
 
         // 3. Snapshot fusion: speed against accuracy.
         // Accuracy: the share of pixels whose first visible object differs from the exact
@@ -201,24 +201,24 @@ int benchCommand(const std::vector<std::string>& argv) {
         RenderSettings s = settings;
         s.integrator.maxDepth = 1;
         Film exactFilm(width, height, objectOnly);
-        render(moving, camera, s, exactFilm);
+        render(moving, movingExact, camera, s, exactFilm);
         std::vector<float> exactObject = exactFilm.object();
-        VisibilityQuery defaults(snapshotScene, paper, time);
+        const double defaultDelta = snapshotModel.visibility->snapshots()->sliceDt;
         for (double f : {4.0, 2.0, 1.0, 0.5, 0.25}) {
             ModelSettings m = paper;
             m.doppler = DopplerModel::None;
-            m.sliceDt = defaults.sliceDt() * f;
-            s.integrator.model = m;
+            m.sliceDt = defaultDelta * f;
+            Model model(moving, m, view);
             Film film(width, height, objectOnly);
             auto t0 = std::chrono::steady_clock::now();
-            RenderStats st = render(snapshotScene, camera, s, film);
+            RenderStats st = render(moving, model, camera, s, film);
             double t = secondsSince(t0);
             std::vector<float> object = film.object();
             double wrong = 0;
             for (size_t i = 0; i < object.size(); ++i) wrong += object[i] != exactObject[i];
-            VisibilityQuery q(snapshotScene, m, time);
             double pixels = double(width) * height;
-            std::printf("  %10.4g %10d %10.4f %12.2f %10.2f %10.2f\n", m.sliceDt, q.sliceCount(), t,
+            std::printf("  %10.4g %10d %10.4f %12.2f %10.2f %10.2f\n", m.sliceDt,
+                        model.visibility->snapshots()->slices, t,
                         100 * wrong / pixels, 100 * st.lostPixels / pixels, 100 * st.smearedPixels / pixels);
         }
     }

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -14,9 +15,10 @@
 #include "apps/cli/options.h"
 #include "apps/cli/progress.h"
 #include "apps/cli/scene_setup.h"
-#include "core/intersect.h"
+#include "core/doppler_rule.h"
 #include "core/renderer.h"
 #include "core/scene.h"
+#include "core/visibility.h"
 #include "io/exr_writer.h"
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
@@ -56,7 +58,7 @@ const char* const kRenderHelp =
     "  --time T                 camera time t_c in scene units of length (c = 1; default 0)\n"
     "  --frames N               a motion picture: N frames at camera times T + k DT, written as\n"
     "                           NAME.0000.exr, NAME.0001.exr, ... (and .png previews)\n"
-    "  --frame-dt DT            camera time between frames (default 0)\n"
+    "  --frame-dt DT            camera time between frames (required with --frames)\n"
     "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
     "\n"
     "model (see README.md, 'Two models'):\n"
@@ -108,6 +110,7 @@ struct RenderOptions {
     double time = 0, frameDt = 0;
     LoadOptions load;
     RenderSettings settings;
+    ModelSettings model;
 };
 
 RenderOptions parse(const std::vector<std::string>& argv) {
@@ -177,7 +180,13 @@ RenderOptions parse(const std::vector<std::string>& argv) {
     if ((sliceDt || epsilon || maxSlices) && model.geometry != GeometryModel::Snapshot)
         throw InputError(std::string(sliceDt ? "--slice-dt" : epsilon ? "--epsilon" : "--max-slices") +
                          ": only meaningful with --geometry snapshot (or --model sfarti2009)");
-    o.settings.integrator.model = model;
+    o.model = model;
+    if (o.frames > 1 && o.frameDt == 0)
+        throw InputError("--frames " + std::to_string(o.frames) +
+                         ": needs --frame-dt (the camera time between frames); without it every "
+                         "frame is the same image");
+    if (o.frames == 1 && o.frameDt != 0)
+        throw InputError("--frame-dt: only meaningful with --frames N (N > 1)");
     if (o.output.empty())
         o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
     auto ext = [](const std::string& p) { return std::filesystem::path(p).extension().string(); };
@@ -204,21 +213,21 @@ std::string frameName(const std::string& path, int frame, int frames) {
 
 ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocioConfig,
                       const std::string& cameraName, const Scene& scene, const RenderStats& stats,
-                      double time, const VisibilityQuery& snapshots) {
+                      double time, const Model& model,
+                      const std::vector<SpectrumLookupStats>& lookups) {
     ImageOutput out;
     out.exrPath = frameName(o.output, frame, o.frames);
     out.pngPath = frameName(o.preview, frame, o.frames);
     out.colorspace = o.colorspace;
     out.halfFloat = o.half;
     out.strings["terrell:scene"] = o.scene;
-    const ModelSettings& model = o.settings.integrator.model;
-    out.strings["terrell:model"] = model.modelName();
-    out.strings["terrell:geometry"] = name(model.geometry);
-    out.strings["terrell:doppler"] = name(model.doppler);
-    if (model.geometry == GeometryModel::Snapshot) {
-        out.doubles["terrell:sliceDt"] = snapshots.sliceDt();
-        out.doubles["terrell:epsilon"] = snapshots.epsilon();
-        out.ints["terrell:slices"] = snapshots.sliceCount();
+    out.strings["terrell:model"] = model.settings.modelName();
+    out.strings["terrell:geometry"] = model.visibility->name();
+    out.strings["terrell:doppler"] = model.doppler->name();
+    if (const SnapshotParameters* snap = model.visibility->snapshots()) {
+        out.doubles["terrell:sliceDt"] = snap->sliceDt;
+        out.doubles["terrell:epsilon"] = snap->epsilon;
+        out.ints["terrell:slices"] = snap->slices;
         double pixels = double(o.width) * o.height;
         out.doubles["terrell:lostPixelShare"] = stats.lostPixels / pixels;
         out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
@@ -243,7 +252,7 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
         out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
         out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
     }
-    for (const auto& s : allSpectrumLookupStats())
+    for (const auto& s : lookups)
         if (s.lookups)
             out.strings["terrell:outsideData:" + s.name] =
                 std::to_string(s.outside) + "/" + std::to_string(s.lookups);
@@ -252,7 +261,8 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
 
 void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& scene,
                   const RenderStats& stats, double buildSeconds,
-                  const std::vector<std::string>& written, const VisibilityQuery& snapshots) {
+                  const std::vector<std::string>& written, const Model& model,
+                  const std::vector<SpectrumLookupStats>& lookups) {
     double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
     double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
     std::string files = written.size() <= 2 ? written.front() + (written.size() == 2 ? " and " + written.back() : "")
@@ -269,22 +279,20 @@ void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& sc
                  o.frames > 1 ? (", " + std::to_string(o.frames) + " frames").c_str() : "",
                  stats.seconds, buildSeconds, mrays, msamples, files.c_str(), o.colorspace.c_str(),
                  o.half ? ", half" : "");
-    const ModelSettings& model = o.settings.integrator.model;
-    std::fprintf(stderr, " Model %s (geometry %s, Doppler %s).", model.modelName().c_str(),
-                 name(model.geometry), name(model.doppler));
-    if (model.geometry == GeometryModel::Snapshot) {
-        const VisibilityQuery& q = snapshots;
+    std::fprintf(stderr, " Model %s (geometry %s, Doppler %s).", model.settings.modelName().c_str(),
+                 model.visibility->name(), model.doppler->name());
+    if (const SnapshotParameters* q = model.visibility->snapshots()) {
         double pixels = double(o.width) * o.height * o.frames;
         std::fprintf(stderr,
                      " Snapshot fusion: %d snapshots, delta %.4g, epsilon %.4g; %.2f%% of pixels lost "
                      "their hit, %.2f%% were hit on more than one snapshot.",
-                     q.sliceCount(), q.sliceDt(), q.epsilon(), 100.0 * stats.lostPixels / pixels,
+                     q->slices, q->sliceDt, q->epsilon, 100.0 * stats.lostPixels / pixels,
                      100.0 * stats.smearedPixels / pixels);
     }
     if (stats.nonFiniteSamples)
         std::fprintf(stderr, " %llu non-finite samples were dropped (written as zero).",
                      (unsigned long long)stats.nonFiniteSamples);
-    for (const auto& s : allSpectrumLookupStats())
+    for (const auto& s : lookups)
         if (s.outside)
             std::fprintf(stderr, " %s: %.1f%% of lookups outside its data.", s.name.c_str(),
                          100.0 * double(s.outside) / double(std::max(1ULL, s.lookups)));
@@ -327,45 +335,54 @@ int renderCommand(const std::vector<std::string>& argv) {
     resolveResolution(camDesc, &o.width, &o.height);
 
     auto t0 = std::chrono::steady_clock::now();
-    // The only InputError a scene build throws is the memory limit's.
-    std::unique_ptr<Scene> built =
-        named(o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20), [&] {
-            return std::make_unique<Scene>(std::move(desc), o.settings.integrator.model.geometry,
-                                           o.maxMemory);
-        });
+    // The only InputError a scene or BVH build throws is the memory limit's.
+    const std::string memoryOption = o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20);
+    std::unique_ptr<Scene> built = named(memoryOption, [&] {
+        return std::make_unique<Scene>(std::move(desc), o.maxMemory);
+    });
     const Scene& scene = *built;
+    // One model for every frame: its BVHs are built once, for the camera times of all frames.
+    const Camera firstCamera(camDesc, o.width, o.height, o.time);
+    const ViewRange view = viewOf(firstCamera, o.time, o.time + (o.frames - 1) * o.frameDt);
+    std::unique_ptr<Model> modelPtr =
+        named(memoryOption, [&] { return std::make_unique<Model>(scene, o.model, view); });
+    const Model& model = *modelPtr;
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // The snapshot parameters (δ, ε, count) depend on the scene, not on the camera time.
-    const VisibilityQuery snapshots(scene, o.settings.integrator.model, o.time);
-    if (o.settings.integrator.model.geometry == GeometryModel::Snapshot && !o.quiet) {
-        const VisibilityQuery& q = snapshots;
-        if (q.slicesCapped())
-            std::fprintf(stderr,
-                         "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
-                         "to cover the scene; capped (--max-slices): light paths longer than %.4g "
-                         "see no moving body\n",
-                         q.sliceDt(), q.sliceCount(), q.sliceCount() * q.sliceDt());
-    }
+    if (const SnapshotParameters* q = model.visibility->snapshots(); q && q->capped && !o.quiet)
+        std::fprintf(stderr,
+                     "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
+                     "to reach %.4g from the camera; capped (--max-slices): light paths longer than "
+                     "%.4g see no moving body\n",
+                     q->sliceDt, q->slices, q->reach, q->slices * q->sliceDt);
 
     // A motion picture is the paper's sequence of snapshots t'_0 + k δ: one scene, one BVH per
     // velocity group, only the camera time changes.
     RenderStats total;
     std::vector<std::string> written;
+    std::map<std::string, SpectrumLookupStats> lookupTotals;  // over all frames, for the summary
     for (int k = 0; k < o.frames; ++k) {
         double time = o.time + k * o.frameDt;
         Camera camera(camDesc, o.width, o.height, time);
         Film film(o.width, o.height, o.aovs);
         RenderStats stats;
+        resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
         {
             std::string label = o.frames > 1 ? "frame " + std::to_string(k + 1) + "/" +
                                                    std::to_string(o.frames)
                                              : "render";
             ProgressBar bar(label, o.quiet);
-            stats = render(scene, camera, o.settings, film, [&](double f) { bar.update(f); },
+            stats = render(scene, model, camera, o.settings, film, [&](double f) { bar.update(f); },
                            &interrupted);
         }
+        std::vector<SpectrumLookupStats> lookups = allSpectrumLookupStats();
+        for (const auto& s : lookups) {
+            SpectrumLookupStats& t = lookupTotals[s.name];
+            t.name = s.name;
+            t.lookups += s.lookups;
+            t.outside += s.outside;
+        }
         ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time,
-                                    snapshots);
+                                    model, lookups);
         writeImages(film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
@@ -382,7 +399,9 @@ int renderCommand(const std::vector<std::string>& argv) {
             break;  // the partial frame is written; no further frames
         }
     }
-    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written, snapshots);
+    std::vector<SpectrumLookupStats> lookups;
+    for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
+    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written, model, lookups);
     if (total.cancelled) {
         std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
                      total.sppCompleted);

@@ -1,0 +1,61 @@
+// One Embree scene holding a velocity group's meshes as one visibility strategy places them
+// (rest shapes, contracted world shapes or authored ones, core/visibility.h). Queries take
+// double-precision rays and a [tnear, tfar) range in the BVH's own frame.
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/vecmath.h"
+
+namespace terrell {
+
+class Scene;
+struct RestMesh;
+
+// A closest hit in a BVH's frame.
+struct BvhHit {
+    int mesh = -1, prim = -1;
+    double u = 0, v = 0;  // barycentrics of vertices 1 and 2
+    double sigma = 0;     // distance along the query direction
+};
+
+class GroupBvh {
+public:
+    explicit GroupBvh(RTCDevice device);
+    GroupBvh(GroupBvh&& o) noexcept;
+    GroupBvh(const GroupBvh&) = delete;
+    ~GroupBvh();
+
+    // Adds a mesh with its positions as the BVH is to hold them; meshIndex is what hits report.
+    void addMesh(RTCDevice device, const std::vector<float>& positions,
+                 const std::vector<uint32_t>& indices, int meshIndex);
+    void commit();
+
+    bool intersect(const Vec3& o, const Vec3& d, double tnear, double tfar, BvhHit* hit) const;
+    bool occluded(const Vec3& o, const Vec3& d, double tnear, double tfar) const;
+    RTCScene rtc() const { return scene_; }
+
+    // Bounds of everything added, in the BVH's frame.
+    const Vec3& boundsMin() const { return lo_; }
+    const Vec3& boundsMax() const { return hi_; }
+    // Whether the segment o + t d, t in [t0, t1], can meet the bounds (slab test).
+    bool segmentMayHit(const Vec3& o, const Vec3& d, double t0, double t1) const;
+    // The parameter interval [t0, t1] in which the line o + t d meets the bounds grown by pad.
+    bool lineRange(const Vec3& o, const Vec3& d, double pad, double* t0, double* t1) const;
+
+private:
+    RTCScene scene_ = nullptr;
+    std::vector<int> meshIds_;
+    Vec3 lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
+};
+
+// One BVH per velocity group of the scene, each mesh's rest-coordinate vertices mapped by
+// `place` (identity for the rest shapes). Throws what the scene's build monitor records
+// (the memory limit, Embree errors).
+using PlaceVertex = std::function<Vec3(const RestMesh&, const Vec3& rest)>;
+std::vector<GroupBvh> buildGroupBvhs(const Scene& scene, const PlaceVertex& place);
+
+}  // namespace terrell

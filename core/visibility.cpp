@@ -1,0 +1,65 @@
+#include "core/visibility.h"
+
+#include <algorithm>
+
+#include "core/model.h"
+#include "core/scene.h"
+#include "core/visibility/light_cone.h"
+#include "core/visibility/placed.h"
+#include "core/visibility/snapshot.h"
+
+namespace terrell {
+
+double rayEpsilon(const Scene& scene) {
+    return 1e-5 * std::max(1.0, scene.boundsRadius() + length(scene.boundsCenter()));
+}
+
+RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit& hit,
+                                              double pathLength) const {
+    const RestMesh& m = scene_.meshes()[hit.mesh];
+    RestFrameHit h;
+    h.group = hit.group;
+    h.mesh = hit.mesh;
+    h.prim = hit.prim;
+    h.s = hit.s;
+    h.event = {ray.origin.t - hit.s, ray.origin.x + ray.direction * hit.s};
+    h.pathLength = pathLength;
+    h.placement = hit.placement;
+    h.look = ray.direction;
+    h.toBvh = hit.toBvh;
+    h.rest = restGeometry(scene_, m, hit.prim, hit.u, hit.v);
+    h.pBvh = bvhPoint(m, restPoint(m, hit.prim, hit.u, hit.v));
+    h.ngBvh = bvhNormal(hit.group, h.rest.ng);
+    return h;
+}
+
+WorldRay VisibilityStrategy::spawn(const RestFrameHit& h, const Vec3& worldLook,
+                                   const Vec3& bvhLook, double eps) const {
+    Vec3 origin = h.pBvh + h.ngBvh * (dot(bvhLook, h.ngBvh) > 0 ? eps : -eps);
+    return {h.event, worldLook, h.group, origin, h.placement};
+}
+
+bool VisibilityStrategy::nearestInGroup(int g, const Vec3& origin, const FrameChange& fc,
+                                        double placement, double* best, ConeHit* hit) const {
+    // σ = ρ s along the ray in the BVH frame (physics.md 4.1).
+    BvhHit b;
+    if (!bvhs_[g].intersect(origin, fc.direction, 0.0, *best * fc.rho, &b)) return false;
+    double s = b.sigma / fc.rho;
+    if (s >= *best) return false;
+    *best = s;
+    *hit = {g, b.mesh, b.prim, b.u, b.v, s, fc, placement};
+    return true;
+}
+
+std::unique_ptr<VisibilityStrategy> makeVisibility(const Scene& scene, const ModelSettings& model,
+                                                   const ViewRange& view) {
+    switch (model.geometry) {
+    case GeometryModel::Exact: return std::make_unique<LightConeVisibility>(scene);
+    case GeometryModel::Snapshot: return std::make_unique<SnapshotVisibility>(scene, model, view);
+    case GeometryModel::Contracted: return std::make_unique<PlacedVisibility>(scene, true);
+    case GeometryModel::Galilean: return std::make_unique<PlacedVisibility>(scene, false);
+    }
+    return nullptr;
+}
+
+}  // namespace terrell
