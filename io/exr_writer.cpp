@@ -30,17 +30,11 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/one_line.h"
 
 namespace terrell {
 
 namespace {
-
-std::string oneLine(std::string s) {
-    for (char& c : s)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-    return s;
-}
 
 struct SplitPath {
     std::string dir;   // "." when the path has no folder part
