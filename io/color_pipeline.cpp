@@ -1,6 +1,7 @@
-// ColorPipeline: XYZ (CIE-XYZ-D65) -> output colour spaces and the preview display, through
-// OpenColorIO 2.1 (physics.md 8). One CPU processor per destination, built on first use and
-// cached; CPU processors are immutable, so applying one from several threads is safe.
+// ColorPipeline: XYZ (CIE-XYZ-D65) -> output colour spaces and the preview display, and back
+// from a colour space to XYZ for comparing images, through OpenColorIO 2.1 (physics.md 8). One
+// CPU processor per pair of spaces, built on first use and cached; CPU processors are
+// immutable, so applying one from several threads is safe.
 #include "io/color_pipeline.h"
 
 #include <OpenColorIO/OpenColorIO.h>
@@ -10,9 +11,11 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "core/data_path.h"
 #include "core/error.h"
+#include "io/one_line.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -22,14 +25,6 @@ namespace {
 
 // The renderer's hand-over space, by name, else by the roles that mean the same thing.
 constexpr const char* kXyzSpace = "CIE-XYZ-D65";
-
-// OCIO messages may span lines; InputError messages are one line.
-std::string oneLine(std::string s) {
-    for (char& c : s)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-    return s;
-}
 
 std::string resolveConfigPath(const std::string& explicitPath) {
     if (!explicitPath.empty()) return explicitPath;
@@ -47,28 +42,31 @@ struct ColorPipeline::Impl {
     std::string display, view;
 
     mutable std::mutex mutex;
-    mutable std::map<std::string, OCIO::ConstCPUProcessorRcPtr> toSpace;
+    mutable std::map<std::pair<std::string, std::string>, OCIO::ConstCPUProcessorRcPtr> processors;
     mutable OCIO::ConstCPUProcessorRcPtr toDisplay;
 
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError(path + ": " + oneLine(what));
     }
 
-    // Throws InputError listing the known names when `dst` is not in the config.
-    void require(const std::string& dst) const;
+    // Throws InputError listing the known names when `name` is not in the config.
+    void require(const std::string& name) const;
 
-    OCIO::ConstCPUProcessorRcPtr processorTo(const std::string& dst) const {
+    // Between two colour spaces of the config (one of them the XYZ space), cached per pair.
+    OCIO::ConstCPUProcessorRcPtr processor(const std::string& src, const std::string& dst) const {
         std::lock_guard<std::mutex> lock(mutex);
-        auto it = toSpace.find(dst);
-        if (it != toSpace.end()) return it->second;
+        const std::pair<std::string, std::string> key(src, dst);
+        auto it = processors.find(key);
+        if (it != processors.end()) return it->second;
+        require(src);
         require(dst);
         OCIO::ConstCPUProcessorRcPtr cpu;
         try {
-            cpu = config->getProcessor(xyzName.c_str(), dst.c_str())->getDefaultCPUProcessor();
+            cpu = config->getProcessor(src.c_str(), dst.c_str())->getDefaultCPUProcessor();
         } catch (const OCIO::Exception& e) {
-            fail("OCIO cannot convert " + xyzName + " to " + dst + ": " + e.what());
+            fail("OCIO cannot convert " + src + " to " + dst + ": " + e.what());
         }
-        toSpace.emplace(dst, cpu);
+        processors.emplace(key, cpu);
         return cpu;
     }
 
@@ -162,8 +160,12 @@ void ColorPipeline::Impl::require(const std::string& name) const {
 void ColorPipeline::requireColorspace(const std::string& name) const { impl_->require(name); }
 
 void ColorPipeline::xyzTo(const std::string& dst, float* rgb, size_t pixelCount) const {
-    // processorTo checks the name (once; later calls hit the cache).
-    Impl::apply(impl_->processorTo(dst), rgb, pixelCount);
+    // processor() checks the name (once; later calls hit the cache).
+    Impl::apply(impl_->processor(impl_->xyzName, dst), rgb, pixelCount);
+}
+
+void ColorPipeline::toXyz(const std::string& src, float* rgb, size_t pixelCount) const {
+    Impl::apply(impl_->processor(src, impl_->xyzName), rgb, pixelCount);
 }
 
 void ColorPipeline::xyzToDisplay(float* rgb, size_t pixelCount) const {

@@ -1,5 +1,6 @@
 // The only place colour leaves the spectral world: XYZ (CIE-XYZ-D65, physics.md 8) handed to
-// OpenColorIO, which converts to the output space and to the display for the PNG preview.
+// OpenColorIO, which converts to the output space and to the display for the PNG preview (and,
+// for `terrell compare`, an output space back to XYZ).
 #pragma once
 #include <memory>
 #include <string>
@@ -23,6 +24,9 @@ public:
 
     // In place, interleaved RGB triples: XYZ (CIE-XYZ-D65) -> colour space `dst`.
     void xyzTo(const std::string& dst, float* rgb, size_t pixelCount) const;
+    // In place, interleaved RGB triples: colour space `src` -> XYZ (CIE-XYZ-D65), the inverse of
+    // xyzTo (used to compare images in their CIE coordinates). Throws like requireColorspace.
+    void toXyz(const std::string& src, float* rgb, size_t pixelCount) const;
     // In place: XYZ -> the config's sRGB display, default view (display-referred, 0..1 for
     // the PNG preview; values above 1 are the caller's to clip).
     void xyzToDisplay(float* rgb, size_t pixelCount) const;
