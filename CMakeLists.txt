@@ -21,6 +21,8 @@ find_package(PNG REQUIRED)
 # OpenColorIO's CMake config is broken on Debian 12 (it points at /include): use pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+# Little CMS 2: CIELAB and CIEDE2000 for `terrell compare` (io/image_compare.cpp).
+pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 
 if(TERRELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -43,7 +45,7 @@ target_compile_definitions(terrell_cie PUBLIC
 
 add_library(terrell_lib STATIC ${TERRELL_SOURCES})
 target_link_libraries(terrell_lib PUBLIC terrell_cie
-  embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PNG::PNG PkgConfig::OCIO)
+  embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PNG::PNG PkgConfig::OCIO PkgConfig::LCMS2)
 
 # The Jakob & Hanika 2019 RGB -> spectrum coefficient table, computed by our own optimiser
 # at build time (~20 s on 2 cores) instead of shipping a 9 MB binary in the repository.

@@ -5,7 +5,7 @@ FUZZ_BUILD  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
-         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev libgtest-dev
+         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev
 FUZZ_DEBS := clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
