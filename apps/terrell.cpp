@@ -17,9 +17,10 @@ const char* const kUsage =
     "commands:\n"
     "  render SCENE.gltf|.glb   render a glTF scene to EXR (and a PNG preview)\n"
     "  bench  SCENE.gltf|.glb   measure throughput against bare Embree traversal\n"
+    "  compare A.exr B.exr      compare an image with a reference (metrics, --max bounds)\n"
     "  help [COMMAND]           show help for a command\n"
     "\n"
-    "Run 'terrell help render' for the render options.\n";
+    "Run 'terrell help render' for the render options, 'terrell help compare' for compare's.\n";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -33,9 +34,11 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return terrell::cli::renderCommand(args);
         if (command == "bench") return terrell::cli::benchCommand(args);
+        if (command == "compare") return terrell::cli::compareCommand(args);
         if (command == "help") {
             if (!args.empty() && args[0] == "render") std::fputs(terrell::cli::kRenderHelp, stdout);
             else if (!args.empty() && args[0] == "bench") std::fputs(terrell::cli::kBenchHelp, stdout);
+            else if (!args.empty() && args[0] == "compare") std::fputs(terrell::cli::kCompareHelp, stdout);
             else std::fputs(kUsage, stdout);
             return 0;
         }

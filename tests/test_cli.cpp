@@ -9,9 +9,6 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,106 +22,22 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "cli_runner.h"
 
 namespace terrell {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCli = TERRELL_CLI;
 const std::string kData = TERRELL_TEST_DATA;
 const std::string kOut = std::string(TERRELL_TEST_OUT) + "/cli";
 
 // ---------------------------------------------------------------------------------------
 // Running the binary
 
-struct RunResult {
-    int exitCode = -1;  // -1 when killed by a signal
-    int signal = 0;
-    bool timedOut = false;
-    std::string out, err;
-};
-
-std::string describe(const std::vector<std::string>& args) {
-    std::string s = "terrell";
-    for (const auto& a : args) s += " " + (a.find(' ') == std::string::npos ? a : "'" + a + "'");
-    return s;
-}
-
-// fork/exec with stdout and stderr captured, in kOut, without $OCIO (so the shipped config is
-// the default); killed after timeoutSeconds.
-RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
-                 int interruptAfterMs = -1) {
-    std::vector<std::string> env;
-    for (char** e = environ; *e; ++e)
-        if (std::strncmp(*e, "OCIO=", 5) != 0) env.emplace_back(*e);
-    std::vector<char*> argv{const_cast<char*>(kCli.c_str())}, envp;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    for (auto& e : env) envp.push_back(e.data());
-    envp.push_back(nullptr);
-
-    RunResult r;
-    int outPipe[2], errPipe[2];
-    if (pipe(outPipe) != 0 || pipe(errPipe) != 0) {
-        r.err = std::string("pipe: ") + std::strerror(errno);
-        return r;
-    }
-    pid_t pid = fork();
-    if (pid == 0) {
-        dup2(outPipe[1], 1);
-        dup2(errPipe[1], 2);
-        close(outPipe[0]), close(outPipe[1]), close(errPipe[0]), close(errPipe[1]);
-        if (chdir(kOut.c_str()) != 0) _exit(126);
-        execve(argv[0], argv.data(), envp.data());
-        _exit(127);
-    }
-    close(outPipe[1]);
-    close(errPipe[1]);
-    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeoutSeconds);
-    pollfd fds[2] = {{outPipe[0], POLLIN, 0}, {errPipe[0], POLLIN, 0}};
-    std::string* sinks[2] = {&r.out, &r.err};
-    int open = 2;
-    const auto started = std::chrono::steady_clock::now();
-    bool interrupted = false;
-    while (open > 0) {
-        if (interruptAfterMs >= 0 && !interrupted &&
-            std::chrono::steady_clock::now() - started > std::chrono::milliseconds(interruptAfterMs)) {
-            kill(pid, SIGINT);
-            interrupted = true;
-        }
-        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                        deadline - std::chrono::steady_clock::now()).count();
-        if (left <= 0) {
-            r.timedOut = true;
-            kill(pid, SIGKILL);
-            break;
-        }
-        int wait = interruptAfterMs >= 0 && !interrupted ? std::min<long>(left, 50) : int(left);
-        if (poll(fds, 2, wait) < 0 && errno != EINTR) break;
-        for (int i = 0; i < 2; ++i) {
-            if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-            char buf[4096];
-            ssize_t n = read(fds[i].fd, buf, sizeof buf);
-            if (n > 0) {
-                sinks[i]->append(buf, size_t(n));
-            } else {
-                close(fds[i].fd);
-                fds[i].fd = -1;
-                --open;
-            }
-        }
-    }
-    for (auto& f : fds)
-        if (f.fd >= 0) close(f.fd);
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    return r;
-}
+using test::describe;
+using test::RunResult;
+using test::runCli;
 
 std::string outFile(const std::string& name) { return kOut + "/" + name; }
 

@@ -1,12 +1,16 @@
-// Image comparison (io/image_compare.h). Every expected value is worked out here independently
-// of the code: rmse and relmse of tiny images by hand; CIEDE2000 against the published test
-// data of Sharma, Wu & Dalal (2005), each Lab colour turned into XYZ by the CIE formula written
-// below; spectral relative error by hand.
+// Image comparison (io/image_compare.h) and `terrell compare`. Every expected value is worked
+// out here independently of the code: rmse and relmse of tiny images by hand; CIEDE2000 against
+// the published test data of Sharma, Wu & Dalal (2005), each Lab colour turned into XYZ by the
+// CIE formula written below; spectral relative error by hand; the CLI's exit status (0 within
+// bounds, 1 above, 2 trouble), its one-line errors and its JSON (checked by a small strict
+// parser here).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numeric>
@@ -14,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli_runner.h"
 #include "core/data_path.h"
 #include "io/exr_reader.h"
 #include "io/exr_writer.h"
@@ -24,6 +29,9 @@ namespace terrell {
 namespace {
 
 namespace fs = std::filesystem;
+using test::describe;
+using test::RunResult;
+using test::runCli;
 
 const std::string kOut = std::string(TERRELL_TEST_OUT) + "/compare";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -397,6 +405,243 @@ TEST(ImageCompareErrors, SpectralChannelsAtDifferentWavelengths) {
     b.channels.push_back({"Z", v});  // also a channel difference: the wavelengths are named first
     expectError(compareError(a, b), {"b.exr: channel 'S0.510,000000nm' is not in a.exr",
                                      "spectral channels at different wavelengths"});
+}
+
+// ---------------------------------------------------------------------------------------
+// The CLI
+
+// A strict JSON checker (RFC 8259 grammar): true when the text is exactly one JSON value.
+class JsonChecker {
+public:
+    explicit JsonChecker(const std::string& text) : s_(text) {}
+    bool valid() {
+        space();
+        if (!value()) return false;
+        space();
+        return i_ == s_.size();
+    }
+
+private:
+    bool at(char c) const { return i_ < s_.size() && s_[i_] == c; }
+    bool eat(char c) { return at(c) ? (++i_, true) : false; }
+    void space() {
+        while (at(' ') || at('\t') || at('\n') || at('\r')) ++i_;
+    }
+    bool digits() {
+        const size_t start = i_;
+        while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
+        return i_ > start;
+    }
+    bool literal(const char* word) {
+        const size_t n = std::strlen(word);
+        if (s_.compare(i_, n, word) != 0) return false;
+        i_ += n;
+        return true;
+    }
+    bool number() {
+        eat('-');
+        if (!eat('0') && !digits()) return false;
+        if (eat('.') && !digits()) return false;
+        if (eat('e') || eat('E')) {
+            if (!eat('+')) eat('-');
+            if (!digits()) return false;
+        }
+        return true;
+    }
+    bool string() {
+        if (!eat('"')) return false;
+        while (i_ < s_.size()) {
+            const unsigned char c = static_cast<unsigned char>(s_[i_++]);
+            if (c == '"') return true;
+            if (c < 0x20) return false;
+            if (c != '\\') continue;
+            if (i_ >= s_.size()) return false;
+            const char e = s_[i_++];
+            if (e == 'u') {
+                for (int k = 0; k < 4; ++k)
+                    if (i_ >= s_.size() || !std::isxdigit(static_cast<unsigned char>(s_[i_++])))
+                        return false;
+            } else if (!std::strchr("\"\\/bfnrt", e)) {
+                return false;
+            }
+        }
+        return false;
+    }
+    template <class Item>
+    bool sequence(char open, char close, Item item) {
+        if (!eat(open)) return false;
+        space();
+        if (eat(close)) return true;
+        do {
+            space();
+            if (!item()) return false;
+            space();
+        } while (eat(','));
+        return eat(close);
+    }
+    bool value() {
+        if (at('{'))
+            return sequence('{', '}', [&] {
+                if (!string()) return false;
+                space();
+                if (!eat(':')) return false;
+                space();
+                return value();
+            });
+        if (at('[')) return sequence('[', ']', [&] { return value(); });
+        if (at('"')) return string();
+        if (at('-') || (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))))
+            return number();
+        return literal("true") || literal("false") || literal("null");
+    }
+
+    const std::string& s_;
+    size_t i_ = 0;
+};
+
+TEST(CompareJsonChecker, TellsValidFromInvalid) {
+    for (const char* ok : {"{}", "{\"a\": [1, -2.5e-3, true, null, \"x\\u00e9\"]}", " 0 "})
+        EXPECT_TRUE(JsonChecker(ok).valid()) << ok;
+    for (const char* bad : {"{", "{\"a\": nan}", "{\"a\": 1,}", "[01]", "{} {}", "{'a': 1}", ""})
+        EXPECT_FALSE(JsonChecker(bad).valid()) << bad;
+}
+
+// The files every CLI test uses: 4 x 4 grey at 0.5 (ref), 0.51 (near: rgb.rmse ≈ 0.01), a
+// different size, another Doppler rule, and one with a NaN.
+struct CliFiles {
+    std::string ref, near, small, paper, nan;
+};
+
+const CliFiles& cliFiles() {
+    static const CliFiles files = [] {
+        fs::create_directories(kOut);
+        auto grey = [](int w, int h, float v) {
+            const std::vector<float> p(size_t(w) * size_t(h), v);
+            ExrImage img = image(w, h, {{"R", p}, {"G", p}, {"B", p}, {"Z", p}});
+            img.strings["terrell:model"] = "lorentz";
+            img.strings["terrell:geometry"] = "exact";
+            img.strings["terrell:doppler"] = "exact";
+            return img;
+        };
+        // Written under this process's id so parallel CTest processes never share a file.
+        const std::string stem = kOut + "/cli" + std::to_string(getpid()) + "_";
+        CliFiles f{stem + "ref.exr", stem + "near.exr", stem + "small.exr", stem + "paper.exr",
+                   stem + "nan.exr"};
+        writeExr(f.ref, grey(4, 4, 0.5f));
+        writeExr(f.near, grey(4, 4, 0.51f));
+        writeExr(f.small, grey(2, 2, 0.5f));
+        ExrImage paper = grey(4, 4, 0.5f);
+        paper.strings["terrell:model"] = "custom";
+        paper.strings["terrell:doppler"] = "paper";
+        writeExr(f.paper, paper);
+        ExrImage nan = grey(4, 4, 0.5f);
+        nan.channels[0].pixels[3] = float(kNaN);
+        writeExr(f.nan, nan);
+        return f;
+    }();
+    return files;
+}
+
+RunResult compareCli(std::vector<std::string> args) {
+    args.insert(args.begin(), "compare");
+    return runCli(args);
+}
+
+// Exit 2, nothing on stdout, one "terrell: error: " line on stderr containing every part.
+void expectTrouble(const std::vector<std::string>& args, const std::vector<std::string>& parts) {
+    const RunResult r = compareCli(args);
+    SCOPED_TRACE(describe(args) + "\nstderr: " + r.err);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+    EXPECT_EQ(r.err.rfind("terrell: error: ", 0), 0u);
+    for (const std::string& part : parts)
+        EXPECT_NE(r.err.find(part), std::string::npos) << "no \"" << part << "\"";
+}
+
+TEST(CompareCli, PrintsEveryMetricAndExitsZero) {
+    const CliFiles& f = cliFiles();
+    const RunResult r = compareCli({f.ref, f.near});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    for (const char* part : {"A (reference)", "B (test)", "4 x 4", "white Y_w", "rgb.rmse",
+                             "rgb.relmse", "depth.rmse", "depth.relmse", "de2000.mean", "de2000.p95"})
+        EXPECT_NE(r.out.find(part), std::string::npos) << "no \"" << part << "\" in\n" << r.out;
+}
+
+TEST(CompareCli, BoundsExitZeroWithinAndOneAbove) {
+    const CliFiles& f = cliFiles();
+    RunResult r = compareCli({f.ref, f.near, "--max", "rgb.rmse=0.02", "--max", "depth.rmse=0.02"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+
+    r = compareCli({f.ref, f.near, "--max", "rgb.rmse=0.005", "--max", "depth.rmse=0.02"});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("rgb.rmse"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("exceeds"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+
+    // One line per metric above its bound.
+    r = compareCli({f.ref, f.near, "--max", "rgb.rmse=0.005", "--max", "depth.rmse=0.005"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+
+    // A NaN is never within a bound.
+    r = compareCli({f.ref, f.nan, "--max", "rgb.rmse=1e30"});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+}
+
+TEST(CompareCli, JsonIsOneValidObject) {
+    const CliFiles& f = cliFiles();
+    RunResult r = compareCli({f.ref, f.near, "--json", "--max", "rgb.rmse=0.02"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(JsonChecker(r.out).valid()) << r.out;
+    ASSERT_FALSE(r.out.empty());
+    EXPECT_EQ(r.out.front(), '{');
+    EXPECT_EQ(r.out.back(), '\n');
+    for (const char* key : {"\"files\"", "\"reference\"", "\"test\"", "\"white\"", "\"metrics\"",
+                            "\"rgb.rmse\"", "\"de2000.p95\"", "\"thresholds\"", "\"pass\": true"})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << " not in " << r.out;
+
+    // NaN metrics are null, and the JSON stays valid.
+    r = compareCli({f.ref, f.nan, "--json", "--max", "rgb.rmse=1"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_TRUE(JsonChecker(r.out).valid()) << r.out;
+    EXPECT_NE(r.out.find("\"rgb.rmse\": null"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\"pass\": false"), std::string::npos) << r.out;
+}
+
+TEST(CompareCli, CrossModelAllowsDifferentModels) {
+    const CliFiles& f = cliFiles();
+    expectTrouble({f.ref, f.paper}, {"terrell:doppler is 'paper'", "'exact'", "--cross-model"});
+    const RunResult r = compareCli({f.ref, f.paper, "--cross-model"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+TEST(CompareCli, TroubleExitsTwoWithOneLine) {
+    const CliFiles& f = cliFiles();
+    expectTrouble({f.ref, kOut + "/missing.exr"}, {"missing.exr", "cannot read EXR"});
+    expectTrouble({f.ref, f.near, "--max", "rgb.nope=1"},
+                  {"--max", "rgb.nope", "known:", "rgb.rmse", "de2000.p95"});
+    expectTrouble({f.ref, f.small}, {"size is 2x2", "4x4"});
+    expectTrouble({f.ref}, {"two files"});
+    expectTrouble({f.ref, f.near, f.near}, {"two files"});
+    expectTrouble({f.ref, f.near, "--frobnicate"}, {"--frobnicate"});
+    expectTrouble({f.ref, f.near, "--max", "rgb.rmse"}, {"--max", "METRIC=VALUE"});
+    expectTrouble({f.ref, f.near, "--max", "rgb.rmse=abc"}, {"--max", "abc"});
+    expectTrouble({f.ref, f.near, "--white", "-1"}, {"--white", "-1"});
+    expectTrouble({f.ref, f.near, "--white"}, {"--white", "missing"});
+}
+
+TEST(CompareCli, HelpListsTheOptions) {
+    RunResult r = runCli({"help", "compare"});
+    EXPECT_EQ(r.exitCode, 0);
+    for (const char* part : {"usage: terrell compare", "--max", "--json", "--white", "--cross-model",
+                             "Exit status"})
+        EXPECT_NE(r.out.find(part), std::string::npos) << part;
+    r = runCli({"--help"});
+    EXPECT_NE(r.out.find("compare"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -4,11 +4,14 @@
 
 namespace terrell::cli {
 
-// Each returns the process exit code; user errors are thrown as InputError.
+// Each returns the process exit code; user errors are thrown as InputError, except by
+// compareCommand, which reports its own with exit status 2 (the diff/cmp convention).
 int renderCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
+int compareCommand(const std::vector<std::string>& args);
 
 extern const char* const kRenderHelp;
 extern const char* const kBenchHelp;
+extern const char* const kCompareHelp;
 
 }  // namespace terrell::cli
