@@ -89,11 +89,12 @@ void requireComparable(const ExrImage& a, const std::string& aName, const ExrIma
                                " (use --cross-model to compare different models)");
 }
 
-// Nearest rank: the smallest value with at least a share p of the values at or below it.
-double percentile(std::vector<double> values, double p) {
+// Nearest rank: the smallest value with at least `percent` % of the values at or below it,
+// the value of rank ceil(percent · n / 100) (in integers, so 99 % of 100 values is rank 99).
+double percentile(std::vector<double> values, size_t percent) {
     if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-    const size_t rank = size_t(std::ceil(p * double(values.size())));
-    const size_t k = std::min(values.size(), std::max<size_t>(rank, 1)) - 1;
+    const size_t rank = (percent * values.size() + 99) / 100;
+    const size_t k = std::max<size_t>(rank, 1) - 1;
     std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
     return values[k];
 }
@@ -123,7 +124,7 @@ std::pair<double, WhiteRule> whiteOf(const std::vector<float>& xyz) {
     y.reserve(xyz.size() / 3);
     for (size_t i = 1; i < xyz.size(); i += 3)
         if (std::isfinite(xyz[i])) y.push_back(xyz[i]);
-    const double p99 = percentile(y, 0.99);
+    const double p99 = percentile(y, 99);
     if (p99 > 0) return {p99, WhiteRule::Percentile99};
     const double max = y.empty() ? 0.0 : *std::max_element(y.begin(), y.end());
     if (max > 0) return {max, WhiteRule::Maximum};
@@ -163,7 +164,7 @@ ImageComparison compareImages(const ExrImage& a, const std::string& aName, const
     const auto aIndex = channelIndex(a), bIndex = channelIndex(b);
     const size_t pixels = size_t(a.width) * size_t(a.height);
 
-    // Per group, in the order of the header.
+    // Sums per group, reported below in the order the header gives.
     std::map<std::string, GroupSums> sums;
     for (const ExrChannel& ca : a.channels) {
         const std::vector<float>& pb = b.channels[bIndex.at(ca.name)].pixels;
@@ -223,7 +224,7 @@ ImageComparison compareImages(const ExrImage& a, const std::string& aName, const
         double mean = 0, p95 = std::numeric_limits<double>::quiet_NaN();
         for (double v : de) mean += v;
         mean /= double(pixels);
-        if (std::isfinite(mean)) p95 = percentile(std::move(de), 0.95);
+        if (std::isfinite(mean)) p95 = percentile(std::move(de), 95);
         result.metrics.push_back({"de2000.mean", mean});
         result.metrics.push_back({"de2000.p95", p95});
     }

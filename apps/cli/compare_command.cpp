@@ -97,8 +97,9 @@ CompareArgs parse(const std::vector<std::string>& argv) {
         else files.push_back(arg);
     }
     if (files.size() != 2)
-        throw InputError("compare: expected two files, A.exr (the reference) and B.exr (the test), got " +
-                         std::to_string(files.size()) + " (see 'terrell help compare')");
+        throw InputError("compare: expected two files, A.exr (the reference) and B.exr (the "
+                         "test), got " + std::to_string(files.size()) +
+                         " (see 'terrell help compare')");
     o.reference = files[0];
     o.test = files[1];
     return o;
