@@ -205,8 +205,9 @@ TEST(ImageCompare, WhiteFallsBackToTheMaximumThenOne) {
 // ---------------------------------------------------------------------------------------
 // CIEDE2000 against Sharma, Wu & Dalal, "The CIEDE2000 color-difference formula:
 // implementation notes, supplementary test data, and mathematical observations", Color Res.
-// Appl. 30(1), 2005, Table 1. Pairs 9-15 are left out: they probe the formula's discontinuity
-// at a hue difference of exactly 180° with a* or b* of ±0.001, which float32 XYZ cannot hold.
+// Appl. 30(1), 2005, Table 1, all but pairs 10 and 14: their hue difference is exactly 180°,
+// where the formula is discontinuous (7.1792 on one side, 7.2195 on the other), so the rounding
+// of float32 XYZ decides the side. Their neighbours 9, 11-13 and 15, 0.002° from it, are kept.
 
 struct LabPair {
     int number;
@@ -223,6 +224,11 @@ const std::vector<LabPair> kSharma = {
     {6, {50.0000, -0.9009, -85.5211}, {50.0000, 0.0000, -82.7485}, 1.0000},
     {7, {50.0000, 0.0000, 0.0000}, {50.0000, -1.0000, 2.0000}, 2.3669},
     {8, {50.0000, -1.0000, 2.0000}, {50.0000, 0.0000, 0.0000}, 2.3669},
+    {9, {50.0000, 2.4900, -0.0010}, {50.0000, -2.4900, 0.0009}, 7.1792},
+    {11, {50.0000, 2.4900, -0.0010}, {50.0000, -2.4900, 0.0011}, 7.2195},
+    {12, {50.0000, 2.4900, -0.0010}, {50.0000, -2.4900, 0.0012}, 7.2195},
+    {13, {50.0000, -0.0010, 2.4900}, {50.0000, 0.0009, -2.4900}, 4.8045},
+    {15, {50.0000, -0.0010, 2.4900}, {50.0000, 0.0011, -2.4900}, 4.7461},
     {16, {50.0000, 2.5000, 0.0000}, {50.0000, 0.0000, -2.5000}, 4.3065},
     {17, {50.0000, 2.5000, 0.0000}, {73.0000, 25.0000, -18.0000}, 27.1492},
     {18, {50.0000, 2.5000, 0.0000}, {61.0000, -5.0000, 29.0000}, 22.8977},
@@ -295,11 +301,11 @@ TEST(ImageCompare, Ciede2000MeanAndP95OverAnImage) {
                                       viaFile("sharma_all_b", b, "CIE-XYZ-D65"), whiteOne());
     const double mean =
         std::accumulate(published.begin(), published.end(), 0.0) / double(published.size());
-    // Nearest rank: 27 values, ceil(0.95 * 27) = 26th smallest.
+    // Nearest rank: 32 values, ceil(0.95 * 32) = 31st smallest.
     std::sort(published.begin(), published.end());
-    ASSERT_EQ(published.size(), 27u);
+    ASSERT_EQ(published.size(), 32u);
     EXPECT_NEAR(metric(c, "de2000.mean"), mean, 1e-4);
-    EXPECT_NEAR(metric(c, "de2000.p95"), published[25], 1e-4);
+    EXPECT_NEAR(metric(c, "de2000.p95"), published[30], 1e-4);
 
     // Absolute images: the same colours 1000 times brighter, seen with a white of 1000.
     for (auto* colours : {&a, &b})
