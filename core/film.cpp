@@ -1,5 +1,8 @@
 #include "core/film.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/error.h"
@@ -39,8 +42,68 @@ std::string AovSet::names() const {
     return s;
 }
 
-Film::Film(int width, int height, AovSet aovs)
-    : width_(width), height_(height), aovs_(aovs), pixels_(size_t(width) * height) {}
+SpectralBins SpectralBins::parse(const std::string& option, const std::string& value) {
+    SpectralBins b;
+    char extra;
+    auto bad = [&](const std::string& why) {
+        return InputError(option + ": '" + value + "': " + why);
+    };
+    if (std::sscanf(value.c_str(), "%lf:%lf:%lf%c", &b.start, &b.end, &b.step, &extra) != 3)
+        throw bad("expected START:END:STEP in nm, e.g. 400:700:10");
+    if (!(b.start >= kLambdaMin && b.end <= kLambdaMax && b.start <= b.end))
+        throw bad("START and END must lie in the sampled range 360..830 nm, START <= END");
+    if (!(b.step > 0)) throw bad("STEP must be > 0");
+    if (b.count() > 2048) throw bad("more than 2048 bins");
+    return b;
+}
+
+int SpectralBins::count() const {
+    if (!(step > 0)) return 0;
+    return int(std::floor((end - start) / step + 1e-9)) + 1;
+}
+
+double SpectralBins::lo(int k) const { return std::max(kLambdaMin, centre(k) - 0.5 * step); }
+double SpectralBins::hi(int k) const { return std::min(kLambdaMax, centre(k) + 0.5 * step); }
+
+int SpectralBins::binOf(double lambda) const {
+    int n = count();
+    if (n == 0) return -1;
+    int k = int(std::floor((lambda - start) / step + 0.5));
+    if (k < 0 || k >= n || lambda < lo(k) || lambda >= hi(k)) return -1;
+    return k;
+}
+
+std::string SpectralBins::text() const {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%g:%g:%g", start, end, step);
+    return buf;
+}
+
+Film::Film(int width, int height, AovSet aovs, SpectralBins bins)
+    : width_(width), height_(height), aovs_(aovs), bins_(bins), pixels_(size_t(width) * height),
+      spectral_(size_t(width) * height * size_t(bins.count()), 0.0) {}
+
+void Film::addSpectrum(int x, int y, const SampledSpectrum& L, const SampledWavelengths& lambda) {
+    const int n = bins_.count();
+    if (n == 0) return;
+    double* sums = &spectral_[(size_t(y) * width_ + x) * size_t(n)];
+    for (int i = 0; i < lambda.size(); ++i) {
+        if (lambda.pdf(i) <= 0) continue;
+        int k = bins_.binOf(lambda[i]);
+        if (k >= 0) sums[k] += L[i] / (lambda.pdf(i) * lambda.size());
+    }
+}
+
+std::vector<float> Film::spectral(int bin) const {
+    const int n = bins_.count();
+    const double width = bins_.hi(bin) - bins_.lo(bin);
+    std::vector<float> out(pixels_.size());
+    for (size_t i = 0; i < pixels_.size(); ++i) {
+        unsigned samples = pixels_[i].samples;
+        out[i] = samples ? float(spectral_[i * n + bin] / (samples * width)) : 0.0f;
+    }
+    return out;
+}
 
 void Film::addSample(int x, int y, const XYZ& xyz, const FirstHit& first) {
     Pixel& p = pixels_[size_t(y) * width_ + x];

@@ -87,11 +87,11 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                                 c.smeared += cover.acceptedSlices > 1;
                             }
                             XYZ xyz = cie::toXYZ(ps.radiance, lambda);
-                            if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
-                                ++c.nonFinite;
-                                xyz = {};
-                            }
-                            film.addSample(x, y, xyz, ps.first);
+                            bool finite = std::isfinite(xyz.x) && std::isfinite(xyz.y) &&
+                                          std::isfinite(xyz.z);
+                            if (!finite) ++c.nonFinite;
+                            film.addSample(x, y, finite ? xyz : XYZ{}, ps.first);
+                            if (finite) film.addSpectrum(x, y, ps.radiance, lambda);
                             ++c.samples;
                             c.rays += uint64_t(ps.rays);
                         }

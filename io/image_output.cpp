@@ -1,6 +1,7 @@
 #include "io/image_output.h"
 
 #include "io/exr_writer.h"
+#include "io/spectral_channels.h"
 
 namespace terrell {
 
@@ -32,7 +33,16 @@ void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutpu
         if (a.object) img.channels.push_back({"object.id", film.object()});
         if (a.doppler) img.channels.push_back({"doppler.D", film.doppler()});
         if (a.time) img.channels.push_back({"time.T", film.time()});
+        // Spectral radiance in the layout of Fichet et al. (io/spectral_channels.h).
+        const SpectralBins& bins = film.bins();
+        for (int k = 0; k < bins.count(); ++k)
+            img.channels.push_back({spectralChannelName(bins.centre(k)), film.spectral(k)});
         img.strings = out.strings;
+        if (bins.count() > 0) {
+            img.strings[kSpectralLayoutVersionKey] = kSpectralLayoutVersion;
+            img.strings[kEmissiveUnitsKey] = kEmissiveUnits;
+            img.strings["terrell:spectral"] = bins.text();
+        }
         img.strings["oiio:ColorSpace"] = out.colorspace;
         img.doubles = out.doubles;
         img.ints = out.ints;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "io/exr_reader.h"
 
 namespace terrell {
 namespace {
@@ -118,6 +119,10 @@ std::vector<BadInvocation> badInvocations() {
         row("slice_dt_without_snapshot", {"--slice-dt", "0.1"}, {"--slice-dt", "snapshot"}),
         row("slice_dt_negative", {"--model", "sfarti2009", "--slice-dt", "-1"}, {"--slice-dt", "-1"}),
         row("frames_zero", {"--frames", "0"}, {"--frames", "0"}),
+        row("spectral_not_a_range", {"--spectral", "400-700"}, {"--spectral", "400-700"}),
+        row("spectral_below_360", {"--spectral", "300:700:10"}, {"--spectral", "300:700:10", "360"}),
+        row("spectral_step_zero", {"--spectral", "400:700:0"}, {"--spectral", "400:700:0", "STEP"}),
+        row("spectral_reversed", {"--spectral", "700:400:10"}, {"--spectral", "700:400:10"}),
         row("frames_without_frame_dt", {"--frames", "2"}, {"--frames 2", "--frame-dt"}),
         row("frame_dt_without_frames", {"--frame-dt", "0.5"}, {"--frame-dt", "--frames"}),
         row("missing_value", {"--spp"}, {"--spp", "missing"}),
@@ -207,6 +212,46 @@ TEST(CliRender, TinyFurnaceRenderExitsZeroAndWritesTheExr) {
     for (const char* c : {"R", "G", "B"}) EXPECT_NE(in.header().channels().findChannel(c), nullptr) << c;
     // The summary is the last stderr line and names the file written.
     EXPECT_NE(r.err.find("furnace_tiny.exr"), std::string::npos) << r.err;
+}
+
+// --spectral writes one channel per bin in Fichet et al.'s layout, with its attributes, and
+// keeps R, G, B.
+TEST(CliRender, SpectralChannelsInTheFichetLayout) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("furnace_spectral.exr");
+    fs::remove(exr);
+    std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr, "--width",
+                                     "8", "--height", "8", "--spp", "4", "--spectral", "400:700:50"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    ExrImage img = readExr(exr);
+    std::vector<std::string> names;
+    for (const auto& c : img.channels) names.push_back(c.name);
+    for (const char* c : {"R", "G", "B", "S0.400,000000nm", "S0.450,000000nm", "S0.700,000000nm"})
+        EXPECT_NE(std::find(names.begin(), names.end(), c), names.end()) << c;
+    EXPECT_EQ(names.size(), 3u + 7u);
+    EXPECT_EQ(img.strings["spectralLayoutVersion"], "1.0");
+    EXPECT_EQ(img.strings["emissiveUnits"], "W.m^-2.sr^-1");
+    EXPECT_EQ(img.strings["terrell:spectral"], "400:700:50");
+}
+
+// Each frame of a motion picture reports its own spectral lookups: in a static scene two frames
+// make the same lookups, so their counts must be equal (not the second twice the first).
+TEST(CliRender, EachFrameCountsItsOwnLookups) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("cornell_frames.exr");
+    std::vector<std::string> args = {"render", kData + "/cornell.gltf", "-o", exr, "--width", "8",
+                                     "--height", "8", "--spp", "2", "--frames", "2", "--frame-dt", "1"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    ExrImage a = readExr(outFile("cornell_frames.0000.exr")), b = readExr(outFile("cornell_frames.0001.exr"));
+    int counted = 0;
+    for (const auto& [key, value] : a.strings) {
+        if (key.rfind("terrell:outsideData:", 0) != 0) continue;
+        ++counted;
+        EXPECT_EQ(b.strings[key], value) << key;
+    }
+    EXPECT_GT(counted, 0);
 }
 
 TEST(CliHelp, HelpRenderExitsZeroAndListsTheOptions) {

@@ -382,3 +382,38 @@ TEST(Relativity, LightSamplingAgreesWithBsdfSamplingUnderMotion) {
         EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly) << c.what;
     }
 }
+
+// The spectral film of an approaching blackbody, bin by bin: D⁵ B(Dλ, T) (physics.md 4.3, 4.5),
+// each bin the average over its STEP nm computed here by a fine sum of Planck's law; the bins
+// at the ends of 360..830 nm are clipped to it. With stratified wavelengths a bin holding N
+// samples is off by the partial strata at its edges, O(1/N): N is small where the visible pdf
+// is (the red end), so each bin's tolerance is 4/N + 0.2 %.
+TEST(Relativity, SpectralChannelsOfAnApproachingBlackbody) {
+    const double T = 3000, b = 0.5, D = std::sqrt((1 + b) / (1 - b));
+    const double peak = planck(2.897771955e6 / T, T);
+    Scene scene(emitterPlane(Spectrum::blackbody(T), Vec3(0, 0, b), -5));
+    CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 0.002);
+    Camera camera(cam, 2, 2, 0.0);
+    Model model(scene, ModelSettings{}, viewOf(camera));
+    SpectralBins bins = SpectralBins::parse("--spectral", "360:830:10");
+    ASSERT_EQ(bins.count(), 48);
+    Film film(2, 2, AovSet{}, bins);
+    RenderSettings s;
+    s.spp = 4096;
+    s.integrator.maxDepth = 1;
+    render(scene, model, camera, s, film);
+    for (int k = 0; k < bins.count(); ++k) {
+        double lo = bins.lo(k), hi = bins.hi(k), expected = 0, mass = 0;
+        const int steps = 2000;
+        for (int i = 0; i < steps; ++i) {
+            double l = lo + (hi - lo) * (i + 0.5) / steps;
+            expected += std::pow(D, 5) * planck(D * l, T) / peak / steps;
+            mass += SampledWavelengths::visiblePdf(l) * (hi - lo) / steps;
+        }
+        double samples = 4.0 * s.spp * s.wavelengths * mass;
+        std::vector<float> v = film.spectral(k);
+        double mean = (v[0] + v[1] + v[2] + v[3]) / 4;
+        EXPECT_NEAR(mean, expected, (4 / samples + 0.002) * expected)
+            << "bin " << bins.centre(k) << " nm, " << samples << " samples";
+    }
+}

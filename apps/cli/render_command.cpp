@@ -40,6 +40,9 @@ const char* const kRenderHelp =
     "  --colorspace NAME        OCIO colour space of the EXR's RGB (default 'Linear Rec.709 (sRGB)';\n"
     "                           also 'ACEScg', 'ACES2065-1', 'CIE-XYZ-D65')\n"
     "  --ocio-config FILE       OpenColorIO config (default: $OCIO, else data/ocio/config.ocio)\n"
+    "  --spectral START:END:STEP  spectral radiance channels S0.<nm>nm (Fichet et al. 2021 layout,\n"
+    "                           W.m^-2.sr^-1.nm^-1), bins of STEP nm centred on START..END, within\n"
+    "                           360..830 nm, e.g. 400:700:10; R, G, B are kept for preview\n"
     "  --aov LIST               extra channels, comma separated: alpha (A), depth (Z, world\n"
     "                           look-back distance of the first hit), normal (normal.XYZ), object\n"
     "                           (object.id, glTF node index or -1), doppler (doppler.D = nu_camera /\n"
@@ -104,6 +107,7 @@ extern "C" void onSignal(int) { interrupted.store(true); }
 struct RenderOptions {
     std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
     AovSet aovs;
+    SpectralBins spectral;
     bool half = false, quiet = false;
     size_t maxMemory = 0;  // bytes
     int width = 0, height = 0, threads = 0, frames = 1;
@@ -134,6 +138,7 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else if (arg == "--colorspace") o.colorspace = a.value(arg);
         else if (arg == "--ocio-config") o.ocioConfig = a.value(arg);
         else if (arg == "--aov") o.aovs = AovSet::parse(a.value(arg));
+        else if (arg == "--spectral") o.spectral = SpectralBins::parse(arg, a.value(arg));
         else if (arg == "--width") o.width = parseInt(arg, a.value(arg), 1, 16384);
         else if (arg == "--height") o.height = parseInt(arg, a.value(arg), 1, 16384);
         else if (arg == "--spp") o.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
@@ -363,7 +368,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     for (int k = 0; k < o.frames; ++k) {
         double time = o.time + k * o.frameDt;
         Camera camera(camDesc, o.width, o.height, time);
-        Film film(o.width, o.height, o.aovs);
+        Film film(o.width, o.height, o.aovs, o.spectral);
         RenderStats stats;
         resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
         {
