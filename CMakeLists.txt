@@ -80,6 +80,7 @@ if(TERRELL_TESTS)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600)
+  add_subdirectory(tests/regression)
 endif()
 
 if(TERRELL_FUZZ)

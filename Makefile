@@ -10,7 +10,7 @@ FUZZ_DEBS := clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
-.PHONY: setup setup-fuzz configure build render check test test-sanitize fuzz bench clean
+.PHONY: setup setup-fuzz configure build render check test test-sanitize fuzz bench bless clean
 
 # Installs missing Debian packages when run as root; otherwise prints the exact line and stops.
 define install_debs
@@ -59,6 +59,10 @@ test-sanitize: setup
 
 fuzz: setup-fuzz
 	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# Re-renders the spectral regression references (tests/regression/) on purpose.
+bless: build
+	cmake --build $(BUILD) --target bless
 
 bench: build
 	$(TERRELL) bench $(SCENE)
