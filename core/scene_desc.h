@@ -102,6 +102,7 @@ struct CameraDesc {
 
 struct SceneDesc {
     std::string path;         // the file loaded, for messages
+    std::string contentHash;  // digest of every byte the scene was read from (io/content_hash.h)
     std::vector<MeshDesc> meshes;
     std::vector<MaterialDesc> materials;
     std::vector<TextureDesc> textures;

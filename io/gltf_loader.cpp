@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/content_hash.h"
 
 namespace terrell {
 namespace {
@@ -174,6 +175,7 @@ struct FsContext {
     std::string prefix;  // scene folder with a trailing '/'
     bool allowExternal = false;
     std::vector<std::string> refused;  // URIs refused by the policy
+    ContentHash* content = nullptr;    // every file read is part of the scene's content
 };
 
 // tinygltf asks for JoinPath(folder, uri) and then, as a fallback, for JoinPath(".", uri) in
@@ -197,7 +199,10 @@ bool fsExists(const std::string& path, void*) { return !path.empty() && isRegula
 
 bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path,
             void* user) {
-    return tinygltf::ReadWholeFile(out, err, path, user);
+    if (!tinygltf::ReadWholeFile(out, err, path, user)) return false;
+    auto* c = static_cast<FsContext*>(user);
+    if (c->content) c->content->add(out->data(), out->size());
+    return true;
 }
 
 bool fsWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -358,6 +363,7 @@ private:
     }
 
     std::string file_, dir_;
+    ContentHash content_;
     const LoadOptions& options_;
     SceneDesc& out_;
     tinygltf::Model model_;
@@ -408,9 +414,11 @@ void Loader::parseFile() {
                              std::to_string(kMaxJsonDepth) + " levels");
     }
 
+    content_.add(bytes.data(), bytes.size());
     FsContext fs;
     fs.prefix = dir_.back() == '/' ? dir_ : dir_ + "/";
     fs.allowExternal = options_.allowExternalFiles;
+    fs.content = &content_;
     ImageContext images;
     images.option.preserve_channels = true;
     images.model = &model_;
@@ -805,6 +813,11 @@ Spectrum Loader::spectrumKind(const Value& v, const std::string& path, SpectrumR
     } else {  // file
         if (!x.IsString()) fail(kp, toJson(x) + ": must be a file name");
         std::string full = resolveDataFile(x.Get<std::string>(), kp);
+        {
+            std::ifstream in(full, std::ios::binary);
+            std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            content_.add(bytes.data(), bytes.size());
+        }
         try {
             s = Spectrum::fromCsv(full, role, path);
         } catch (const std::exception& e) {
@@ -1552,6 +1565,7 @@ void Loader::run() {
 
     loadMaterials();
     walkScene();
+    out_.contentHash = content_.hex();
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -164,6 +165,32 @@ TEST(Loader, AllowExternalFilesLiftsTheRefusal) {
     std::string m = loadError(dataFile("bad/external_buffer.gltf"), o);
     EXPECT_EQ(m.find("--allow-external-files"), std::string::npos) << m;
     EXPECT_NE(m.find("x.bin"), std::string::npos) << m;  // now simply not found
+}
+
+// The content hash covers the bytes a scene is made of, not where they lie: a copy of a scene
+// folder hashes the same; one changed byte in an external buffer changes it.
+TEST(Loader, ContentHashFollowsTheBytesNotThePath) {
+    namespace fs = std::filesystem;
+    auto write = [](const fs::path& dir, unsigned char last) {
+        fs::create_directories(dir);
+        std::ofstream(dir / "tri.gltf") << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+"nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36,"uri":"tri.bin"}]})";
+        float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        unsigned char bytes[36];
+        std::memcpy(bytes, v, 36);
+        bytes[35] ^= last;
+        std::ofstream(dir / "tri.bin", std::ios::binary).write(reinterpret_cast<char*>(bytes), 36);
+        return (dir / "tri.gltf").string();
+    };
+    const fs::path out = fs::path(TERRELL_TEST_OUT) / "content_hash";
+    std::string a = loadGltf(write(out / "a", 0)).contentHash;
+    std::string b = loadGltf(write(out / "b", 0)).contentHash;
+    std::string c = loadGltf(write(out / "c", 1)).contentHash;
+    EXPECT_EQ(a.size(), 16u);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -226,6 +226,7 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
     out.colorspace = o.colorspace;
     out.halfFloat = o.half;
     out.strings["terrell:scene"] = o.scene;
+    out.strings["terrell:sceneHash"] = scene.desc().contentHash;
     out.strings["terrell:model"] = model.settings.modelName();
     out.strings["terrell:geometry"] = model.visibility->name();
     out.strings["terrell:doppler"] = model.doppler->name();
