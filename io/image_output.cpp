@@ -5,53 +5,54 @@
 
 namespace terrell {
 
-void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutput& out) {
+ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOutput& out) {
     const int w = film.width(), h = film.height();
     const size_t n = size_t(w) * h;
-    const std::vector<float> xyz = film.xyz();
-    if (!out.exrPath.empty()) {
-        std::vector<float> rgb = xyz;
-        colour.xyzTo(out.colorspace, rgb.data(), n);
-        ExrImage img;
-        img.width = w;
-        img.height = h;
-        img.halfFloat = out.halfFloat;
-        const char* names[3] = {"R", "G", "B"};
-        for (int c = 0; c < 3; ++c) {
-            ExrChannel ch{names[c], std::vector<float>(n)};
-            for (size_t i = 0; i < n; ++i) ch.pixels[i] = rgb[3 * i + c];
-            img.channels.push_back(std::move(ch));
-        }
-        const AovSet& a = film.aovs();
-        if (a.alpha) img.channels.push_back({"A", film.alpha()});
-        if (a.depth) img.channels.push_back({"Z", film.depth()});
-        if (a.normal) {
-            img.channels.push_back({"normal.X", film.normal(0)});
-            img.channels.push_back({"normal.Y", film.normal(1)});
-            img.channels.push_back({"normal.Z", film.normal(2)});
-        }
-        if (a.object) img.channels.push_back({"object.id", film.object()});
-        if (a.doppler) img.channels.push_back({"doppler.D", film.doppler()});
-        if (a.time) img.channels.push_back({"time.T", film.time()});
-        // Spectral radiance in the layout of Fichet et al. (io/spectral_channels.h).
-        const SpectralBins& bins = film.bins();
-        for (int k = 0; k < bins.count(); ++k)
-            img.channels.push_back({spectralChannelName(bins.centre(k)), film.spectral(k)});
-        img.strings = out.strings;
-        if (bins.count() > 0) {
-            img.strings[kSpectralLayoutVersionKey] = kSpectralLayoutVersion;
-            img.strings[kEmissiveUnitsKey] = kEmissiveUnits;
-            img.strings["terrell:spectral"] = bins.text();
-        }
-        img.strings["oiio:ColorSpace"] = out.colorspace;
-        img.doubles = out.doubles;
-        img.ints = out.ints;
-        writeExr(out.exrPath, img);
+    std::vector<float> rgb = film.xyz();
+    colour.xyzTo(out.colorspace, rgb.data(), n);
+    ExrImage img;
+    img.width = w;
+    img.height = h;
+    img.halfFloat = out.halfFloat;
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+        ExrChannel ch{names[c], std::vector<float>(n)};
+        for (size_t i = 0; i < n; ++i) ch.pixels[i] = rgb[3 * i + c];
+        img.channels.push_back(std::move(ch));
     }
+    const AovSet& a = film.aovs();
+    if (a.alpha) img.channels.push_back({"A", film.alpha()});
+    if (a.depth) img.channels.push_back({"Z", film.depth()});
+    if (a.normal) {
+        img.channels.push_back({"normal.X", film.normal(0)});
+        img.channels.push_back({"normal.Y", film.normal(1)});
+        img.channels.push_back({"normal.Z", film.normal(2)});
+    }
+    if (a.object) img.channels.push_back({"object.id", film.object()});
+    if (a.doppler) img.channels.push_back({"doppler.D", film.doppler()});
+    if (a.time) img.channels.push_back({"time.T", film.time()});
+    // Spectral radiance in the layout of Fichet et al. (io/spectral_channels.h).
+    const SpectralBins& bins = film.bins();
+    for (int k = 0; k < bins.count(); ++k)
+        img.channels.push_back({spectralChannelName(bins.centre(k)), film.spectral(k)});
+    img.strings = out.strings;
+    if (bins.count() > 0) {
+        img.strings[kSpectralLayoutVersionKey] = kSpectralLayoutVersion;
+        img.strings[kEmissiveUnitsKey] = kEmissiveUnits;
+        img.strings["terrell:spectral"] = bins.text();
+    }
+    img.strings["oiio:ColorSpace"] = out.colorspace;
+    img.doubles = out.doubles;
+    img.ints = out.ints;
+    return img;
+}
+
+void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutput& out) {
+    if (!out.exrPath.empty()) writeExr(out.exrPath, exrImageOf(film, colour, out));
     if (!out.pngPath.empty()) {
-        std::vector<float> display = xyz;
-        colour.xyzToDisplay(display.data(), n);
-        writePng(out.pngPath, w, h, display);
+        std::vector<float> display = film.xyz();
+        colour.xyzToDisplay(display.data(), size_t(film.width()) * film.height());
+        writePng(out.pngPath, film.width(), film.height(), display);
     }
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/film.h"
 #include "io/color_pipeline.h"
+#include "io/exr_image.h"
 
 namespace terrell {
 
@@ -19,6 +20,9 @@ struct ImageOutput {
     std::map<std::string, int> ints;
 };
 
+// The EXR image of a film as writeImages writes it (RGB in out.colorspace, AOVs, spectral
+// channels, metadata), in memory: for tools that score renders without files (studies).
+ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOutput& out);
 void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutput& out);
 
 }  // namespace terrell

@@ -16,6 +16,7 @@
 #include "apps/cli/progress.h"
 #include "apps/cli/scene_setup.h"
 #include "core/doppler_rule.h"
+#include "core/motion_tolerance.h"
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "core/visibility.h"
@@ -78,6 +79,9 @@ const char* const kRenderHelp =
     "  --epsilon EPS            snapshot acceptance |S - j delta| < EPS (default delta/2; smaller\n"
     "                           leaves holes, larger smears)\n"
     "  --max-slices N           cap on the number of snapshots (default 2048; a warning says when hit)\n"
+    "  --tolerance T            render at rest every velocity group whose motion changes radiance\n"
+    "                           and apparent position by at most T (relative, radians; default\n"
+    "                           1e-4, under a tenth of a pixel; 0 models every velocity)\n"
     "\n"
     "limits and safety:\n"
     "  --time-limit SECONDS     stop after this long (the first pass always completes) and write\n"
@@ -112,6 +116,7 @@ struct RenderOptions {
     size_t maxMemory = 0;  // bytes
     int width = 0, height = 0, threads = 0, frames = 1;
     double time = 0, frameDt = 0;
+    double tolerance = 1e-4;  // core/motion_tolerance.h
     LoadOptions load;
     RenderSettings settings;
     ModelSettings model;
@@ -162,6 +167,11 @@ RenderOptions parse(const std::vector<std::string>& argv) {
             if (!(*epsilon >= 0)) throw InputError(arg + ": '" + std::to_string(*epsilon) + "': must be >= 0");
         } else if (arg == "--max-slices") maxSlices = parseInt(arg, a.value(arg), 1, 1 << 20);
         else if (arg == "--frame-dt") o.frameDt = parseDouble(arg, a.value(arg));
+        else if (arg == "--tolerance") {
+            o.tolerance = parseDouble(arg, a.value(arg));
+            if (!(o.tolerance >= 0 && o.tolerance < 1))
+                throw InputError(arg + ": '" + std::to_string(o.tolerance) + "': must be in [0, 1)");
+        }
         else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
         else if (arg == "--allow-external-files") o.load.allowExternalFiles = true;
@@ -216,10 +226,22 @@ std::string frameName(const std::string& path, int frame, int frames) {
     return (p.parent_path() / (p.stem().string() + index + p.extension().string())).string();
 }
 
-ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocioConfig,
-                      const std::string& cameraName, const Scene& scene, const RenderStats& stats,
-                      double time, const Model& model,
+// What stays the same for every frame of a render command.
+struct RenderContext {
+    const RenderOptions& o;
+    const Scene& scene;
+    const Model& model;
+    const CameraDesc& camera;
+    std::string ocioConfig;
+    MotionAtRest atRest;
+    double buildSeconds = 0;
+};
+
+ImageOutput outputFor(const RenderContext& c, int frame, const RenderStats& stats, double time,
                       const std::vector<SpectrumLookupStats>& lookups) {
+    const RenderOptions& o = c.o;
+    const Scene& scene = c.scene;
+    const Model& model = c.model;
     ImageOutput out;
     out.exrPath = frameName(o.output, frame, o.frames);
     out.pngPath = frameName(o.preview, frame, o.frames);
@@ -238,9 +260,11 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
         out.doubles["terrell:lostPixelShare"] = stats.lostPixels / pixels;
         out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
     }
-    out.strings["terrell:camera"] = cameraName;
+    out.strings["terrell:camera"] = c.camera.name;
     out.strings["terrell:aovs"] = o.aovs.names();
-    out.strings["terrell:ocioConfig"] = ocioConfig;
+    out.strings["terrell:ocioConfig"] = c.ocioConfig;
+    out.doubles["terrell:tolerance"] = o.tolerance;
+    out.ints["terrell:groupsAtRest"] = int(c.atRest.velocities.size());
     out.strings["terrell:seed"] = std::to_string(o.settings.seed);
     out.ints["terrell:spp"] = stats.sppCompleted;
     out.ints["terrell:wavelengths"] = o.settings.wavelengths;
@@ -265,10 +289,14 @@ ImageOutput outputFor(const RenderOptions& o, int frame, const std::string& ocio
     return out;
 }
 
-void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& scene,
-                  const RenderStats& stats, double buildSeconds,
-                  const std::vector<std::string>& written, const Model& model,
+void printSummary(const RenderContext& c, const RenderStats& stats,
+                  const std::vector<std::string>& written,
                   const std::vector<SpectrumLookupStats>& lookups) {
+    const RenderOptions& o = c.o;
+    const Scene& scene = c.scene;
+    const Model& model = c.model;
+    const CameraDesc& cam = c.camera;
+    const double buildSeconds = c.buildSeconds;
     double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
     double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
     std::string files = written.size() <= 2 ? written.front() + (written.size() == 2 ? " and " + written.back() : "")
@@ -294,6 +322,14 @@ void printSummary(const RenderOptions& o, const CameraDesc& cam, const Scene& sc
                      "their hit, %.2f%% were hit on more than one snapshot.",
                      q->slices, q->sliceDt, q->epsilon, 100.0 * stats.lostPixels / pixels,
                      100.0 * stats.smearedPixels / pixels);
+    }
+    if (!c.atRest.velocities.empty()) {
+        std::string nodes;
+        for (const auto& n : c.atRest.nodes) nodes += (nodes.empty() ? "'" : ", '") + n + "'";
+        std::fprintf(stderr, " %zu velocity group%s rendered at rest (its motion changes the image "
+                             "by less than --tolerance %g): %s.",
+                     c.atRest.velocities.size(), c.atRest.velocities.size() == 1 ? "" : "s",
+                     o.tolerance, nodes.c_str());
     }
     if (stats.nonFiniteSamples)
         std::fprintf(stderr, " %llu non-finite samples were dropped (written as zero).",
@@ -340,6 +376,11 @@ int renderCommand(const std::vector<std::string>& argv) {
     CameraDesc camDesc = chooseCamera(desc, o.camera, o.quiet);
     resolveResolution(camDesc, &o.width, &o.height);
 
+    // Groups whose motion cannot show are rendered at rest (core/motion_tolerance.h).
+    const Camera firstCamera(camDesc, o.width, o.height, o.time);
+    const ViewRange view = viewOf(firstCamera, o.time, o.time + (o.frames - 1) * o.frameDt);
+    const MotionAtRest atRest = applyMotionTolerance(desc, view, o.tolerance);
+
     auto t0 = std::chrono::steady_clock::now();
     // The only InputError a scene or BVH build throws is the memory limit's.
     const std::string memoryOption = o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20);
@@ -348,12 +389,11 @@ int renderCommand(const std::vector<std::string>& argv) {
     });
     const Scene& scene = *built;
     // One model for every frame: its BVHs are built once, for the camera times of all frames.
-    const Camera firstCamera(camDesc, o.width, o.height, o.time);
-    const ViewRange view = viewOf(firstCamera, o.time, o.time + (o.frames - 1) * o.frameDt);
     std::unique_ptr<Model> modelPtr =
         named(memoryOption, [&] { return std::make_unique<Model>(scene, o.model, view); });
     const Model& model = *modelPtr;
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const RenderContext context{o, scene, model, camDesc, colour.configPath(), atRest, buildSeconds};
     if (const SnapshotParameters* q = model.visibility->snapshots(); q && q->capped && !o.quiet)
         std::fprintf(stderr,
                      "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
@@ -387,8 +427,7 @@ int renderCommand(const std::vector<std::string>& argv) {
             t.lookups += s.lookups;
             t.outside += s.outside;
         }
-        ImageOutput out = outputFor(o, k, colour.configPath(), camDesc.name, scene, stats, time,
-                                    model, lookups);
+        ImageOutput out = outputFor(context, k, stats, time, lookups);
         writeImages(film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
@@ -407,7 +446,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     }
     std::vector<SpectrumLookupStats> lookups;
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
-    if (!o.quiet) printSummary(o, camDesc, scene, total, buildSeconds, written, model, lookups);
+    if (!o.quiet) printSummary(context, total, written, lookups);
     if (total.cancelled) {
         std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
                      total.sppCompleted);
