@@ -59,8 +59,10 @@ add_custom_command(OUTPUT ${TERRELL_RGB2SPEC_TABLE}
   COMMENT "Optimising the RGB -> spectrum sigmoid table")
 add_custom_target(rgb2spec_table ALL DEPENDS ${TERRELL_RGB2SPEC_TABLE})
 
-file(GLOB TERRELL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
+file(GLOB TERRELL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp
+  ${CMAKE_SOURCE_DIR}/apps/cli/*/*.cpp)
 add_executable(terrell apps/terrell.cpp ${TERRELL_CLI_SOURCES})
+target_compile_definitions(terrell PRIVATE TERRELL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terrell PRIVATE terrell_lib)
 add_dependencies(terrell rgb2spec_table)
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/cli/commands.h"
+#include "apps/cli/study/study.h"
 #include "core/error.h"
 
 namespace {
@@ -16,35 +17,66 @@ const char* const kUsage =
     "\n"
     "commands:\n"
     "  render SCENE.gltf|.glb   render a glTF scene to EXR (and a PNG preview)\n"
-    "  bench  SCENE.gltf|.glb   measure throughput against bare Embree traversal\n"
     "  compare A.exr B.exr      compare an image with a reference (metrics, --max bounds)\n"
+    "  study KIND SCENE         speed-accuracy, stability or sweep studies with CSV and charts\n"
+    "  bench  SCENE.gltf|.glb   measure throughput against bare Embree traversal\n"
     "  help [COMMAND]           show help for a command\n"
+    "  --version                print the version\n"
     "\n"
-    "Run 'terrell help render' for the render options, 'terrell help compare' for compare's.\n";
+    "Run 'terrell help COMMAND' for a command's options.\n";
+
+struct Command {
+    const char* name;
+    int (*run)(const std::vector<std::string>&);
+    const char* const* help;
+};
+const Command kCommands[] = {
+    {"render", terrell::cli::renderCommand, &terrell::cli::kRenderHelp},
+    {"compare", terrell::cli::compareCommand, &terrell::cli::kCompareHelp},
+    {"study", terrell::cli::studyCommand, &terrell::cli::kStudyHelp},
+    {"bench", terrell::cli::benchCommand, &terrell::cli::kBenchHelp},
+};
+
+const Command* find(const std::string& name) {
+    for (const Command& c : kCommands)
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
+std::string known() {
+    std::string s;
+    for (const Command& c : kCommands) s += (s.empty() ? "" : ", ") + std::string(c.name);
+    return s;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "-h" || args[0] == "--help") {
         std::fputs(kUsage, args.empty() ? stderr : stdout);
-        return args.empty() ? 2 : 0;
+        return args.empty() ? 1 : 0;
+    }
+    if (args[0] == "--version") {
+        std::printf("terrell %s\n", TERRELL_VERSION);
+        return 0;
     }
     std::string command = args[0];
     args.erase(args.begin());
     try {
-        if (command == "render") return terrell::cli::renderCommand(args);
-        if (command == "bench") return terrell::cli::benchCommand(args);
-        if (command == "compare") return terrell::cli::compareCommand(args);
         if (command == "help") {
-            if (!args.empty() && args[0] == "render") std::fputs(terrell::cli::kRenderHelp, stdout);
-            else if (!args.empty() && args[0] == "bench") std::fputs(terrell::cli::kBenchHelp, stdout);
-            else if (!args.empty() && args[0] == "compare") std::fputs(terrell::cli::kCompareHelp, stdout);
-            else std::fputs(kUsage, stdout);
+            if (args.empty()) {
+                std::fputs(kUsage, stdout);
+                return 0;
+            }
+            const Command* c = find(args[0]);
+            if (!c) throw terrell::InputError("help: '" + args[0] + "': no such command (commands: " + known() + ")");
+            std::fputs(*c->help, stdout);
+            if (c->run == terrell::cli::studyCommand) std::fputs(terrell::cli::study::kCommonHelp, stdout);
             return 0;
         }
-        std::fprintf(stderr, "terrell: error: unknown command '%s' (try 'terrell --help')\n",
-                     command.c_str());
-        return 2;
+        const Command* c = find(command);
+        if (!c) throw terrell::InputError("'" + command + "': unknown command (commands: " + known() + "; see 'terrell --help')");
+        return c->run(args);
     } catch (const terrell::InputError& e) {
         std::fprintf(stderr, "terrell: error: %s\n", e.what());
         return 1;

@@ -58,6 +58,20 @@ Vec3 contractedNormal(const Vec3& n, const Boost& b) {
     return normalize(n + u * (dot(u, n) * b.gammaMinusOne()));
 }
 
+Vec3 apparentPosition(const Vec3& p0, const Vec3& beta, const Vec3& camera, double tc) {
+    // u = q − camera = A − β r with A = p0 − camera + β t_c and r = |u|: squaring,
+    // (1 − β²) r² + 2 (A·β) r − |A|² = 0, whose non-negative root is the look-back distance.
+    Vec3 A = p0 - camera + beta * tc;
+    double ab = dot(A, beta), a2 = lengthSquared(A);
+    double oneMinusB2 = 1 / (Boost(beta).gamma() * Boost(beta).gamma());
+    double r = (-ab + std::sqrt(ab * ab + oneMinusB2 * a2)) / oneMinusB2;
+    return camera + A - beta * r;
+}
+
+Vec3 pivotSeenAt(const Vec3& q, const Vec3& beta, const Vec3& camera, double tc) {
+    return q - beta * (tc - length(q - camera));
+}
+
 double dopplerFactor(const Vec3& beta, const Vec3& worldLook) {
     return 1.0 / Boost(beta).lookToRest(worldLook).rho;
 }

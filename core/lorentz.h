@@ -101,6 +101,14 @@ private:
 // (physics.md 6; the paper's (2.5) has N∥/γ instead).
 Vec3 contractedNormal(const Vec3& restNormal, const Boost& boost);
 
+// Where the camera at `camera`, at time t_c, sees a pivot whose world line is p0 + β t: the
+// point q on the camera's past light cone, q = p0 + β (t_c − |q − camera|) (its retarded
+// position; |q − camera| is the look-back distance).
+Vec3 apparentPosition(const Vec3& p0, const Vec3& beta, const Vec3& camera, double cameraTime);
+// The inverse: the pivot at t = 0 of the world line that the camera sees at q,
+// p0 = q − β (t_c − |q − camera|) (physics.md 2, anchor "apparent").
+Vec3 pivotSeenAt(const Vec3& q, const Vec3& beta, const Vec3& camera, double cameraTime);
+
 // Doppler factor D = ν_world / ν_rest of a photon reaching the camera along −d from a body
 // of velocity β (physics.md 4.2): D = 1/a. D > 1 is a blue shift.
 double dopplerFactor(const Vec3& beta, const Vec3& worldLook);

@@ -149,3 +149,25 @@ TEST(Lorentz, FrameChangeFactors) {
     EXPECT_DOUBLE_EQ(then(ab, bc).rho, 1.5);
     EXPECT_EQ(then(ab, bc).direction.y, 1.0);
 }
+
+// The retarded position of a moving pivot and its inverse, by hand: a pivot at (4.8, 0, −8) at
+// t = 0 moving at 0.6 c along x is seen from the origin at t_c = 0 where it was 8 m of light-
+// travel earlier, 0.6 · 8 = 4.8 m back: at (0, 0, −8). In general q = p0 + β (t_c − |q − c|).
+TEST(Lorentz, ApparentPositionOfAMovingPivot) {
+    const Vec3 beta(0.6, 0, 0);
+    Vec3 q = apparentPosition(Vec3(4.8, 0, -8), beta, Vec3(), 0.0);
+    EXPECT_NEAR(q.x, 0, 1e-12);
+    EXPECT_NEAR(q.y, 0, 1e-12);
+    EXPECT_NEAR(q.z, -8, 1e-12);
+    Vec3 p0 = pivotSeenAt(Vec3(0, 0, -8), beta, Vec3(), 0.0);
+    EXPECT_NEAR(p0.x, 4.8, 1e-12);
+    EXPECT_NEAR(p0.z, -8, 1e-12);
+    for (Vec3 b : {Vec3(0.3, -0.4, 0.5), Vec3(0, 0, 0.99), Vec3(0, 0, -0.99), Vec3()}) {
+        const Vec3 camera(1, 1, 1), pivot(-3, 2, -20);
+        const double tc = 2.5;
+        Vec3 seen = apparentPosition(pivot, b, camera, tc);
+        Vec3 back = pivot + b * (tc - length(seen - camera));  // the defining equation
+        EXPECT_NEAR(length(back - seen), 0, 1e-9);
+        EXPECT_NEAR(length(pivotSeenAt(seen, b, camera, tc) - pivot), 0, 1e-9);
+    }
+}

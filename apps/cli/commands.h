@@ -9,9 +9,11 @@ namespace terrell::cli {
 int renderCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 int compareCommand(const std::vector<std::string>& args);
+int studyCommand(const std::vector<std::string>& args);
 
 extern const char* const kRenderHelp;
 extern const char* const kBenchHelp;
 extern const char* const kCompareHelp;
+extern const char* const kStudyHelp;
 
 }  // namespace terrell::cli

@@ -1,0 +1,135 @@
+// terrell study, run as a user would, at sizes that take seconds: each study writes its CSV
+// with the columns apps/study_plot.py reads, reuses its cached reference, draws its chart when
+// matplotlib is there, and refuses bad options with one line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+
+using namespace terrell::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = std::string(TERRELL_TEST_DATA) + "/../..";
+const std::string kOut = std::string(TERRELL_TEST_OUT) + "/study";
+
+std::vector<std::string> lines(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> out;
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+}
+
+bool matplotlibAvailable() {
+    return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
+}
+
+RunResult study(std::vector<std::string> args) {
+    args.insert(args.begin(), "study");
+    return runCli(args, 300);
+}
+
+}  // namespace
+
+TEST(Study, SpeedAccuracyWritesItsTableAndReusesItsReference) {
+    const std::string dir = kOut + "/speed-accuracy";
+    fs::remove_all(dir);
+    std::vector<std::string> args = {"speed-accuracy", kSource + "/data/scenes/terrell-cube.gltf",
+                                     "-o", dir, "--width", "16", "--spp", "1,4", "--wavelengths", "1,4",
+                                     "--slice-factors", "1", "--reference-spp", "16"};
+    if (!matplotlibAvailable()) args.push_back("--no-chart");
+    RunResult r = study(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
+    EXPECT_NE(r.err.find("rendering the reference"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("exact light cone against snapshot fusion"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("fastest exact render with mean ΔE2000 < 1"), std::string::npos) << r.out;
+    std::vector<std::string> csv = lines(dir + "/results.csv");
+    ASSERT_GT(csv.size(), 1u);
+    EXPECT_EQ(csv[0], "series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,de2000_mean,"
+                      "de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto");
+    // exact at 2 spp counts x 2 wavelength counts, then 7 ablation series at the coarse budget
+    // (every other power of four of 1,4: both): 4 + 7 * 2.
+    EXPECT_EQ(csv.size(), 1u + 4 + 7 * 2);
+    EXPECT_TRUE(fs::exists(dir + "/reference.exr"));
+    if (matplotlibAvailable()) {
+        EXPECT_TRUE(fs::exists(dir + "/chart.png"));
+        EXPECT_TRUE(fs::exists(dir + "/chart.svg"));
+    }
+    // The second run finds its reference in the folder.
+    args.push_back("--no-chart");
+    RunResult again = study(args);
+    ASSERT_EQ(again.exitCode, 0) << again.err;
+    EXPECT_EQ(again.err.find("rendering the reference"), std::string::npos) << again.err;
+}
+
+TEST(Study, StabilityProbesEveryFailureMode) {
+    const std::string dir = kOut + "/stability";
+    fs::remove_all(dir);
+    std::vector<std::string> args = {"stability", kSource + "/data/scenes/terrell-cube.gltf", "-o", dir,
+                                     "--width", "12", "--spp", "1", "--no-chart"};
+    RunResult r = study(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
+    std::vector<std::string> csv = lines(dir + "/results.csv");
+    ASSERT_GT(csv.size(), 1u);
+    EXPECT_EQ(csv[0], "probe,parameter,value,seconds,nonfinite,holes,smear,outside_share,energy_ratio,"
+                      "de2000_mean");
+    std::string all;
+    for (const auto& l : csv) all += l + "\n";
+    for (const char* probe : {"\nspeed,", "\nwindow,", "\noffset,", "\ngrazing,", "\nin-plane mirror,",
+                              "\nshift,"})
+        EXPECT_NE(all.find(probe), std::string::npos) << probe;
+    // The in-plane mirror reflects unshifted at every incidence: energy ratio 1.
+    for (const auto& l : csv)
+        if (l.rfind("in-plane mirror,", 0) == 0) {
+            std::stringstream ss(l);
+            std::vector<std::string> cells;
+            for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+            ASSERT_EQ(cells.size(), 10u);
+            EXPECT_NEAR(std::stod(cells[8]), 1.0, 1e-9) << l;
+        }
+}
+
+TEST(Study, SweepFollowsOneBodyUnderBothModels) {
+    const std::string dir = kOut + "/sweep";
+    fs::remove_all(dir);
+    std::vector<std::string> args = {"sweep", kSource + "/data/scenes/terrell-cube.gltf", "-o", dir,
+                                     "--node", "MovingCube", "--beta", "0:0.6:3", "--width", "24",
+                                     "--spp", "4"};
+    if (!matplotlibAvailable()) args.push_back("--no-chart");
+    RunResult r = study(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
+    std::vector<std::string> csv = lines(dir + "/results.csv");
+    ASSERT_EQ(csv.size(), 1u + 2 * 3);
+    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame");
+    EXPECT_EQ(csv[1].rfind("lorentz,0,", 0), 0u) << csv[1];
+    EXPECT_EQ(csv[4].rfind("sfarti2009,0,", 0), 0u) << csv[4];
+    EXPECT_TRUE(fs::exists(dir + "/frames/lorentz-002.png"));
+    if (matplotlibAvailable()) {
+        EXPECT_TRUE(fs::exists(dir + "/chart-contact.png"));
+    }
+}
+
+TEST(Study, BadInvocationsAreOneLineErrors) {
+    const std::string cube = kSource + "/data/scenes/terrell-cube.gltf";
+    struct Bad {
+        std::vector<std::string> args;
+        std::string part;
+    };
+    for (const Bad& b : {Bad{{"mystery", cube}, "mystery"},
+                         Bad{{"sweep", cube, "--beta", "0:0.5:3"}, "--node"},
+                         Bad{{"sweep", cube, "--node", "MovingCube", "--beta", "0:1.2:3"}, "--beta"},
+                         Bad{{"sweep", cube, "--node", "Nobody", "--beta", "0:0.5:3"}, "Nobody"},
+                         Bad{{"speed-accuracy", cube, "--spp", "0"}, "--spp"},
+                         Bad{{"stability", cube, "--frobnicate"}, "--frobnicate"}}) {
+        RunResult r = study(b.args);
+        EXPECT_EQ(r.exitCode, 1) << describe(b.args) << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(b.part), std::string::npos) << r.err;
+    }
+}
