@@ -211,6 +211,12 @@ RenderOptions parse(const std::vector<std::string>& argv) {
     return o;
 }
 
+std::string cell(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 std::string formatVec(const Vec3& v) {
     std::ostringstream s;
     s.precision(17);
@@ -289,56 +295,88 @@ ImageOutput outputFor(const RenderContext& c, int frame, const RenderStats& stat
     return out;
 }
 
+// A short block: what was rendered, its cost, the files; the model; then the warnings, each
+// kind on one line (stderr, like the progress bar).
 void printSummary(const RenderContext& c, const RenderStats& stats,
                   const std::vector<std::string>& written,
                   const std::vector<SpectrumLookupStats>& lookups) {
     const RenderOptions& o = c.o;
     const Scene& scene = c.scene;
     const Model& model = c.model;
-    const CameraDesc& cam = c.camera;
-    const double buildSeconds = c.buildSeconds;
-    double mrays = stats.rays / std::max(stats.seconds, 1e-9) / 1e6;
-    double msamples = stats.cameraSamples / std::max(stats.seconds, 1e-9) / 1e6;
-    std::string files = written.size() <= 2 ? written.front() + (written.size() == 2 ? " and " + written.back() : "")
-                                            : written.front() + " ... " + written.back() + " (" +
-                                                  std::to_string(written.size()) + " files)";
-    std::fprintf(stderr,
-                 "Rendered %s (%zu triangles, %zu velocity group%s, %zu lights) from camera '%s' "
-                 "at %d x %d, %d spp, %d wavelengths, max depth %d%s, in %.2f s (scene build %.2f s): "
-                 "%.2f M BVH queries/s, %.3f M samples/s. Wrote %s (%s%s).",
-                 o.scene.c_str(), scene.triangleCount(), scene.groups().size(),
-                 scene.groups().size() == 1 ? "" : "s", scene.lights().size(), cam.name.c_str(),
-                 o.width, o.height, stats.sppCompleted, o.settings.wavelengths,
-                 o.settings.integrator.maxDepth,
-                 o.frames > 1 ? (", " + std::to_string(o.frames) + " frames").c_str() : "",
-                 stats.seconds, buildSeconds, mrays, msamples, files.c_str(), o.colorspace.c_str(),
-                 o.half ? ", half" : "");
-    std::fprintf(stderr, " Model %s (geometry %s, Doppler %s).", model.settings.modelName().c_str(),
+    const double seconds = std::max(stats.seconds, 1e-9);
+    std::string files;
+    for (size_t i = 0; i < written.size() && i < 4; ++i) files += (i ? ", " : "") + written[i];
+    if (written.size() > 4) files += ", ... (" + std::to_string(written.size()) + " files)";
+    std::fprintf(stderr, "terrell: rendered %s\n", o.scene.c_str());
+    std::fprintf(stderr, "  image   %d x %d%s, %d spp, %d wavelengths, max depth %d, camera '%s'\n",
+                 o.width, o.height,
+                 o.frames > 1 ? (" x " + std::to_string(o.frames) + " frames").c_str() : "",
+                 stats.sppCompleted, o.settings.wavelengths, o.settings.integrator.maxDepth,
+                 c.camera.name.c_str());
+    std::fprintf(stderr, "  scene   %zu triangles, %zu velocity group%s, %zu lights, built in %.2f s\n",
+                 scene.triangleCount(), scene.groups().size(), scene.groups().size() == 1 ? "" : "s",
+                 scene.lights().size(), c.buildSeconds);
+    std::fprintf(stderr, "  model   %s (geometry %s, Doppler %s)\n", model.settings.modelName().c_str(),
                  model.visibility->name(), model.doppler->name());
     if (const SnapshotParameters* q = model.visibility->snapshots()) {
         double pixels = double(o.width) * o.height * o.frames;
         std::fprintf(stderr,
-                     " Snapshot fusion: %d snapshots, delta %.4g, epsilon %.4g; %.2f%% of pixels lost "
-                     "their hit, %.2f%% were hit on more than one snapshot.",
+                     "          %d snapshots, delta %.4g, epsilon %.4g: %.2f%% of pixels lost their hit, "
+                     "%.2f%% were hit on more than one snapshot\n",
                      q->slices, q->sliceDt, q->epsilon, 100.0 * stats.lostPixels / pixels,
                      100.0 * stats.smearedPixels / pixels);
+    }
+    std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M BVH queries/s\n", stats.seconds,
+                 stats.cameraSamples / seconds / 1e6, stats.rays / seconds / 1e6);
+    std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), o.colorspace.c_str(), o.half ? ", half" : "");
+
+    std::vector<std::string> warnings;
+    char buf[512];
+    if (stats.cancelled || stats.timedOut) {
+        std::snprintf(buf, sizeof buf, "%s after %d of %d spp: the image has the samples it got",
+                      stats.cancelled ? "interrupted" : ("stopped by --time-limit " + cell(o.settings.timeLimit) + " s").c_str(),
+                      stats.sppCompleted, o.settings.spp);
+        warnings.push_back(buf);
     }
     if (!c.atRest.velocities.empty()) {
         std::string nodes;
         for (const auto& n : c.atRest.nodes) nodes += (nodes.empty() ? "'" : ", '") + n + "'";
-        std::fprintf(stderr, " %zu velocity group%s rendered at rest (its motion changes the image "
-                             "by less than --tolerance %g): %s.",
-                     c.atRest.velocities.size(), c.atRest.velocities.size() == 1 ? "" : "s",
-                     o.tolerance, nodes.c_str());
+        std::snprintf(buf, sizeof buf,
+                      "%zu velocity group%s rendered at rest, %s motion changing the image by less "
+                      "than --tolerance %g: %s",
+                      c.atRest.velocities.size(), c.atRest.velocities.size() == 1 ? "" : "s",
+                      c.atRest.velocities.size() == 1 ? "its" : "their", o.tolerance, nodes.c_str());
+        warnings.push_back(buf);
     }
-    if (stats.nonFiniteSamples)
-        std::fprintf(stderr, " %llu non-finite samples were dropped (written as zero).",
-                     (unsigned long long)stats.nonFiniteSamples);
+    if (stats.nonFiniteSamples) {
+        std::snprintf(buf, sizeof buf, "%llu non-finite samples dropped (written as zero)",
+                      (unsigned long long)stats.nonFiniteSamples);
+        warnings.push_back(buf);
+    }
+    // Spectral lookups outside their tables' data (physics.md 7), largest share first.
+    std::vector<const SpectrumLookupStats*> outside;
     for (const auto& s : lookups)
-        if (s.outside)
-            std::fprintf(stderr, " %s: %.1f%% of lookups outside its data.", s.name.c_str(),
-                         100.0 * double(s.outside) / double(std::max(1ULL, s.lookups)));
-    std::fprintf(stderr, "\n");
+        if (s.outside) outside.push_back(&s);
+    std::sort(outside.begin(), outside.end(), [](auto* a, auto* b) {
+        return a->outside * double(b->lookups) > b->outside * double(a->lookups);
+    });
+    if (!outside.empty()) {
+        std::string list;
+        for (size_t i = 0; i < outside.size() && i < 3; ++i) {
+            std::snprintf(buf, sizeof buf, "%s%s %.1f%%", i ? ", " : "", outside[i]->name.c_str(),
+                          100.0 * double(outside[i]->outside) / double(std::max(1ULL, outside[i]->lookups)));
+            list += buf;
+        }
+        if (outside.size() > 3) list += ", and " + std::to_string(outside.size() - 3) + " more";
+        warnings.push_back(std::to_string(outside.size()) + " spectr" + (outside.size() == 1 ? "um" : "a") +
+                           " looked up outside " + (outside.size() == 1 ? "its" : "their") +
+                           " data (Doppler-shifted wavelengths): " + list +
+                           " (terrell:outsideData:* in the EXR)");
+    }
+    if (!warnings.empty()) {
+        std::fprintf(stderr, "warnings:\n");
+        for (const auto& w : warnings) std::fprintf(stderr, "  %s\n", w.c_str());
+    }
 }
 
 }  // namespace
@@ -448,8 +486,9 @@ int renderCommand(const std::vector<std::string>& argv) {
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
     if (!o.quiet) printSummary(context, total, written, lookups);
     if (total.cancelled) {
-        std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
-                     total.sppCompleted);
+        if (o.quiet)
+            std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
+                         total.sppCompleted);
         return 130;
     }
     return 0;
