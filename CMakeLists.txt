@@ -83,6 +83,11 @@ if(TERRELL_TESTS)
     DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600)
   add_subdirectory(tests/regression)
+  # The study charts (apps/study_plot.py) with Debian's python3 and matplotlib.
+  add_test(NAME StudyPlot.ChartsAndErrors
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/study_plot_test.sh ${CMAKE_SOURCE_DIR}/apps/study_plot.py
+            ${CMAKE_SOURCE_DIR}/data/cie1931_2deg_360_830_1nm.csv)
+  set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
 endif()
 
 if(TERRELL_FUZZ)

@@ -6,11 +6,13 @@ FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
          libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev
+# What the test suite needs beyond building: the study charts' matplotlib (Debian's python3).
+TEST_DEBS := python3-matplotlib python3-numpy
 FUZZ_DEBS := clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
-.PHONY: setup setup-fuzz configure build render check test test-sanitize fuzz bench bless clean
+.PHONY: setup setup-test setup-fuzz configure build render check test test-sanitize fuzz bench bless studies clean
 
 # Installs missing Debian packages when run as root; otherwise prints the exact line and stops.
 define install_debs
@@ -29,6 +31,9 @@ endef
 setup:
 	$(call install_debs,$(DEBS))
 
+setup-test: setup
+	$(call install_debs,$(TEST_DEBS))
+
 # The fuzzer needs clang and its sanitizer/fuzzer runtimes; only `make test` and `make fuzz` do.
 setup-fuzz: setup
 	$(call install_debs,$(FUZZ_DEBS))
@@ -44,14 +49,14 @@ render: build
 	$(TERRELL) render $(SCENE) -o out/default.exr --preview out/default.png
 
 # The Release suite alone (a minute or two): what to run while developing.
-check: build
+check: setup-test build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # Everything CI runs: the Release suite, the suite again under AddressSanitizer and
 # UndefinedBehaviorSanitizer, and the scene-loader fuzzer for FUZZ_SECONDS.
 test: check test-sanitize fuzz
 
-test-sanitize: setup
+test-sanitize: setup-test
 	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRELL_SANITIZE=ON
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -63,6 +68,12 @@ fuzz: setup-fuzz
 # Re-renders the spectral regression references (tests/regression/) on purpose.
 bless: build
 	cmake --build $(BUILD) --target bless
+
+# The studies of the shipped scenes behind the charts in README.md (docs/studies/, minutes).
+studies: setup-test build
+	$(TERRELL) study speed-accuracy data/scenes/terrell-cube.gltf -o docs/studies/speed-accuracy
+	$(TERRELL) study stability data/scenes/terrell-cube.gltf -o docs/studies/stability
+	$(TERRELL) study sweep data/scenes/terrell-cube.gltf --node MovingCube --beta 0:0.9:10 -o docs/studies/sweep
 
 bench: build
 	$(TERRELL) bench $(SCENE)

@@ -229,9 +229,15 @@ def value_axis(ax, parameter, values):
         ax.set_xlabel(f"{parameter}  (axis: 1 − |β|, log, reversed)")
         return x
     fin = v[np.isfinite(v)]
-    wide = fin.size and fin.min() > 0 and fin.max() / fin.min() > 100
-    ax.set_xscale("log" if wide else "linear")
-    ax.set_xlabel(parameter + (" (log)" if wide else ""))
+    pos = fin[fin > 0]
+    wide = pos.size > 1 and pos.max() / pos.min() >= 100
+    if wide and fin.min() == 0:  # a baseline at 0 beside decades of values: symmetric log
+        ax.set_xscale("symlog", linthresh=pos.min())
+        ax.set_xlabel(parameter + " (symmetric log)")
+    else:
+        wide = wide and fin.min() > 0
+        ax.set_xscale("log" if wide else "linear")
+        ax.set_xlabel(parameter + (" (log)" if wide else ""))
     return v
 
 
@@ -276,16 +282,19 @@ def plot_probe(ax, probe, rows, legend):
         zero.append("non-finite")
     note = "; ".join(([f"all zero: {', '.join(zero)}"] if zero else [])
                      + ([f"no finite values: {', '.join(nan_only)}"] if nan_only else []))
-    ax.annotate(note, (0.5, 1), xycoords="axes fraction", xytext=(0, 6), fontsize=7,
-                textcoords="offset points", ha="center", va="bottom", color="0.35")
+    # Kept out of the layout (a note wider than its panel would squeeze the plot to nothing).
+    note = ax.annotate(note, (0.5, 1), xycoords="axes fraction", xytext=(0, 4), fontsize=7,
+                       textcoords="offset points", ha="center", va="bottom", color="0.35")
+    note.set_in_layout(False)
 
 
 def plot_stability(rows, prefix, title, csv_path, cie_path):
     probes = group(rows, "probe")
-    ncols = 2 if len(probes) <= 4 else 3
+    # Two columns up to six probes: each panel carries up to three y axes and needs the width.
+    ncols = 2 if len(probes) <= 6 else 3
     nrows = math.ceil(len(probes) / ncols)
     spare = nrows * ncols > len(probes)  # an empty grid slot takes the legend
-    fig = plt.figure(figsize=FIGSIZE, layout="constrained")
+    fig = plt.figure(figsize=(FIGSIZE[0], FIGSIZE[1] * max(1.0, nrows / 2.4)), layout="constrained")
     fig.get_layout_engine().set(w_pad=0.05, wspace=0.08)
     gs = fig.add_gridspec(nrows + (not spare), ncols,
                           height_ratios=[1] * nrows + ([] if spare else [0.15]))

@@ -53,9 +53,10 @@ TEST(Study, SpeedAccuracyWritesItsTableAndReusesItsReference) {
     ASSERT_GT(csv.size(), 1u);
     EXPECT_EQ(csv[0], "series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,de2000_mean,"
                       "de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto");
-    // exact at 2 spp counts x 2 wavelength counts, then 7 ablation series at the coarse budget
-    // (every other power of four of 1,4: both): 4 + 7 * 2.
-    EXPECT_EQ(csv.size(), 1u + 4 + 7 * 2);
+    // exact at 2 spp counts x 2 wavelength counts, then 8 ablation series (snapshot at one δ with
+    // ε = δ/2, δ/8 and 2δ; contracted; galilean; paper and no Doppler; sfarti2009) at the coarse
+    // budgets (the powers of four among 1, 4: both): 4 + 8 * 2.
+    EXPECT_EQ(csv.size(), 1u + 4 + 8 * 2);
     EXPECT_TRUE(fs::exists(dir + "/reference.exr"));
     if (matplotlibAvailable()) {
         EXPECT_TRUE(fs::exists(dir + "/chart.png"));

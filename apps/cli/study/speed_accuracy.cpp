@@ -41,7 +41,7 @@ struct Series {
 struct Point {
     const Series* series;
     int spp;
-    double seconds, deMean, deP95, spectral, relmse, holes, smear;
+    double seconds, deMean, deP95, spectral, relmse, holes, smear;  // holes, smear: shares of pixels
     bool pareto = false;
 };
 
@@ -138,8 +138,8 @@ int speedAccuracy(const std::vector<std::string>& argv) {
             ImageComparison c = study.score(reference, r.image);
             points.push_back({&s, spp, r.stats.seconds, metric(c, "de2000.mean"),
                               metric(c, "de2000.p95"), metric(c, "spectral.relerr"),
-                              metric(c, "rgb.relmse"), 100 * r.stats.lostPixels / pixels,
-                              100 * r.stats.smearedPixels / pixels});
+                              metric(c, "rgb.relmse"), r.stats.lostPixels / pixels,
+                              r.stats.smearedPixels / pixels});
         }
 
     // The Pareto front of (seconds, ΔE mean): no other point is both faster and better.
@@ -172,8 +172,8 @@ int speedAccuracy(const std::vector<std::string>& argv) {
                 "ΔE mean", "ΔE p95", "spectral", "holes%", "smear%");
     for (const Point& p : points)
         std::printf("  %-26s %5d %3d %9.4f %9.3f %9.3f %9.4f %7.2f %7.2f%s\n", p.series->name.c_str(),
-                    p.spp, p.series->wavelengths, p.seconds, p.deMean, p.deP95, p.spectral, p.holes,
-                    p.smear, p.pareto ? "  *" : "");
+                    p.spp, p.series->wavelengths, p.seconds, p.deMean, p.deP95, p.spectral,
+                    100 * p.holes, 100 * p.smear, p.pareto ? "  *" : "");
     std::printf("  (* on the Pareto front of time against ΔE mean)\n\n");
 
     // Does the exact light cone dominate snapshot fusion? A snapshot render is dominated when an
@@ -210,7 +210,7 @@ int speedAccuracy(const std::vector<std::string>& argv) {
     }
     std::printf("\n\nwrote %s\n", study.path("results.csv").c_str());
     std::fflush(stdout);
-    study.chart("speed-accuracy", "results.csv", "speed against accuracy: " + o.scene);
+    study.chart("speed-accuracy", "results.csv", o.scene);
     if (o.chart) std::printf("wrote %s and %s\n", study.path("chart.png").c_str(), study.path("chart.svg").c_str());
     return 0;
 }

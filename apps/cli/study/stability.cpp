@@ -28,7 +28,7 @@ namespace {
 
 struct Row {
     std::string probe, parameter;
-    double value, seconds, nonfinite, holes, smear, outside, energy, deMean;
+    double value, seconds, nonfinite, holes, smear, outside, energy, deMean;  // shares, not %
 };
 
 void translate(SceneDesc& d, const Vec3& by) {
@@ -100,8 +100,8 @@ int stability(const std::vector<std::string>& argv) {
     auto record = [&](const std::string& probe, const std::string& parameter, double value,
                       const RunResult& r, double energy, double de) {
         rows.push_back({probe, parameter, value, r.stats.seconds, double(r.stats.nonFiniteSamples),
-                        100 * r.stats.lostPixels / pixels, 100 * r.stats.smearedPixels / pixels,
-                        100 * r.outsideShare(), energy, de});
+                        r.stats.lostPixels / pixels, r.stats.smearedPixels / pixels, r.outsideShare(),
+                        energy, de});
     };
     Run exact;
     exact.spp = spp;
@@ -238,8 +238,8 @@ int stability(const std::vector<std::string>& argv) {
                 "seconds", "nonfinite", "holes%", "smear%", "outside%", "energy", "ΔE mean");
     for (const Row& r : rows)
         std::printf("  %-8s %-16s %10.5g %9.4f %9.0f %7.2f %7.2f %9.2f %9.5f %9.4f\n", r.probe.c_str(),
-                    r.parameter.c_str(), r.value, r.seconds, r.nonfinite, r.holes, r.smear, r.outside,
-                    r.energy, r.deMean);
+                    r.parameter.c_str(), r.value, r.seconds, r.nonfinite, 100 * r.holes, 100 * r.smear,
+                    100 * r.outside, r.energy, r.deMean);
     if (moving) {
         std::string list;
         for (const auto& v : restNotes) list += (list.empty() ? "" : ", ") + v;
@@ -248,7 +248,7 @@ int stability(const std::vector<std::string>& argv) {
     }
     std::printf("\nwrote %s\n", study.path("results.csv").c_str());
     std::fflush(stdout);
-    study.chart("stability", "results.csv", "stability: " + o.scene);
+    study.chart("stability", "results.csv", o.scene);
     if (o.chart) std::printf("wrote %s and %s\n", study.path("chart.png").c_str(), study.path("chart.svg").c_str());
     return 0;
 }

@@ -177,7 +177,7 @@ int sweep(const std::vector<std::string>& argv) {
     std::printf("\nwrote %s and %d frames in %s\n", study.path("results.csv").c_str(),
                 int(rows.size()), study.path("frames").c_str());
     std::fflush(stdout);
-    study.chart("sweep", "results.csv", "colour of '" + node + "' against speed: " + o.scene);
+    study.chart("sweep", "results.csv", "'" + node + "' in " + o.scene);
     if (o.chart)
         std::printf("wrote %s, %s and %s\n", study.path("chart.png").c_str(),
                     study.path("chart.svg").c_str(), study.path("chart-contact.png").c_str());
