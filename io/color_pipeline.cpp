@@ -159,6 +159,29 @@ void ColorPipeline::Impl::require(const std::string& name) const {
 
 void ColorPipeline::requireColorspace(const std::string& name) const { impl_->require(name); }
 
+std::vector<std::string> ColorPipeline::sceneLinearColorspaces() const {
+    std::vector<std::string> names;
+    for (const std::string& n : colorspaces()) {
+        OCIO::ConstColorSpaceRcPtr cs = impl_->config->getColorSpace(n.c_str());
+        if (cs && !cs->isData() && std::string(cs->getEncoding()) == "scene-linear") names.push_back(n);
+    }
+    return names;
+}
+
+std::string ColorPipeline::sceneLinearColorspace(const std::string& name) const {
+    OCIO::ConstColorSpaceRcPtr cs = name.empty() ? nullptr : impl_->config->getColorSpace(name.c_str());
+    std::string known;
+    for (const std::string& n : sceneLinearColorspaces()) known += (known.empty() ? "" : ", ") + n;
+    if (!cs)
+        throw InputError("--colorspace: '" + name + "': unknown in " + impl_->path +
+                         " (scene-linear spaces: " + known + ")");
+    if (cs->isData() || std::string(cs->getEncoding()) != "scene-linear")
+        throw InputError("--colorspace: '" + name + "': " + cs->getName() + " is not scene-linear (" +
+                         (cs->isData() ? std::string("data") : std::string(cs->getEncoding())) +
+                         "); the EXR holds linear radiance (scene-linear spaces: " + known + ")");
+    return cs->getName();
+}
+
 void ColorPipeline::xyzTo(const std::string& dst, float* rgb, size_t pixelCount) const {
     // processor() checks the name (once; later calls hit the cache).
     Impl::apply(impl_->processor(impl_->xyzName, dst), rgb, pixelCount);

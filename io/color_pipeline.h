@@ -21,6 +21,12 @@ public:
     std::vector<std::string> colorspaces() const;
     // Throws InputError "--colorspace: NAME: unknown in CONFIG (known: ...)".
     void requireColorspace(const std::string& name) const;
+    // The config's own name for a colour space the EXR's float RGB may be written in: `name`
+    // resolved by OCIO (any case, aliases, roles), which must be scene-linear (encoding
+    // scene-linear, not data) — the EXR holds radiance, not display or log code values.
+    // Throws InputError "--colorspace: ..." listing the scene-linear spaces otherwise.
+    std::string sceneLinearColorspace(const std::string& name) const;
+    std::vector<std::string> sceneLinearColorspaces() const;
 
     // In place, interleaved RGB triples: XYZ (CIE-XYZ-D65) -> colour space `dst`.
     void xyzTo(const std::string& dst, float* rgb, size_t pixelCount) const;

@@ -9,6 +9,8 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -100,7 +102,9 @@ std::vector<BadInvocation> badInvocations() {
         row("velocity_two_numbers", {"--velocity", "Car=0.1,0.2"}, {"--velocity", "Car=0.1,0.2"}),
         row("velocity_not_numbers", {"--velocity", "Car=a,b,c"}, {"--velocity", "Car=a,b,c"}),
         row("velocity_no_such_node", {"--velocity", "Nobody=0.1,0,0"}, {"--velocity", "Nobody"}),
-        row("colorspace_unknown", {"--colorspace", "Nope"}, {"--colorspace", "Nope"}),
+        row("colorspace_unknown", {"--colorspace", "Nope"}, {"--colorspace", "Nope", "ACEScg"}),
+        row("colorspace_display", {"--colorspace", "sRGB - Display"},
+            {"--colorspace", "sRGB - Display", "not scene-linear", "Linear Rec.709 (sRGB)"}),
         row("ocio_config_missing", {"--ocio-config", "/nonexistent.ocio"},
             {"--ocio-config", "/nonexistent.ocio"}),
         row("aov_unknown", {"--aov", "bogus"}, {"--aov", "bogus"}),
@@ -233,6 +237,24 @@ TEST(CliRender, SpectralChannelsInTheFichetLayout) {
     EXPECT_EQ(img.strings["spectralLayoutVersion"], "1.0");
     EXPECT_EQ(img.strings["emissiveUnits"], "W.m^-2.sr^-1");
     EXPECT_EQ(img.strings["terrell:spectral"], "400:700:50");
+}
+
+// A colour space named in any case is written under the config's own name, with the
+// standard chromaticities that go with it (ACEScg: AP1 primaries, ACES white).
+TEST(CliRender, ColourSpaceNameIsResolvedToItsCanonicalForm) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("furnace_acescg.exr");
+    std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr, "--width", "8",
+                                     "--height", "8", "--spp", "1", "--colorspace", "acescg"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    Imf::InputFile in(exr.c_str());
+    const auto* space = in.header().findTypedAttribute<Imf::StringAttribute>("oiio:ColorSpace");
+    ASSERT_NE(space, nullptr);
+    EXPECT_EQ(space->value(), "ACEScg");
+    ASSERT_TRUE(Imf::hasChromaticities(in.header()));
+    EXPECT_FLOAT_EQ(Imf::chromaticities(in.header()).red.x, 0.713f);
+    EXPECT_FLOAT_EQ(Imf::chromaticities(in.header()).white.x, 0.32168f);
 }
 
 // Each frame of a motion picture reports its own spectral lookups: in a static scene two frames

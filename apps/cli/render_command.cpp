@@ -38,8 +38,8 @@ const char* const kRenderHelp =
     "  -o, --output FILE.exr    EXR to write (default: SCENE's name with .exr, in the current folder)\n"
     "  --preview FILE.png       also write an 8-bit sRGB preview through the OCIO display\n"
     "  --half                   store R, G, B as half floats (AOVs stay 32-bit)\n"
-    "  --colorspace NAME        OCIO colour space of the EXR's RGB (default 'Linear Rec.709 (sRGB)';\n"
-    "                           also 'ACEScg', 'ACES2065-1', 'CIE-XYZ-D65')\n"
+    "  --colorspace NAME        scene-linear OCIO colour space of the EXR's RGB, any case (default\n"
+    "                           'Linear Rec.709 (sRGB)'; also 'ACEScg', 'ACES2065-1', 'CIE-XYZ-D65')\n"
     "  --ocio-config FILE       OpenColorIO config (default: $OCIO, else data/ocio/config.ocio)\n"
     "  --spectral START:END:STEP  spectral radiance channels S0.<nm>nm (Fichet et al. 2021 layout,\n"
     "                           W.m^-2.sr^-1.nm^-1), bins of STEP nm centred on START..END, within\n"
@@ -406,7 +406,7 @@ int renderCommand(const std::vector<std::string>& argv) {
                                  : ocioEnv && *ocioEnv ? "$OCIO"
                                                        : "OpenColorIO config",
                                  [&] { return ColorPipeline(o.ocioConfig); });
-    colour.requireColorspace(o.colorspace);
+    o.colorspace = colour.sceneLinearColorspace(o.colorspace);
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(o.scene, o.load);
     if (!o.quiet)
