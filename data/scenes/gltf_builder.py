@@ -92,6 +92,15 @@ def look_at(eye, target, up=(0, 1, 0)):
 # ---------------------------------------------------------------------------------------
 # primitives (CCW when seen from outside, glTF convention)
 
+def seen_at(q, beta, camera, t_c=0.0):
+    """Pivot p0 at world time 0 of a body moving with `beta` (fractions of c) whose pivot the
+    camera at `camera`, at camera time t_c, sees at q: p0 = q − β (t_c − |q − camera|), exact
+    for the pivot (its light leaves q at t_c − |q − camera| and reaches the camera at t_c).
+    Lengths in metres, times in metres of light travel (c = 1)."""
+    s = math.dist(q, camera)
+    return [q[i] - beta[i] * (t_c - s) for i in range(3)]
+
+
 def _mesh(positions, normals, uvs, indices):
     return {"positions": positions, "normals": normals, "uvs": uvs, "indices": indices}
 

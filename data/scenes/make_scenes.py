@@ -15,6 +15,8 @@ Writes
     data/scenes/arch-flight.gltf          demo: arches and ground flying at the camera, β = 0.8
     data/scenes/car-headlights.gltf       demo: car with emissive headlights at β = 0.6, dusk
     data/scenes/doppler-spheres.gltf      demo: white spheres at β = −0.4 .. +0.4 along the view
+    data/scenes/cornell-embree.gltf       the Cornell box of Embree's tutorial path tracer (embree-tools'
+                                          cornell_box.obj and .ecs), for `terrell bench --embree`
     tests/data/furnace_lambert.gltf       closed lambert sphere (0.8) in a uniform sky of 1
     tests/data/furnace_mirror.gltf        the same sphere as a perfect mirror
     tests/data/cornell.gltf               tiny Cornell-like box: emissive ceiling quad + point light
@@ -33,7 +35,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from gltf_builder import (FLOAT, UNSIGNED_SHORT, GltfBuilder, box, box_arch, cylinder,  # noqa: E402
                           grid_plane, half_torus, look_at, merge, partition, plane, quad,
-                          quat_axis_angle, transform, triangle_count, uv_sphere)
+                          quat_axis_angle, seen_at, transform, triangle_count, uv_sphere)
 
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 TEST_DATA = os.path.join(REPO, "tests", "data")
@@ -134,22 +136,15 @@ def cornell():
 
 
 # ---------------------------------------------------------------------------------------
-# demo scenes (relativistic effects; see shared/physics.md 2 for the authoring convention)
+# demo scenes (relativistic effects; see docs/physics.md 2 for the authoring convention)
 #
 # A moving node's mesh is its rest-frame shape and its pivot p0 is where it is at world time
 # t = 0, moving as p0 + β t. The camera at time t_c sees a point where it was at t_c − s,
-# s = its distance then, so a body whose pivot event should be SEEN at q is given
-#     p0 = q − β (t_c − |q − camera|)                                     (seen_at below)
-# which is exact for the pivot itself: the light that the pivot emits at q at time
-# t_c − |q − camera| reaches the camera at t_c, from the direction of q.
-# Rigid bodies made of several parts are ONE node (parts baked with transform()): every
-# node's pivot is placed separately (world offsets at t = 0, not rest-frame offsets), so
-# offset children of a moving node would not stay glued to their parent's rest shape.
-
-def seen_at(q, beta, camera, t_c=0.0):
-    """Pivot p0 of a body moving with `beta` whose pivot is seen at q from `camera` at t_c."""
-    s = math.dist(q, camera)
-    return [q[i] - beta[i] * (t_c - s) for i in range(3)]
+# s = its distance then, so a body whose pivot should be SEEN at q is given
+#     p0 = q − β (t_c − |q − camera|)                          (gltf_builder.seen_at)
+# which is exact for the pivot itself. A body is the subtree below the node that sets the
+# velocity: children that inherit it share its pivot and stay glued to it, so a multi-part
+# body may be one node with baked parts (transform()) or a node with child nodes.
 
 
 def checker_floor(b, name, width, depth, tile, shades, y=0.0):
@@ -668,6 +663,56 @@ def doppler_spheres(static=False, betas=(-0.4, -0.2, 0.0, 0.2, 0.4)):
     return b
 
 
+EMBREE_MODELS = "/usr/share/doc/embree3/models"
+
+
+def cornell_embree():
+    """The Cornell box of Embree's tutorial path tracer, from embree-tools' cornell_box.obj (its
+    quads, Kd albedos as Lambert reflectances) and cornell_box.ecs (its point light and camera),
+    so that `terrell bench` can time terrell against `pathtracer` on the same geometry. None
+    when embree-tools is not installed (the committed file stays)."""
+    obj = os.path.join(EMBREE_MODELS, "cornell_box.obj")
+    if not os.path.exists(obj):
+        return None
+    albedo = {"white": 1.0, "red": [1, 0, 0], "green": [0, 1, 0], "blue": [0, 0, 1]}
+    b = GltfBuilder()
+    mats = {k: lambert(b, k.capitalize(), rgb=v) if isinstance(v, list) else lambert(b, k.capitalize(), value=v)
+            for k, v in albedo.items()}
+    verts, objects, name, material = [], {}, None, None
+    for line in open(obj):
+        f = line.split()
+        if not f:
+            continue
+        if f[0] == "o":
+            name = f[1]
+        elif f[0] == "usemtl":
+            material = f[1]
+        elif f[0] == "v":
+            verts.append(tuple(float(x) for x in f[1:4]))
+        elif f[0] == "f":
+            idx = [int(x) for x in f[1:]]
+            idx = [i - 1 if i > 0 else len(verts) + i for i in idx]
+            objects.setdefault((name, material), []).append([verts[i] for i in idx])
+    for (obj_name, mat), faces in objects.items():
+        positions, indices = [], []
+        for face in faces:  # a fan per polygon
+            base = len(positions)
+            positions += face
+            for k in range(1, len(face) - 1):
+                indices += [base, base + k, base + k + 1]
+        geo = {"positions": positions, "normals": None, "uvs": None, "indices": indices}
+        b.add_node(obj_name, mesh=b.add_mesh(obj_name, geo, mats[mat]))
+    # cornell_box.ecs: -pointlight 213 300 227 100000 100000 100000; -vp 278 273 -800
+    # -vi 278 273 0 -vu 0 1 0 -fov 37 (vertical, degrees). Embree's light is an intensity:
+    # a flat spectrum of the same number.
+    light = b.add_light("Light", "point", intensity=1.0, spectrum=100000.0)
+    b.add_node("Light", light=light, translation=[213.0, 300.0, 227.0])
+    cam = b.add_camera("Camera", yfov=math.radians(37), aspect=1.0)
+    b.add_node("Camera", camera=cam, **look_at((278, 273, -800), (278, 273, 0)))
+    b.set_scene(camera="Camera", environment=0.0)
+    return b
+
+
 DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
          "arch-flight": arch_flight, "car-headlights": car_headlights,
          "doppler-spheres": doppler_spheres}
@@ -687,6 +732,11 @@ def main(argv):
     furnace("lambert").write(os.path.join(TEST_DATA, "furnace_lambert.gltf"))
     furnace("mirror").write(os.path.join(TEST_DATA, "furnace_mirror.gltf"))
     cornell().write(os.path.join(TEST_DATA, "cornell.gltf"))
+    embree_box = cornell_embree()
+    if embree_box:
+        embree_box.write(os.path.join(HERE, "cornell-embree.gltf"))
+    else:
+        print("make_scenes: embree-tools is not installed; data/scenes/cornell-embree.gltf kept")
     h = loader_hierarchy()
     h.write(os.path.join(TEST_DATA, "loader_hierarchy.gltf"))
     h.write_glb(os.path.join(TEST_DATA, "loader_hierarchy.glb"))
