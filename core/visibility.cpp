@@ -54,7 +54,7 @@ bool VisibilityStrategy::nearestInGroup(int g, const Vec3& origin, const FrameCh
 std::unique_ptr<VisibilityStrategy> makeVisibility(const Scene& scene, const ModelSettings& model,
                                                    const ViewRange& view) {
     switch (model.geometry) {
-    case GeometryModel::Exact: return std::make_unique<LightConeVisibility>(scene);
+    case GeometryModel::Exact: return std::make_unique<LightConeVisibility>(scene, view);
     case GeometryModel::Snapshot: return std::make_unique<SnapshotVisibility>(scene, model, view);
     case GeometryModel::Contracted: return std::make_unique<PlacedVisibility>(scene, true);
     case GeometryModel::Galilean: return std::make_unique<PlacedVisibility>(scene, false);

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "apps/cli/bench.h"
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/cli/scene_setup.h"
@@ -39,7 +40,8 @@ const char* const kBenchHelp =
     "  --spp N                samples per pixel (default 4)\n"
     "  --repeat N             runs of each kind (default 3)\n"
     "  --threads N            worker threads (default: all cores)\n"
-    "  --camera NAME, --time T, --velocity NAME=bx,by,bz, --max-depth N   as for render\n";
+    "  --camera NAME, --time T, --velocity NAME=bx,by,bz, --max-depth N   as for render\n"
+    "  --swarm                  instead of SCENE: k = 1 ... 1024 bodies, each its own velocity group\n";
 
 namespace {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -67,6 +69,7 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::string scenePath, cameraName;
     int width = 320, height = 240, spp = 4, repeat = 3, threads = 0;
     double time = 0;
+    bool swarm = false;
     LoadOptions load;
     RenderSettings settings;
     Args a(argv);
@@ -84,9 +87,18 @@ int benchCommand(const std::vector<std::string>& argv) {
         else if (arg == "--time") time = parseDouble(arg, a.value(arg));
         else if (arg == "--max-depth") settings.integrator.maxDepth = parseInt(arg, a.value(arg), 1, 1000);
         else if (arg == "--velocity") load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
+        else if (arg == "--swarm") swarm = true;
         else if (!arg.empty() && arg[0] == '-')
             throw InputError(arg + ": unknown option (see 'terrell help bench')");
         else scenePath = arg;
+    }
+    if (swarm) {
+        std::unique_ptr<tbb::global_control> limit;
+        if (threads > 0)
+            limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                          size_t(threads));
+        benchSwarm(repeat);
+        return 0;
     }
     if (scenePath.empty()) throw InputError("bench: no scene given (see 'terrell help bench')");
     std::unique_ptr<tbb::global_control> limit;

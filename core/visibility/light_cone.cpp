@@ -1,11 +1,58 @@
 #include "core/visibility/light_cone.h"
 
+#include <algorithm>
+#include <limits>
+
 #include "core/scene.h"
 
 namespace terrell {
 
-LightConeVisibility::LightConeVisibility(const Scene& scene) : VisibilityStrategy(scene) {
+LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& view)
+    : VisibilityStrategy(scene) {
     bvhs_ = buildGroupBvhs(scene, nullptr);  // the rest shapes as the scene keeps them
+    // World bounds at t = 0 of each group: its rest coordinates ξ are those of the boost about
+    // the world origin event, so the world shape at t = 0 is ξ⊥ + ξ∥/γ (velocity_group.h).
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<GroupTree::Group> groups;
+    for (const VelocityGroup& vg : scene.groups()) {
+        const Boost& b = vg.boost();
+        GroupTree::Group g{Vec3(inf, inf, inf), Vec3(-inf, -inf, -inf), b.beta()};
+        Vec3 u = b.isIdentity() ? Vec3() : b.beta() / length(b.beta());
+        double squeeze = b.isIdentity() ? 0.0 : 1 - 1 / b.gamma();
+        for (int mi : vg.meshes()) {
+            const RestMesh& m = scene.meshes()[mi];
+            for (size_t k = 0; k + 2 < m.positions.size(); k += 3) {
+                Vec3 xi(m.positions[k], m.positions[k + 1], m.positions[k + 2]);
+                Vec3 x = xi - u * (dot(u, xi) * squeeze);
+                for (int c = 0; c < 3; ++c) {
+                    g.lo[c] = std::min(g.lo[c], x[c]);
+                    g.hi[c] = std::max(g.hi[c], x[c]);
+                }
+            }
+        }
+        // Padded for the float vertices the BVH holds and the rounding of the contraction.
+        double pad = 1e-5 * (1 + std::max({g.hi.x - g.lo.x, g.hi.y - g.lo.y, g.hi.z - g.lo.z,
+                                          std::abs(g.lo.x), std::abs(g.hi.x), std::abs(g.lo.y),
+                                          std::abs(g.hi.y), std::abs(g.lo.z), std::abs(g.hi.z)}));
+        g.lo -= Vec3(pad, pad, pad);
+        g.hi += Vec3(pad, pad, pad);
+        groups.push_back(g);
+    }
+    // The reference time: about when the camera sees the bodies, so that the tree's boxes are
+    // tight where rays meet them (the camera time less the median distance to the groups).
+    std::vector<double> distance;
+    for (const auto& g : groups)
+        if (g.lo.x <= g.hi.x) distance.push_back(length((g.lo + g.hi) * 0.5 - view.camera));
+    double reference = 0.5 * (view.tMin + view.tMax);
+    if (!distance.empty()) {
+        std::nth_element(distance.begin(), distance.begin() + distance.size() / 2, distance.end());
+        reference -= distance[distance.size() / 2];
+    }
+    for (auto& g : groups) {
+        g.lo += g.beta * reference;
+        g.hi += g.beta * reference;
+    }
+    tree_ = GroupTree(std::move(groups), reference);
 }
 
 void LightConeVisibility::inRestFrame(const WorldRay& ray, int g, Vec3* origin,
@@ -23,23 +70,25 @@ bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sM
                                     SnapshotCoverage*) const {
     bool found = false;
     double best = sMax;
-    for (int g = 0; g < int(bvhs_.size()); ++g) {
+    tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, best, [&](int g, double) {
         Vec3 o;
         FrameChange fc;
         inRestFrame(ray, g, &o, &fc);
         found |= nearestInGroup(g, o, fc, 0.0, &best, hit);
-    }
+        return false;
+    });
     return found;
 }
 
 bool LightConeVisibility::occluded(const WorldRay& ray, double sMax, double) const {
-    for (int g = 0; g < int(bvhs_.size()); ++g) {
+    bool blocked = false;
+    tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, sMax, [&](int g, double) {
         Vec3 o;
         FrameChange fc;
         inRestFrame(ray, g, &o, &fc);
-        if (bvhs_[g].occluded(o, fc.direction, 0.0, sMax * fc.rho)) return true;
-    }
-    return false;
+        return blocked = bvhs_[g].occluded(o, fc.direction, 0.0, sMax * fc.rho);
+    });
+    return blocked;
 }
 
 }  // namespace terrell

@@ -1,0 +1,110 @@
+// terrell bench --swarm: many bodies, each with its own velocity (a swarm, traffic, an asteroid
+// field): k spheres of about 1k triangles in front of the camera, every one a velocity group of
+// its own, rendered at 160 x 160. Reports samples per second against k = 1 and against the same
+// k bodies at rest (one group, one BVH): the second ratio is what the groups cost.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "apps/cli/bench.h"
+#include "core/camera.h"
+#include "core/film.h"
+#include "core/renderer.h"
+#include "core/scene.h"
+#include "core/visibility.h"
+
+namespace terrell::cli {
+
+namespace {
+
+// A UV sphere of 2·seg·(seg/2 − 1) triangles, rest shape at `centre`.
+MeshDesc sphere(const Vec3& centre, double radius, int seg) {
+    MeshDesc m;
+    m.material = 0;
+    m.pivot = centre;
+    const int rings = seg / 2;
+    for (int r = 0; r <= rings; ++r)
+        for (int s = 0; s <= seg; ++s) {
+            double th = kPi * r / rings, ph = 2 * kPi * s / seg;
+            Vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            Vec3 p = centre + n * radius;
+            m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
+            m.normals.insert(m.normals.end(), {float(n.x), float(n.y), float(n.z)});
+        }
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < seg; ++s) {
+            uint32_t a = r * (seg + 1) + s, b = a + seg + 1;
+            if (r != 0) m.indices.insert(m.indices.end(), {a, a + 1, b});
+            if (r != rings - 1) m.indices.insert(m.indices.end(), {a + 1, b + 1, b});
+        }
+    return m;
+}
+
+// k bodies on a jittered grid filling the view 30 m away, each seen where it is placed, with a
+// velocity of its own (a hash of its index: up to 0.6 c in any direction).
+SceneDesc swarm(int k, bool moving) {
+    SceneDesc d;
+    MaterialDesc grey;
+    grey.bsdf = BsdfKind::Lambert;
+    grey.hasSpectralReflectance = true;
+    grey.reflectance = Spectrum::constant(0.6);
+    d.materials.push_back(grey);
+    d.hasEnvironment = true;
+    d.environment = Spectrum::constant(1.0);
+    int side = int(std::ceil(std::sqrt(double(k))));
+    double spacing = 24.0 / side;
+    auto hash = [](uint64_t x) {
+        x ^= x >> 33;
+        x *= 0xff51afd7ed558ccdULL;
+        x ^= x >> 33;
+        return double(x % 100000) / 100000.0;
+    };
+    for (int i = 0; i < k; ++i) {
+        Vec3 q((i % side - 0.5 * (side - 1)) * spacing, (i / side - 0.5 * (side - 1)) * spacing,
+               -30 + 4 * (hash(3 * i) - 0.5));
+        Vec3 beta(hash(3 * i + 1) - 0.5, hash(3 * i + 2) - 0.5, hash(7 * i + 5) - 0.5);
+        beta = normalize(beta) * (0.1 + 0.5 * hash(11 * i + 1));
+        Vec3 pivot = pivotSeenAt(q, beta, Vec3(), 0.0);
+        MeshDesc m = sphere(pivot, 0.35 * spacing, 24);  // 24 x 22 = 1056 triangles
+        m.velocity = moving ? beta : Vec3();
+        d.meshes.push_back(std::move(m));
+    }
+    return d;
+}
+
+}  // namespace
+
+void benchSwarm(int repeat) {
+    std::printf("many velocity groups: k spheres of 1056 triangles, each its own group, 160 x 160, "
+                "8 spp, best of %d, interleaved\n\n", repeat);
+    std::printf("  %6s %10s %12s %14s %16s\n", "k", "seconds", "M samples/s", "time vs k = 1",
+                "time vs at rest");
+    CameraDesc cam;
+    cam.name = "swarm";
+    cam.yfov = 0.75;
+    double first = 0;
+    for (int k : {1, 4, 16, 64, 256, 1024}) {
+        Scene moving(swarm(k, true)), still(swarm(k, false));
+        Camera camera(cam, 160, 160, 0.0);
+        Model movingModel(moving, ModelSettings{}, viewOf(camera));
+        Model stillModel(still, ModelSettings{}, viewOf(camera));
+        RenderSettings s;
+        s.spp = 8;
+        s.integrator.maxDepth = 3;
+        double t = 1e300, tStill = 1e300;
+        RenderStats st;
+        for (int r = 0; r < repeat; ++r) {
+            Film film(160, 160, AovSet{});
+            st = render(moving, movingModel, camera, s, film);
+            t = std::min(t, st.seconds);
+            Film stillFilm(160, 160, AovSet{});
+            tStill = std::min(tStill, render(still, stillModel, camera, s, stillFilm).seconds);
+        }
+        if (first == 0) first = t;
+        std::printf("  %6d %10.4f %12.3f %14.2f %16.2f\n", k, t, st.cameraSamples / t / 1e6, t / first,
+                    t / tStill);
+        std::fflush(stdout);
+    }
+}
+
+}  // namespace terrell::cli

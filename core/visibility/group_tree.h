@@ -1,0 +1,103 @@
+// A bounding volume hierarchy over velocity groups, so that a backward ray considers only the
+// groups it can meet (core/visibility/light_cone.h), exactly.
+//
+// A group's world-frame shape lies at time τ in B + β (τ − τ*), B its box at a reference time
+// τ*. The backward ray (t₀ − s, o + s d) is at time τ = t₀ − s at o + s d, so it can meet the
+// group only where o + s d + β (s − w) ∈ B, w = t₀ − τ*: a box for a single group (linear in s).
+// A node holds the box around its groups' boxes and the box around their velocities; per axis
+// the reachable interval is bounded by the extreme velocities, on each side of s = w, which
+// again makes linear bounds in s. The looser a node's velocity range, the faster its region
+// grows away from τ*, so τ* is chosen near the times the bodies are seen at.
+#pragma once
+#include <vector>
+
+#include "core/vecmath.h"
+
+namespace terrell {
+
+class GroupTree {
+public:
+    struct Group {
+        Vec3 lo, hi;  // world bounds at the reference time
+        Vec3 beta;
+    };
+    GroupTree() = default;
+    GroupTree(std::vector<Group> groups, double referenceTime);
+
+    // The look-back interval [entry, exit] within [sLo, sHi] in which the ray (origin o at time
+    // t, direction d) can be inside the region of lo, hi and velocities in [betaLo, betaHi];
+    // false when there is none. With betaLo = betaHi it is exact for one group.
+    static bool range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, const Vec3& hi,
+                      const Vec3& betaLo, const Vec3& betaHi, double sLo, double sHi,
+                      double* entry, double* exit);
+
+    // Calls visit(group, entry) for the groups the ray can meet within [0, limit) — re-reading
+    // `limit`, which visit may lower — nearest entry first where the tree can tell; visit
+    // returns true to stop.
+    template <class Visit>
+    void traverse(const Vec3& o, const Vec3& d, double t, const double& limit, Visit visit) const;
+
+private:
+    struct Node {
+        Vec3 lo, hi, betaLo, betaHi;
+        int first, count;  // leaf: order_[first .. first + count); inner: count = 0, children
+        int left = -1, right = -1;
+    };
+    int build(int first, int count);
+
+    std::vector<Group> groups_;
+    std::vector<int> order_;
+    std::vector<Node> nodes_;
+    double reference_ = 0;
+};
+
+template <class Visit>
+void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& limit,
+                         Visit visit) const {
+    if (nodes_.empty()) return;
+    const double w = t - reference_;
+    struct Entry {
+        int node;
+        double entry;
+    };
+    Entry stack[64];
+    int top = 0;
+    double e, x;
+    const Node& root = nodes_[0];
+    if (!range(o, d, w, root.lo, root.hi, root.betaLo, root.betaHi, 0, limit, &e, &x)) return;
+    stack[top++] = {0, e};
+    while (top > 0) {
+        Entry cur = stack[--top];
+        if (cur.entry >= limit) continue;
+        const Node& n = nodes_[cur.node];
+        if (n.count > 0) {
+            for (int i = n.first; i < n.first + n.count; ++i) {
+                const Group& g = groups_[order_[i]];
+                if (range(o, d, w, g.lo, g.hi, g.beta, g.beta, 0, limit, &e, &x) && e < limit &&
+                    visit(order_[i], e))
+                    return;
+            }
+            continue;
+        }
+        double el, xl, er, xr;
+        const Node &l = nodes_[n.left], &r = nodes_[n.right];
+        bool hl = range(o, d, w, l.lo, l.hi, l.betaLo, l.betaHi, 0, limit, &el, &xl);
+        bool hr = range(o, d, w, r.lo, r.hi, r.betaLo, r.betaHi, 0, limit, &er, &xr);
+        // The nearer child on top of the stack, so it is visited first.
+        if (hl && hr) {
+            if (el <= er) {
+                stack[top++] = {n.right, er};
+                stack[top++] = {n.left, el};
+            } else {
+                stack[top++] = {n.left, el};
+                stack[top++] = {n.right, er};
+            }
+        } else if (hl) {
+            stack[top++] = {n.left, el};
+        } else if (hr) {
+            stack[top++] = {n.right, er};
+        }
+    }
+}
+
+}  // namespace terrell
