@@ -22,6 +22,7 @@
 
 #include "core/error.h"
 #include "io/content_hash.h"
+#include "io/one_line.h"
 
 namespace terrell {
 namespace {
@@ -107,21 +108,6 @@ std::string indexed(const char* array, size_t i, const std::string& name) {
     std::string s = std::string(array) + "[" + std::to_string(i) + "]";
     if (!name.empty()) s += "(" + name + ")";
     return s;
-}
-
-// tinygltf's multi-line error text -> one line.
-std::string oneLine(const std::string& text) {
-    std::string out;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        size_t a = line.find_first_not_of(" \t\r");
-        if (a == std::string::npos) continue;
-        size_t b = line.find_last_not_of(" \t\r");
-        if (!out.empty()) out += "; ";
-        out += line.substr(a, b - a + 1);
-    }
-    return out;
 }
 
 // Deepest [ / { nesting of a JSON text (brackets inside strings skipped). The JSON parser and
@@ -299,7 +285,7 @@ bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err,
     bool ok = tinygltf::LoadImageData(image, index, &localErr, warn, reqW, reqH, bytes, size,
                                       &c->option);
     if (!ok && c->error.empty())
-        c->error = what + ": cannot decode image (" + oneLine(localErr) + ")";
+        c->error = what + ": cannot decode image (" + joinLines(localErr) + ")";
     if (err && !localErr.empty()) *err += localErr;
     return ok;
 }
@@ -450,7 +436,7 @@ void Loader::parseFile() {
                          "or a network URI); pass --allow-external-files to permit it");
     if (!images.error.empty()) throw InputError(file_ + ": " + images.error);
     if (!ok) {
-        std::string reason = oneLine(err);
+        std::string reason = joinLines(err);
         if (reason.empty()) reason = "cannot parse the file";
         if (reason.find("File not found") != std::string::npos ||
             reason.find("File size mismatch") != std::string::npos ||
@@ -467,7 +453,7 @@ void Loader::parseFile() {
         }
         throw InputError(file_ + ": " + (glb ? "invalid GLB: " : "invalid glTF: ") + reason);
     }
-    if (!err.empty()) out_.warnings.push_back(file_ + ": " + oneLine(err));
+    if (!err.empty()) out_.warnings.push_back(file_ + ": " + joinLines(err));
     std::istringstream w(warn);
     std::string line;
     while (std::getline(w, line))
