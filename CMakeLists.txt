@@ -32,7 +32,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 file(GLOB TERRELL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/core/*.cpp ${CMAKE_SOURCE_DIR}/core/*/*.cpp
-  ${CMAKE_SOURCE_DIR}/spectral/*.cpp ${CMAKE_SOURCE_DIR}/io/*.cpp)
+  ${CMAKE_SOURCE_DIR}/spectral/*.cpp ${CMAKE_SOURCE_DIR}/io/*.cpp ${CMAKE_SOURCE_DIR}/io/*/*.cpp)
 # Colour matching and wavelength sampling stand alone, so the table optimiser below does not
 # have to be rebuilt (and the table recomputed) whenever the renderer changes.
 set(TERRELL_CIE_SOURCES ${CMAKE_SOURCE_DIR}/spectral/cie.cpp ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)

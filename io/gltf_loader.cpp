@@ -2,7 +2,8 @@
 // decodes images; everything else — accessors, transforms, extras — is validated here before
 // it is used, so a malformed or hostile file ends in one InputError line, never a crash.
 //
-// Message shape: "FILE: JSON.path: value: reason" (io/gltf_loader.h).
+// Message shape: "FILE: JSON.path: value: reason" (io/messages.h); the extras values are
+// parsed by io/extras.h.
 #include "io/gltf_loader.h"
 
 #include <sys/stat.h>
@@ -22,11 +23,16 @@
 
 #include "core/error.h"
 #include "io/content_hash.h"
+#include "io/extras.h"
+#include "io/gltf/json.h"
+#include "io/messages.h"
 #include "io/one_line.h"
+#include "io/scene_folder.h"
 
 namespace terrell {
 namespace {
 
+using gltf::jsonOf;
 using tinygltf::Value;
 
 // Hostile-input limits. Accessors backed by a bufferView are bounded by the buffer itself;
@@ -39,76 +45,7 @@ constexpr int kMaxImageSide = 32768;
 constexpr size_t kMaxJsonDepth = 256;
 
 // ---------------------------------------------------------------------------------------
-// Formatting for messages
-
-std::string fmtNum(double x) {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    if (x == std::floor(x) && std::fabs(x) < 1e15)
-        std::snprintf(buf, sizeof buf, "%.0f", x);
-    else
-        std::snprintf(buf, sizeof buf, "%.9g", x);
-    return buf;
-}
-
-void appendJson(std::string& out, const Value& v, int depth) {
-    if (out.size() > 120) return;
-    if (v.IsNumber()) {
-        out += fmtNum(v.GetNumberAsDouble());
-    } else if (v.IsBool()) {
-        out += v.Get<bool>() ? "true" : "false";
-    } else if (v.IsString()) {
-        out += '"';
-        for (char c : v.Get<std::string>()) {
-            if (c == '"' || c == '\\') out += '\\';
-            out += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
-        }
-        out += '"';
-    } else if (v.IsArray()) {
-        out += '[';
-        for (size_t i = 0; i < v.ArrayLen(); ++i) {
-            if (i) out += ',';
-            if (depth > 4 || out.size() > 120) { out += "..."; break; }
-            appendJson(out, v.Get(int(i)), depth + 1);
-        }
-        out += ']';
-    } else if (v.IsObject()) {
-        out += '{';
-        bool first = true;
-        for (const auto& kv : v.Get<Value::Object>()) {
-            if (!first) out += ',';
-            first = false;
-            if (depth > 4 || out.size() > 120) { out += "..."; break; }
-            out += '"' + kv.first + "\":";
-            appendJson(out, kv.second, depth + 1);
-        }
-        out += '}';
-    } else if (v.IsBinary()) {
-        out += "<binary>";
-    } else {
-        out += "null";
-    }
-}
-
-std::string toJson(const Value& v) {
-    std::string s;
-    appendJson(s, v, 0);
-    if (s.size() > 120) s = s.substr(0, 117) + "...";
-    return s;
-}
-
-std::string vecJson(const Vec3& v) {
-    return "[" + fmtNum(v.x) + "," + fmtNum(v.y) + "," + fmtNum(v.z) + "]";
-}
-
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
-
-std::string indexed(const char* array, size_t i, const std::string& name) {
-    std::string s = std::string(array) + "[" + std::to_string(i) + "]";
-    if (!name.empty()) s += "(" + name + ")";
-    return s;
-}
+// The scene file
 
 // Deepest [ / { nesting of a JSON text (brackets inside strings skipped). The JSON parser and
 // tinygltf's conversion of extras recurse per level: a hostile 100000-deep array would
@@ -135,27 +72,6 @@ size_t jsonDepth(const unsigned char* p, size_t n) {
 
 // ---------------------------------------------------------------------------------------
 // External-file policy
-
-// URIs that leave the scene's folder: absolute paths, ".." components, scheme://.
-bool leavesSceneFolder(const std::string& uri) {
-    if (uri.empty()) return false;
-    if (uri[0] == '/' || uri[0] == '\\') return true;
-    if (uri.size() > 1 && uri[1] == ':') return true;  // C:\...
-    if (uri.find("://") != std::string::npos) return true;
-    size_t start = 0;
-    while (start <= uri.size()) {
-        size_t end = uri.find_first_of("/\\", start);
-        if (end == std::string::npos) end = uri.size();
-        if (uri.compare(start, end - start, "..") == 0 && end - start == 2) return true;
-        start = end + 1;
-    }
-    return false;
-}
-
-bool isRegularFile(const std::string& path) {
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 struct FsContext {
     std::string prefix;  // scene folder with a trailing '/'
@@ -295,21 +211,20 @@ bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err,
 class Loader {
 public:
     Loader(const std::string& path, const LoadOptions& options, SceneDesc& out)
-        : file_(path), options_(options), out_(out) {
-        size_t slash = path.find_last_of('/');
-        dir_ = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-        if (dir_.empty()) dir_ = "/";
-    }
+        : file_(path),
+          folder_(SceneFolder::of(path, options.allowExternalFiles)),
+          options_(options),
+          out_(out),
+          diag_(path, &out.warnings),
+          extras_(diag_, folder_, &content_) {}
 
     void run();
 
 private:
     [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-        throw InputError(file_ + ": " + where + ": " + what);
+        diag_.fail(where, what);
     }
-    void warn(const std::string& where, const std::string& what) {
-        out_.warnings.push_back(file_ + ": " + where + ": " + what);
-    }
+    void warn(const std::string& where, const std::string& what) { diag_.warn(where, what); }
 
     void parseFile();
     void checkExtensions();
@@ -327,7 +242,6 @@ private:
 
     Mat4 localMatrix(size_t nodeIndex) const;
     bool nodeVelocity(size_t nodeIndex, Vec3* beta);
-    Vec3 checkBeta(const Value& v, const std::string& path) const;
 
     struct AccessorData {
         int components = 0;
@@ -338,20 +252,17 @@ private:
     const unsigned char* viewRange(int view, size_t byteOffset, size_t elemSize, size_t count,
                                    size_t* stride, bool packed, const std::string& what);
 
-    Spectrum spectrum(const Value& v, const std::string& path, SpectrumRole role);
-    Spectrum spectrumKind(const Value& v, const std::string& path, SpectrumRole role);
-    std::string resolveDataFile(const std::string& rel, const std::string& path) const;
-    double number(const Value& v, const std::string& path, double lo, double hi,
-                  bool loOpen = false) const;
-
     std::string nodePath(size_t i) const {
         return indexed("nodes", i, i < model_.nodes.size() ? model_.nodes[i].name : "");
     }
 
-    std::string file_, dir_;
+    std::string file_;
+    SceneFolder folder_;
     ContentHash content_;
     const LoadOptions& options_;
     SceneDesc& out_;
+    Diagnostics diag_;
+    ExtrasParser extras_;
     tinygltf::Model model_;
     std::vector<int> textureMap_;  // glTF texture -> SceneDesc::textures, -1 = not loaded
     size_t totalVertices_ = 0;
@@ -402,7 +313,7 @@ void Loader::parseFile() {
 
     content_.add(bytes.data(), bytes.size());
     FsContext fs;
-    fs.prefix = dir_.back() == '/' ? dir_ : dir_ + "/";
+    fs.prefix = folder_.dir.back() == '/' ? folder_.dir : folder_.dir + "/";
     fs.allowExternal = options_.allowExternalFiles;
     fs.content = &content_;
     ImageContext images;
@@ -418,11 +329,11 @@ void Loader::parseFile() {
     try {
         if (glb)
             ok = gltf.LoadBinaryFromMemory(&model_, &err, &warn, bytes.data(),
-                                           static_cast<unsigned int>(bytes.size()), dir_);
+                                           static_cast<unsigned int>(bytes.size()), folder_.dir);
         else
             ok = gltf.LoadASCIIFromString(&model_, &err, &warn,
                                           reinterpret_cast<const char*>(bytes.data()),
-                                          static_cast<unsigned int>(bytes.size()), dir_);
+                                          static_cast<unsigned int>(bytes.size()), folder_.dir);
     } catch (const std::bad_alloc&) {
         throw InputError(file_ + ": out of memory while parsing");
     } catch (const std::exception& e) {
@@ -430,10 +341,7 @@ void Loader::parseFile() {
         err += std::string("parser exception: ") + e.what();
     }
 
-    if (!fs.refused.empty())
-        throw InputError(file_ + ": " + quoted(fs.refused.front()) +
-                         ": refusing a file outside the scene's folder (absolute path, '..' "
-                         "or a network URI); pass --allow-external-files to permit it");
+    if (!fs.refused.empty()) throw InputError(file_ + ": " + refusal(fs.refused.front()));
     if (!images.error.empty()) throw InputError(file_ + ": " + images.error);
     if (!ok) {
         std::string reason = joinLines(err);
@@ -662,173 +570,6 @@ Loader::AccessorData Loader::readAccessor(int index, const std::string& user, bo
 }
 
 // ---------------------------------------------------------------------------------------
-// Values
-
-double Loader::number(const Value& v, const std::string& path, double lo, double hi,
-                      bool loOpen) const {
-    if (!v.IsNumber()) fail(path, toJson(v) + ": must be a number");
-    double x = v.GetNumberAsDouble();
-    if (!std::isfinite(x)) fail(path, fmtNum(x) + ": must be finite");
-    if (x < lo || (loOpen && x == lo) || x > hi) {
-        std::string range = std::string(loOpen ? "> " : ">= ") + fmtNum(lo);
-        if (std::isfinite(hi)) range += " and <= " + fmtNum(hi);
-        fail(path, fmtNum(x) + ": must be " + range);
-    }
-    return x;
-}
-
-std::string Loader::resolveDataFile(const std::string& rel, const std::string& path) const {
-    if (rel.empty()) fail(path, "\"\": empty file name");
-    if (leavesSceneFolder(rel) && !options_.allowExternalFiles)
-        fail(path, quoted(rel) + ": refusing a file outside the scene's folder (absolute "
-                                 "path, '..' or a network URI); pass --allow-external-files "
-                                 "to permit it");
-    std::string full = rel[0] == '/' ? rel : dir_ + "/" + rel;
-    if (!isRegularFile(full)) fail(path, quoted(rel) + ": file not found (looked for " + full + ")");
-    return full;
-}
-
-// One spectrum value (scene-format.md "Spectrum values"); `path` names it in messages and
-// becomes the spectrum's name for the out-of-range lookup report.
-Spectrum Loader::spectrum(const Value& v, const std::string& path, SpectrumRole role) {
-    Spectrum s;
-    try {
-        s = spectrumKind(v, path, role);
-    } catch (const InputError& e) {
-        // Ours already name the file; the spectral library's do not.
-        if (std::string(e.what()).compare(0, file_.size() + 2, file_ + ": ") == 0) throw;
-        fail(path, toJson(v) + ": " + e.what());
-    } catch (const std::exception& e) {
-        fail(path, toJson(v) + ": " + e.what());
-    }
-    s.setName(path);
-    return s;
-}
-
-Spectrum Loader::spectrumKind(const Value& v, const std::string& path, SpectrumRole role) {
-    const bool ior = role == SpectrumRole::Unitless;
-    if (v.IsNumber()) {
-        double x = number(v, path, 0.0, std::numeric_limits<double>::infinity(), ior);
-        return Spectrum::constant(x);
-    }
-    if (v.IsString() && ior) {
-        std::string n = v.Get<std::string>();
-        for (char& ch : n) ch = char(std::toupper(static_cast<unsigned char>(ch)));
-        if (n == "BK7" || n == "N-BK7") return Spectrum::sellmeierBK7();
-        fail(path, toJson(v) + ": unknown glass (\"BK7\" or a spectrum value)");
-    }
-    if (!v.IsObject())
-        fail(path, toJson(v) + ": a spectrum is a number or an object with one of "
-                               "blackbody, rgb, cie, table, file");
-
-    static const char* kinds[] = {"blackbody", "rgb", "cie", "table", "file"};
-    std::string kind;
-    for (const auto& kv : v.Get<Value::Object>()) {
-        bool known = kv.first == "scale";
-        for (const char* k : kinds)
-            if (kv.first == k) {
-                if (!kind.empty())
-                    fail(path, toJson(v) + ": both \"" + kind + "\" and \"" + k + "\" given");
-                kind = k;
-                known = true;
-            }
-        if (!known) warn(path + "." + kv.first, "unknown key, ignored");
-    }
-    if (kind.empty())
-        fail(path, toJson(v) + ": needs one of blackbody, rgb, cie, table, file");
-
-    double scale = 1.0;
-    if (v.Has("scale"))
-        scale = number(v.Get("scale"), path + ".scale", 0.0,
-                       std::numeric_limits<double>::infinity());
-    const Value& x = v.Get(kind);
-    const std::string kp = path + "." + kind;
-    Spectrum s;
-    if (kind == "blackbody") {
-        double t = number(x, kp, 0.0, std::numeric_limits<double>::infinity(), true);
-        if (ior) fail(kp, fmtNum(t) + ": a blackbody is not an index of refraction");
-        return Spectrum::blackbody(t, scale);
-    } else if (kind == "rgb") {
-        if (!x.IsArray() || x.ArrayLen() != 3)
-            fail(kp, toJson(x) + ": must be [r, g, b]");
-        double c[3];
-        for (int i = 0; i < 3; ++i) {
-            const Value& ci = x.Get(i);
-            if (!ci.IsNumber() || !std::isfinite(ci.GetNumberAsDouble()) ||
-                ci.GetNumberAsDouble() < 0)
-                fail(kp, toJson(x) + ": r, g, b must be finite numbers >= 0");
-            c[i] = ci.GetNumberAsDouble();
-        }
-        if (ior) fail(kp, toJson(x) + ": rgb is not an index of refraction");
-        if (role == SpectrumRole::Reflectance) {
-            if (c[0] > 1 || c[1] > 1 || c[2] > 1)
-                warn(kp, toJson(x) + ": reflectance above 1 clamped to 1");
-            s = Spectrum::rgbReflectance(c[0], c[1], c[2]);
-        } else {
-            s = (c[0] > 0 || c[1] > 0 || c[2] > 0) ? Spectrum::rgbIlluminant(c[0], c[1], c[2])
-                                                  : Spectrum();
-        }
-    } else if (kind == "cie") {
-        if (!x.IsString()) fail(kp, toJson(x) + ": must be the name of a CIE illuminant");
-        try {
-            s = Spectrum::cieIlluminant(x.Get<std::string>());
-        } catch (const std::exception& e) {
-            fail(kp, toJson(x) + ": " + e.what());
-        }
-    } else if (kind == "table") {
-        if (!x.IsArray() || x.ArrayLen() < 2)
-            fail(kp, toJson(x) + ": must be [[nm, value], ...] with at least two rows");
-        std::vector<double> nm, val;
-        for (size_t i = 0; i < x.ArrayLen(); ++i) {
-            const Value& row = x.Get(int(i));
-            const std::string rp = kp + "[" + std::to_string(i) + "]";
-            if (!row.IsArray() || row.ArrayLen() != 2 || !row.Get(0).IsNumber() ||
-                !row.Get(1).IsNumber())
-                fail(rp, toJson(row) + ": must be [nm, value]");
-            double l = row.Get(0).GetNumberAsDouble(), y = row.Get(1).GetNumberAsDouble();
-            if (!std::isfinite(l) || l <= 0) fail(rp, toJson(row) + ": nm must be finite and > 0");
-            if (!nm.empty() && l <= nm.back())
-                fail(rp, toJson(row) + ": wavelengths must be strictly ascending");
-            if (!std::isfinite(y) || (y < 0 && !ior) || (ior && y <= 0))
-                fail(rp, toJson(row) + (ior ? ": value must be finite and > 0"
-                                            : ": value must be finite and >= 0"));
-            nm.push_back(l);
-            val.push_back(y);
-        }
-        s = Spectrum::table(std::move(nm), std::move(val), role, path);
-    } else {  // file
-        if (!x.IsString()) fail(kp, toJson(x) + ": must be a file name");
-        std::string full = resolveDataFile(x.Get<std::string>(), kp);
-        {
-            std::ifstream in(full, std::ios::binary);
-            std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-            content_.add(bytes.data(), bytes.size());
-        }
-        try {
-            s = Spectrum::fromCsv(full, role, path);
-        } catch (const std::exception& e) {
-            fail(kp, toJson(x) + ": " + e.what());
-        }
-    }
-    return scale == 1.0 ? s : s.scaled(scale);
-}
-
-Vec3 Loader::checkBeta(const Value& v, const std::string& path) const {
-    const std::string shown = toJson(v);
-    if (!v.IsArray() || v.ArrayLen() != 3)
-        fail(path, shown + ": must be [bx, by, bz] (three numbers, units of c)");
-    Vec3 b;
-    for (int i = 0; i < 3; ++i) {
-        const Value& c = v.Get(i);
-        if (!c.IsNumber()) fail(path, shown + ": components must be numbers");
-        b[i] = c.GetNumberAsDouble();
-        if (!std::isfinite(b[i])) fail(path, shown + ": components must be finite");
-    }
-    if (!(dot(b, b) < 1.0)) fail(path, shown + ": |beta| must be < 1");
-    return b;
-}
-
-// ---------------------------------------------------------------------------------------
 // Materials and textures
 
 int Loader::loadTexture(int index, const std::string& path) {
@@ -959,21 +700,22 @@ MaterialDesc Loader::loadMaterial(size_t i) {
         const Value& e = kv.second;
         if (kv.first == "KHR_materials_emissive_strength") {
             if (e.IsObject() && e.Has("emissiveStrength"))
-                d.emissiveStrength = number(e.Get("emissiveStrength"), ep + ".emissiveStrength",
-                                            0, std::numeric_limits<double>::infinity());
+                d.emissiveStrength =
+                    extras_.number(jsonOf(e.Get("emissiveStrength")), ep + ".emissiveStrength",
+                                   0, std::numeric_limits<double>::infinity());
         } else if (kv.first == "KHR_materials_ior") {
             double ior = 1.5;
             if (e.IsObject() && e.Has("ior"))
-                ior = number(e.Get("ior"), ep + ".ior", 0,
-                             std::numeric_limits<double>::infinity());
+                ior = extras_.number(jsonOf(e.Get("ior")), ep + ".ior", 0,
+                                     std::numeric_limits<double>::infinity());
             if (ior != 0 && ior < 1) fail(ep + ".ior", fmtNum(ior) + ": must be >= 1 (or 0)");
             // ior 0 is the extension's "infinitely reflective" limit: keep a very large index.
             d.ior = Spectrum::constant(ior == 0 ? 1e6 : ior);
             hasKhrIor = true;
         } else if (kv.first == "KHR_materials_transmission") {
             if (e.IsObject() && e.Has("transmissionFactor"))
-                d.transmission = number(e.Get("transmissionFactor"),
-                                        ep + ".transmissionFactor", 0, 1);
+                d.transmission = extras_.number(jsonOf(e.Get("transmissionFactor")),
+                                                ep + ".transmissionFactor", 0, 1);
             if (e.IsObject() && e.Has("transmissionTexture"))
                 warn(ep + ".transmissionTexture", "not supported, the factor alone is used");
         } else {
@@ -983,21 +725,22 @@ MaterialDesc Loader::loadMaterial(size_t i) {
 
     // extras.terrell
     bool hasIor = false;
-    if (m.extras.IsObject()) {
-        for (const auto& kv : m.extras.Get<Value::Object>()) {
+    const JsonValue mx = jsonOf(m.extras);
+    if (mx.isObject()) {
+        for (const auto& kv : mx.asObject()) {
             if (kv.first != "terrell") warn(mp + ".extras." + kv.first, "unknown key, ignored");
         }
-        if (m.extras.Has("terrell")) {
-            const Value& t = m.extras.Get("terrell");
+        if (mx.has("terrell")) {
+            const JsonValue& t = mx["terrell"];
             const std::string tp = mp + ".extras.terrell";
-            if (!t.IsObject()) fail(tp, toJson(t) + ": must be an object");
-            for (const auto& kv : t.Get<Value::Object>()) {
+            if (!t.isObject()) fail(tp, toJson(t) + ": must be an object");
+            for (const auto& kv : t.asObject()) {
                 const std::string kp = tp + "." + kv.first;
                 if (kv.first == "bsdf") {
-                    if (!kv.second.IsString())
+                    if (!kv.second.isString())
                         fail(kp, toJson(kv.second) +
                                      ": must be \"gltf\", \"lambert\", \"mirror\" or \"glass\"");
-                    const std::string& b = kv.second.Get<std::string>();
+                    const std::string& b = kv.second.asString();
                     if (b == "gltf") d.bsdf = BsdfKind::Gltf;
                     else if (b == "lambert") d.bsdf = BsdfKind::Lambert;
                     else if (b == "mirror") d.bsdf = BsdfKind::Mirror;
@@ -1006,21 +749,21 @@ MaterialDesc Loader::loadMaterial(size_t i) {
                         fail(kp, quoted(b) + ": unknown bsdf (\"gltf\", \"lambert\", "
                                              "\"mirror\" or \"glass\")");
                 } else if (kv.first == "reflectance") {
-                    d.reflectance = spectrum(kv.second, kp, SpectrumRole::Reflectance);
+                    d.reflectance = extras_.spectrum(kv.second, kp, SpectrumRole::Reflectance);
                     d.hasSpectralReflectance = true;
                 } else if (kv.first == "emission") {
-                    d.emission = spectrum(kv.second, kp, SpectrumRole::Emission);
+                    d.emission = extras_.spectrum(kv.second, kp, SpectrumRole::Emission);
                     d.hasSpectralEmission = true;
                 } else if (kv.first == "ior") {
-                    d.ior = spectrum(kv.second, kp, SpectrumRole::Unitless);
+                    d.ior = extras_.spectrum(kv.second, kp, SpectrumRole::Unitless);
                     hasIor = true;
                 } else {
                     warn(kp, "unknown key, ignored");
                 }
             }
         }
-    } else if (!m.extras.IsBool() && m.extras.Type() != 0) {
-        warn(mp + ".extras", toJson(m.extras) + ": not an object, ignored");
+    } else if (!mx.isBool() && !mx.isNull()) {
+        warn(mp + ".extras", toJson(mx) + ": not an object, ignored");
     }
     // IOR precedence: extras.terrell.ior, then KHR_materials_ior, then BK7 for glass.
     if (!hasIor && !hasKhrIor && d.bsdf == BsdfKind::Glass) {
@@ -1089,10 +832,11 @@ bool Loader::nodeVelocity(size_t i, Vec3* beta) {
     const auto& n = model_.nodes[i];
     const std::string np = nodePath(i);
     bool own = false;
-    if (n.extras.IsObject()) {
-        for (const auto& kv : n.extras.Get<Value::Object>()) {
+    const JsonValue extras = jsonOf(n.extras);
+    if (extras.isObject()) {
+        for (const auto& kv : extras.asObject()) {
             if (kv.first == "velocity") {
-                *beta = checkBeta(kv.second, np + ".extras.velocity");
+                *beta = extras_.velocity(kv.second, np + ".extras.velocity");
                 own = true;
             } else {
                 warn(np + ".extras." + kv.first, "unknown key, ignored");
@@ -1177,7 +921,7 @@ void Loader::walkScene() {
             const std::string lp = nodePath(i) + ".extensions.KHR_lights_punctual";
             const Value& v = le->second;
             if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
-                fail(lp, toJson(v) + ": must be {\"light\": index}");
+                fail(lp, toJson(jsonOf(v)) + ": must be {\"light\": index}");
             addLight(int(i), v.Get("light").GetNumberAsInt(), world, beta, lp);
         }
         for (const auto& kv : n.extensions)
@@ -1423,15 +1167,16 @@ void Loader::addLight(int nodeIndex, int lightIndex, const Mat4& world, const Ve
     }
 
     bool hasSpectrum = false;
-    if (l.extras.IsObject()) {
-        for (const auto& kv : l.extras.Get<Value::Object>())
+    const JsonValue extras = jsonOf(l.extras);
+    if (extras.isObject()) {
+        for (const auto& kv : extras.asObject())
             if (kv.first != "terrell") warn(lp + ".extras." + kv.first, "unknown key, ignored");
-        if (l.extras.Has("terrell")) {
-            const Value& t = l.extras.Get("terrell");
-            if (!t.IsObject()) fail(lp + ".extras.terrell", toJson(t) + ": must be an object");
-            for (const auto& kv : t.Get<Value::Object>()) {
+        if (extras.has("terrell")) {
+            const JsonValue& t = extras["terrell"];
+            if (!t.isObject()) fail(lp + ".extras.terrell", toJson(t) + ": must be an object");
+            for (const auto& kv : t.asObject()) {
                 if (kv.first == "spectrum") {
-                    d.spectrum = spectrum(kv.second, lp + ".extras.terrell.spectrum",
+                    d.spectrum = extras_.spectrum(kv.second, lp + ".extras.terrell.spectrum",
                                           SpectrumRole::Emission);
                     hasSpectrum = true;
                 } else {
@@ -1502,21 +1247,22 @@ void Loader::addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity) {
 void Loader::loadSceneExtras(int sceneIndex) {
     const auto& sc = model_.scenes[size_t(sceneIndex)];
     const std::string sp = indexed("scenes", size_t(sceneIndex), sc.name);
-    if (!sc.extras.IsObject()) return;
-    for (const auto& kv : sc.extras.Get<Value::Object>())
+    const JsonValue extras = jsonOf(sc.extras);
+    if (!extras.isObject()) return;
+    for (const auto& kv : extras.asObject())
         if (kv.first != "terrell") warn(sp + ".extras." + kv.first, "unknown key, ignored");
-    if (!sc.extras.Has("terrell")) return;
-    const Value& t = sc.extras.Get("terrell");
+    if (!extras.has("terrell")) return;
+    const JsonValue& t = extras["terrell"];
     const std::string tp = sp + ".extras.terrell";
-    if (!t.IsObject()) fail(tp, toJson(t) + ": must be an object");
-    for (const auto& kv : t.Get<Value::Object>()) {
+    if (!t.isObject()) fail(tp, toJson(t) + ": must be an object");
+    for (const auto& kv : t.asObject()) {
         const std::string kp = tp + "." + kv.first;
         if (kv.first == "environment") {
-            out_.environment = spectrum(kv.second, kp, SpectrumRole::Emission);
+            out_.environment = extras_.spectrum(kv.second, kp, SpectrumRole::Emission);
             out_.hasEnvironment = true;
         } else if (kv.first == "camera") {
-            if (!kv.second.IsString()) fail(kp, toJson(kv.second) + ": must be a camera name");
-            const std::string& name = kv.second.Get<std::string>();
+            if (!kv.second.isString()) fail(kp, toJson(kv.second) + ": must be a camera name");
+            const std::string& name = kv.second.asString();
             std::string names;
             bool found = false;
             for (const auto& c : out_.cameras) {

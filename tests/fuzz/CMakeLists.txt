@@ -15,9 +15,16 @@ endif()
 set(TERRELL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                        -fno-omit-frame-pointer)
 
+# The loader: io/gltf_loader.cpp, its tinygltf side in io/gltf/, and the format-agnostic pieces
+# it shares (extras, messages, the scene-folder rule).
+file(GLOB TERRELL_FUZZ_LOADER_STAGES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/gltf/*.cpp)
 add_executable(fuzz_loader
   ${CMAKE_CURRENT_LIST_DIR}/fuzz_loader.cpp
   ${CMAKE_SOURCE_DIR}/io/gltf_loader.cpp
+  ${TERRELL_FUZZ_LOADER_STAGES}
+  ${CMAKE_SOURCE_DIR}/io/extras.cpp
+  ${CMAKE_SOURCE_DIR}/io/messages.cpp
+  ${CMAKE_SOURCE_DIR}/io/scene_folder.cpp
   ${CMAKE_SOURCE_DIR}/core/scene_desc.cpp
   ${CMAKE_SOURCE_DIR}/spectral/cie.cpp
   ${CMAKE_SOURCE_DIR}/spectral/rgb2spec.cpp

@@ -1,0 +1,53 @@
+// The values terrell reads from glTF `extras` (docs/scene-format.md 3-5): spectra, bounded
+// numbers and velocities, parsed from a JsonValue and checked, every error one InputError line
+// "FILE: JSON.path: value: reason" naming the JSON path. Nothing here knows glTF or tinygltf:
+// the loader converts its JSON once (io/gltf/json.h), and a Python module or a Blender add-on
+// that builds a JsonValue gets exactly the checks and messages `terrell render` gives.
+#pragma once
+#include <string>
+#include <utility>
+
+#include "core/vecmath.h"
+#include "io/content_hash.h"
+#include "io/json_value.h"
+#include "io/messages.h"
+#include "io/scene_folder.h"
+#include "spectral/spectrum.h"
+
+namespace terrell {
+
+class ExtrasParser {
+public:
+    // `diagnostics` names the file in messages and takes the unknown-key warnings; {"file": ...}
+    // spectra are looked up in `folder` under its rule, and the bytes of each file read are
+    // added to `content` (when not null), so they count in the scene's content hash.
+    ExtrasParser(Diagnostics diagnostics, SceneFolder folder, ContentHash* content = nullptr)
+        : d_(std::move(diagnostics)), folder_(std::move(folder)), content_(content) {}
+
+    const Diagnostics& diagnostics() const { return d_; }
+
+    // A finite number with lo <= x <= hi, or lo < x when loOpen.
+    double number(const JsonValue& v, const std::string& path, double lo, double hi,
+                  bool loOpen = false) const;
+
+    // One spectrum value: a number >= 0, {"blackbody": kelvin}, {"rgb": [r, g, b]} (linear
+    // Rec.709), {"cie": "D65"}, {"table": [[nm, value], ...]} or {"file": "name.csv"}, the
+    // objects with an optional "scale" >= 0 (other keys are warnings). The role sets the rules:
+    // a Reflectance rgb is clamped to 1 (with a warning), an Emission rgb is an illuminant; a
+    // Unitless value (an index of refraction) must be > 0, may be "BK7", and is no blackbody
+    // or rgb. `path` names the value in messages and becomes the spectrum's name (the
+    // out-of-range lookup report).
+    Spectrum spectrum(const JsonValue& v, const std::string& path, SpectrumRole role);
+
+    // A velocity [bx, by, bz]: three finite numbers, units of c, |beta| < 1.
+    Vec3 velocity(const JsonValue& v, const std::string& path) const;
+
+private:
+    Spectrum spectrumKind(const JsonValue& v, const std::string& path, SpectrumRole role);
+
+    Diagnostics d_;
+    SceneFolder folder_;
+    ContentHash* content_;
+};
+
+}  // namespace terrell
