@@ -1,12 +1,11 @@
 // glTF 2.0 scene loader (scene-format.md): tinygltf parses the JSON / GLB container and
-// decodes images; everything else — accessors, transforms, extras — is validated here before
-// it is used, so a malformed or hostile file ends in one InputError line, never a crash.
+// decodes images; everything else — accessors, transforms, extras — is validated before it is
+// used, so a malformed or hostile file ends in one InputError line, never a crash. The scene
+// file, the file callbacks, the image checks and the accessors are in io/gltf/; the extras
+// values are parsed by io/extras.h.
 //
-// Message shape: "FILE: JSON.path: value: reason" (io/messages.h); the extras values are
-// parsed by io/extras.h.
+// Message shape: "FILE: JSON.path: value: reason" (io/messages.h).
 #include "io/gltf_loader.h"
-
-#include <sys/stat.h>
 
 #include <tiny_gltf.h>
 
@@ -24,6 +23,9 @@
 #include "core/error.h"
 #include "io/content_hash.h"
 #include "io/extras.h"
+#include "io/gltf/accessors.h"
+#include "io/gltf/file_access.h"
+#include "io/gltf/images.h"
 #include "io/gltf/json.h"
 #include "io/messages.h"
 #include "io/one_line.h"
@@ -32,181 +34,10 @@
 namespace terrell {
 namespace {
 
+using gltf::AccessorData;
 using gltf::jsonOf;
+using gltf::kMaxSceneVertices;
 using tinygltf::Value;
-
-// Hostile-input limits. Accessors backed by a bufferView are bounded by the buffer itself;
-// these cap what a small file could otherwise make us allocate.
-constexpr size_t kMaxSceneFileBytes = size_t(2) << 30;       // .gltf / .glb
-constexpr size_t kMaxZeroAccessorElements = size_t(1) << 24;  // accessor without bufferView
-constexpr size_t kMaxSceneVertices = size_t(1) << 28;  // vertices + indices, all MeshDescs
-constexpr long long kMaxImageTexels = 1LL << 27;              // width × height per image
-constexpr int kMaxImageSide = 32768;
-constexpr size_t kMaxJsonDepth = 256;
-
-// ---------------------------------------------------------------------------------------
-// The scene file
-
-// Deepest [ / { nesting of a JSON text (brackets inside strings skipped). The JSON parser and
-// tinygltf's conversion of extras recurse per level: a hostile 100000-deep array would
-// overflow the stack, so depth is checked before parsing.
-size_t jsonDepth(const unsigned char* p, size_t n) {
-    size_t depth = 0, deepest = 0;
-    bool inString = false, escape = false;
-    for (size_t i = 0; i < n; ++i) {
-        const unsigned char c = p[i];
-        if (inString) {
-            if (escape) escape = false;
-            else if (c == '\\') escape = true;
-            else if (c == '"') inString = false;
-        } else if (c == '"') {
-            inString = true;
-        } else if (c == '[' || c == '{') {
-            deepest = std::max(deepest, ++depth);
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return deepest;
-}
-
-// ---------------------------------------------------------------------------------------
-// External-file policy
-
-struct FsContext {
-    std::string prefix;  // scene folder with a trailing '/'
-    bool allowExternal = false;
-    std::vector<std::string> refused;  // URIs refused by the policy
-    ContentHash* content = nullptr;    // every file read is part of the scene's content
-};
-
-// tinygltf asks for JoinPath(folder, uri) and then, as a fallback, for JoinPath(".", uri) in
-// the working directory; we answer only the former, and apply the external-file rule.
-std::string fsExpand(const std::string& joined, void* user) {
-    auto* c = static_cast<FsContext*>(user);
-    if (joined.compare(0, c->prefix.size(), c->prefix) != 0) return std::string();
-    std::string rel = joined.substr(c->prefix.size());
-    if (leavesSceneFolder(rel)) {
-        if (!c->allowExternal) {
-            if (std::find(c->refused.begin(), c->refused.end(), rel) == c->refused.end())
-                c->refused.push_back(rel);
-            return std::string();
-        }
-        if (rel[0] == '/') return rel;
-    }
-    return joined;
-}
-
-bool fsExists(const std::string& path, void*) { return !path.empty() && isRegularFile(path); }
-
-bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-            void* user) {
-    if (!tinygltf::ReadWholeFile(out, err, path, user)) return false;
-    auto* c = static_cast<FsContext*>(user);
-    if (c->content) c->content->add(out->data(), out->size());
-    return true;
-}
-
-bool fsWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-    if (err) *err = "writing is not supported";
-    return false;
-}
-
-// ---------------------------------------------------------------------------------------
-// Images: size check before stb allocates, bufferView range check tinygltf skips.
-
-// Same layout as tinygltf::LoadImageDataOption (declared only inside the library's
-// implementation section): the default loader reads its user data as that struct.
-struct StbImageOption {
-    bool preserve_channels = false;
-};
-
-struct ImageContext {
-    StbImageOption option;                 // preserve_channels: keep 1..4 channels
-    const tinygltf::Model* model = nullptr;
-    std::string error;                     // first failure, already formatted
-};
-
-uint32_t be32(const unsigned char* p) {
-    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3];
-}
-
-// Width and height from a PNG or JPEG header; false when the format is not recognised.
-bool probeImageSize(const unsigned char* b, size_t n, long long* w, long long* h) {
-    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (n >= 24 && std::memcmp(b, png, 8) == 0) {
-        *w = be32(b + 16);
-        *h = be32(b + 20);
-        return true;
-    }
-    if (n >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
-        size_t i = 2;
-        while (i + 9 < n) {
-            if (b[i] != 0xFF) { ++i; continue; }
-            unsigned char m = b[i + 1];
-            if (m == 0xFF) { ++i; continue; }
-            if (m == 0xD8 || m == 0x01 || (m >= 0xD0 && m <= 0xD7)) { i += 2; continue; }
-            size_t len = (size_t(b[i + 2]) << 8) | b[i + 3];
-            if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
-                *h = (static_cast<long long>(b[i + 5]) << 8) | b[i + 6];
-                *w = (static_cast<long long>(b[i + 7]) << 8) | b[i + 8];
-                return true;
-            }
-            if (len < 2) return false;
-            i += 2 + len;
-        }
-    }
-    return false;
-}
-
-bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err,
-                      std::string* warn, int reqW, int reqH, const unsigned char* bytes,
-                      int size, void* user) {
-    auto* c = static_cast<ImageContext*>(user);
-    std::string what = indexed("images", size_t(index),
-                               image->uri.empty() ? image->name : image->uri);
-    if (image->bufferView >= 0 && c->model) {
-        const auto& m = *c->model;
-        bool ok = size_t(image->bufferView) < m.bufferViews.size();
-        if (ok) {
-            const auto& bv = m.bufferViews[size_t(image->bufferView)];
-            ok = bv.buffer >= 0 && size_t(bv.buffer) < m.buffers.size();
-            if (ok) {
-                size_t bsize = m.buffers[size_t(bv.buffer)].data.size();
-                ok = bv.byteOffset <= bsize && bv.byteLength <= bsize - bv.byteOffset;
-            }
-        }
-        if (!ok) {
-            if (c->error.empty())
-                c->error = what + ".bufferView: " + std::to_string(image->bufferView) +
-                           ": bufferView is missing or lies outside its buffer";
-            return false;
-        }
-    }
-    if (!bytes || size <= 0) {
-        if (c->error.empty()) c->error = what + ": image data is empty";
-        return false;
-    }
-    long long w = 0, h = 0;
-    if (probeImageSize(bytes, size_t(size), &w, &h) &&
-        (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide ||
-         w * h > kMaxImageTexels)) {
-        if (c->error.empty())
-            c->error = what + ": " + std::to_string(w) + "x" + std::to_string(h) +
-                       ": image size out of range (at most " +
-                       std::to_string(kMaxImageSide) + " per side)";
-        return false;
-    }
-    std::string localErr;
-    bool ok = tinygltf::LoadImageData(image, index, &localErr, warn, reqW, reqH, bytes, size,
-                                      &c->option);
-    if (!ok && c->error.empty())
-        c->error = what + ": cannot decode image (" + joinLines(localErr) + ")";
-    if (err && !localErr.empty()) *err += localErr;
-    return ok;
-}
-
-// ---------------------------------------------------------------------------------------
 
 class Loader {
 public:
@@ -243,14 +74,9 @@ private:
     Mat4 localMatrix(size_t nodeIndex) const;
     bool nodeVelocity(size_t nodeIndex, Vec3* beta);
 
-    struct AccessorData {
-        int components = 0;
-        size_t count = 0;
-        std::vector<double> values;  // count × components, normalisation applied
-    };
-    AccessorData readAccessor(int index, const std::string& user, bool indices);
-    const unsigned char* viewRange(int view, size_t byteOffset, size_t elemSize, size_t count,
-                                   size_t* stride, bool packed, const std::string& what);
+    AccessorData readAccessor(int index, const std::string& user, bool indices) const {
+        return gltf::readAccessor(model_, diag_, index, user, indices, totalVertices_);
+    }
 
     std::string nodePath(size_t i) const {
         return indexed("nodes", i, i < model_.nodes.size() ? model_.nodes[i].name : "");
@@ -272,57 +98,20 @@ private:
 // Container
 
 void Loader::parseFile() {
-    struct stat st;
-    if (::stat(file_.c_str(), &st) != 0) throw InputError(file_ + ": cannot open the file");
-    if (!S_ISREG(st.st_mode)) throw InputError(file_ + ": not a regular file");
-    if (st.st_size == 0) throw InputError(file_ + ": empty file, not a glTF scene");
-    if (size_t(st.st_size) > kMaxSceneFileBytes)
-        throw InputError(file_ + ": file too large (" + std::to_string(st.st_size) +
-                         " bytes)");
-    std::vector<unsigned char> bytes(static_cast<size_t>(st.st_size));
-    {
-        std::ifstream in(file_, std::ios::binary);
-        if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
-            throw InputError(file_ + ": cannot read the file");
-    }
-
-    const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    if (!glb) {
-        size_t i = 0;
-        if (bytes.size() >= 3 && bytes[0] == 0xEF && bytes[1] == 0xBB && bytes[2] == 0xBF)
-            i = 3;  // UTF-8 BOM
-        while (i < bytes.size() && std::isspace(bytes[i])) ++i;
-        if (i == bytes.size()) throw InputError(file_ + ": empty file, not a glTF scene");
-        if (bytes[i] != '{')
-            throw InputError(file_ + ": not a glTF file (neither a JSON object nor GLB)");
-    }
-
-    {
-        const unsigned char* json = bytes.data();
-        size_t jsonSize = bytes.size();
-        if (glb && bytes.size() >= 20) {
-            uint32_t chunk0 = uint32_t(bytes[12]) | (uint32_t(bytes[13]) << 8) |
-                              (uint32_t(bytes[14]) << 16) | (uint32_t(bytes[15]) << 24);
-            json = bytes.data() + 20;
-            jsonSize = std::min<size_t>(chunk0, bytes.size() - 20);
-        }
-        if (jsonDepth(json, jsonSize) > kMaxJsonDepth)
-            throw InputError(file_ + ": JSON nested deeper than " +
-                             std::to_string(kMaxJsonDepth) + " levels");
-    }
-
-    content_.add(bytes.data(), bytes.size());
-    FsContext fs;
+    const gltf::SceneFile file = gltf::readSceneFile(file_, content_);
+    const std::vector<unsigned char>& bytes = file.bytes;
+    const bool glb = file.glb;
+    gltf::FsContext fs;
     fs.prefix = folder_.dir.back() == '/' ? folder_.dir : folder_.dir + "/";
     fs.allowExternal = options_.allowExternalFiles;
     fs.content = &content_;
-    ImageContext images;
+    gltf::ImageContext images;
     images.option.preserve_channels = true;
     images.model = &model_;
 
     tinygltf::TinyGLTF gltf;
-    gltf.SetFsCallbacks({&fsExists, &fsExpand, &fsRead, &fsWrite, &fs});
-    gltf.SetImageLoader(&loadImageChecked, &images);
+    gltf.SetFsCallbacks(gltf::sandboxedFs(fs));
+    gltf.SetImageLoader(&gltf::loadImageChecked, &images);
 
     std::string err, warn;
     bool ok = false;
@@ -381,192 +170,6 @@ void Loader::checkExtensions() {
         if (!supported.count(model_.extensionsUsed[i]))
             warn("extensionsUsed[" + std::to_string(i) + "]",
                  quoted(model_.extensionsUsed[i]) + ": extension not supported, ignored");
-}
-
-// ---------------------------------------------------------------------------------------
-// Accessors
-
-int componentBytes(int ct) {
-    switch (ct) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-        case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;
-    }
-}
-
-int typeComponents(int type) {
-    switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
-        default: return 0;
-    }
-}
-
-double readComponent(const unsigned char* p, int ct, bool normalized) {
-    switch (ct) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            int8_t v; std::memcpy(&v, p, 1);
-            return normalized ? std::max(v / 127.0, -1.0) : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-            uint8_t v = *p;
-            return normalized ? v / 255.0 : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            int16_t v; std::memcpy(&v, p, 2);
-            return normalized ? std::max(v / 32767.0, -1.0) : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t v; std::memcpy(&v, p, 2);
-            return normalized ? v / 65535.0 : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-            uint32_t v; std::memcpy(&v, p, 4);
-            return v;
-        }
-        default: {
-            float v; std::memcpy(&v, p, 4);
-            return v;
-        }
-    }
-}
-
-// Checks that `count` elements of `elemSize` bytes at `byteOffset` with the view's stride (or
-// tightly packed) lie inside the bufferView and its buffer; returns the first element.
-const unsigned char* Loader::viewRange(int view, size_t byteOffset, size_t elemSize,
-                                       size_t count, size_t* stride, bool packed,
-                                       const std::string& what) {
-    if (view < 0 || size_t(view) >= model_.bufferViews.size())
-        fail(what + ".bufferView", std::to_string(view) + ": no such bufferView");
-    const auto& bv = model_.bufferViews[size_t(view)];
-    const std::string bvPath = indexed("bufferViews", size_t(view), bv.name);
-    if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size())
-        fail(bvPath + ".buffer", std::to_string(bv.buffer) + ": no such buffer");
-    const auto& buf = model_.buffers[size_t(bv.buffer)];
-    if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
-        fail(bvPath, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
-                         std::to_string(bv.byteLength) + " exceeds " +
-                         indexed("buffers", size_t(bv.buffer), buf.name) + " of " +
-                         std::to_string(buf.data.size()) + " bytes");
-    size_t s = elemSize;
-    if (!packed && bv.byteStride != 0) {
-        if (bv.byteStride < elemSize || bv.byteStride > 252)
-            fail(bvPath + ".byteStride", std::to_string(bv.byteStride) +
-                                             ": must be between the element size (" +
-                                             std::to_string(elemSize) + ") and 252");
-        s = bv.byteStride;
-    }
-    *stride = s;
-    const size_t len = bv.byteLength;
-    if (count == 0) return buf.data.data() + bv.byteOffset;
-    if (byteOffset > len || elemSize > len - byteOffset ||
-        (count - 1) > (len - byteOffset - elemSize) / s)
-        fail(what, "count " + std::to_string(count) + " × stride " + std::to_string(s) +
-                       " from byteOffset " + std::to_string(byteOffset) + " runs past the end of " +
-                       bvPath + " (byteLength " + std::to_string(len) + ")");
-    return buf.data.data() + bv.byteOffset + byteOffset;
-}
-
-Loader::AccessorData Loader::readAccessor(int index, const std::string& user, bool indices) {
-    if (index < 0 || size_t(index) >= model_.accessors.size())
-        fail(user, std::to_string(index) + ": no such accessor");
-    const auto& a = model_.accessors[size_t(index)];
-    const std::string path = indexed("accessors", size_t(index), a.name);
-
-    const int cb = componentBytes(a.componentType);
-    const int nc = typeComponents(a.type);
-    if (cb == 0) fail(path + ".componentType", std::to_string(a.componentType) + ": invalid");
-    if (nc == 0) fail(path + ".type", std::to_string(a.type) + ": invalid");
-    if (a.count == 0) fail(path + ".count", "0: must be at least 1");
-    if (indices) {
-        if (nc != 1) fail(path + ".type", "indices must be SCALAR (used by " + user + ")");
-        if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-            fail(path + ".componentType", std::to_string(a.componentType) +
-                                              ": indices must be unsigned byte, short or int");
-    } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-        fail(path + ".componentType", "5125: unsigned int is not valid for a vertex attribute");
-    }
-    const bool normalized = a.normalized && a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
-    if (a.normalized && a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
-        fail(path + ".normalized", "true: not allowed for float components");
-
-    const size_t elemSize = size_t(cb) * size_t(nc);
-    AccessorData d;
-    d.components = nc;
-    d.count = a.count;
-    if (a.bufferView < 0) {
-        // All zeros (then usually sparse): nothing bounds count but our limit.
-        if (a.count > kMaxZeroAccessorElements)
-            fail(path + ".count", std::to_string(a.count) +
-                                      ": too large for an accessor without bufferView");
-        d.values.assign(a.count * size_t(nc), 0.0);
-    } else {
-        size_t stride = 0;
-        const unsigned char* p =
-            viewRange(a.bufferView, a.byteOffset, elemSize, a.count, &stride, false, path);
-        if (totalVertices_ + a.count > kMaxSceneVertices)
-            fail(path + ".count", std::to_string(a.count) + ": scene too large");
-        d.values.resize(a.count * size_t(nc));
-        for (size_t i = 0; i < a.count; ++i, p += stride)
-            for (int c = 0; c < nc; ++c)
-                d.values[i * size_t(nc) + size_t(c)] =
-                    readComponent(p + size_t(c) * size_t(cb), a.componentType, normalized);
-    }
-
-    if (a.sparse.isSparse) {
-        const std::string sp = path + ".sparse";
-        const int sc = a.sparse.count;
-        if (sc < 1 || size_t(sc) > a.count)
-            fail(sp + ".count", std::to_string(sc) + ": must be in 1.." + std::to_string(a.count));
-        const int ict = a.sparse.indices.componentType;
-        if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-            ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-            ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-            fail(sp + ".indices.componentType", std::to_string(ict) + ": invalid");
-        if (a.sparse.indices.byteOffset < 0)
-            fail(sp + ".indices.byteOffset", std::to_string(a.sparse.indices.byteOffset));
-        if (a.sparse.values.byteOffset < 0)
-            fail(sp + ".values.byteOffset", std::to_string(a.sparse.values.byteOffset));
-        size_t istride = 0, vstride = 0;
-        const unsigned char* ip =
-            viewRange(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset),
-                      size_t(componentBytes(ict)), size_t(sc), &istride, true, sp + ".indices");
-        const unsigned char* vp =
-            viewRange(a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), elemSize,
-                      size_t(sc), &vstride, true, sp + ".values");
-        long long prev = -1;
-        for (int k = 0; k < sc; ++k) {
-            const double target = readComponent(ip + size_t(k) * istride, ict, false);
-            if (target >= double(a.count) || (long long)target <= prev)
-                fail(sp + ".indices", "element " + std::to_string(k) + " = " + fmtNum(target) +
-                                          ": indices must increase and be < count " +
-                                          std::to_string(a.count));
-            prev = (long long)target;
-            for (int c = 0; c < nc; ++c)
-                d.values[size_t(target) * size_t(nc) + size_t(c)] = readComponent(
-                    vp + size_t(k) * vstride + size_t(c) * size_t(cb), a.componentType,
-                    normalized);
-        }
-    }
-
-    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
-        for (size_t i = 0; i < d.values.size(); ++i)
-            if (!std::isfinite(d.values[i]))
-                fail(path, "element " + std::to_string(i / size_t(nc)) + " component " +
-                               std::to_string(i % size_t(nc)) + " is " + fmtNum(d.values[i]) +
-                               ": values must be finite");
-    return d;
 }
 
 // ---------------------------------------------------------------------------------------
