@@ -293,7 +293,7 @@ TEST_F(Hierarchy, Lights) {
     expectVec(p.position, 0, 3, 0);
     EXPECT_NEAR(p.range, 10, 1e-12);
     if (rgbAvailable()) {
-        // intensity as the luminance scale of the rgb illuminant (io/gltf_loader.cpp).
+        // intensity as the luminance scale of the rgb illuminant (io/gltf/scene_walk.cpp).
         EXPECT_NEAR(p.spectrum(550.0), Spectrum::rgbIlluminant(1, 1, 1)(550.0) * 5.0, 1e-9);
         EXPECT_NEAR(p.spectrum.luminance(), 5.0, 0.05);
     }

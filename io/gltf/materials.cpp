@@ -1,0 +1,253 @@
+#include "io/gltf/materials.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "io/gltf/json.h"
+
+namespace terrell::gltf {
+namespace {
+
+using tinygltf::Value;
+
+// The materials of one model, in order; textureMap_ decodes a texture shared by several
+// materials once.
+class MaterialLoader {
+public:
+    explicit MaterialLoader(LoadContext& cx)
+        : cx_(cx), model_(cx.model), textureMap_(cx.model.textures.size(), -1) {}
+
+    MaterialDesc loadMaterial(size_t i);
+
+private:
+    [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+        cx_.diag.fail(where, what);
+    }
+    void warn(const std::string& where, const std::string& what) const {
+        cx_.diag.warn(where, what);
+    }
+
+    TextureRef textureRef(int index, int texCoord, const Value::Object* extensions,
+                          const std::string& path);
+    int loadTexture(int index, const std::string& path);
+
+    LoadContext& cx_;
+    const tinygltf::Model& model_;
+    std::vector<int> textureMap_;  // glTF texture -> SceneDesc::textures, -1 = not loaded
+};
+
+int MaterialLoader::loadTexture(int index, const std::string& path) {
+    if (index < 0 || size_t(index) >= model_.textures.size())
+        fail(path + ".index", std::to_string(index) + ": no such texture");
+    if (textureMap_[size_t(index)] >= 0) return textureMap_[size_t(index)];
+    const auto& t = model_.textures[size_t(index)];
+    const std::string tp = indexed("textures", size_t(index), t.name);
+    if (t.source < 0 || size_t(t.source) >= model_.images.size())
+        fail(tp + ".source", std::to_string(t.source) + ": no such image");
+    const auto& img = model_.images[size_t(t.source)];
+    const std::string label = !img.uri.empty() && img.uri.compare(0, 5, "data:") != 0
+                                  ? img.uri
+                                  : (!img.name.empty() ? img.name
+                                                       : "image " + std::to_string(t.source));
+    const std::string ip = indexed("images", size_t(t.source), label);
+    if (img.image.empty())
+        fail(ip, (img.uri.empty() ? std::string("image") : quoted(img.uri)) +
+                     ": missing or unreadable image file");
+    const int bytesPer = img.bits == 8 ? 1 : img.bits == 16 ? 2 : img.bits == 32 ? 4 : 0;
+    if (bytesPer == 0 || img.component < 1 || img.component > 4 || img.width <= 0 ||
+        img.height <= 0 ||
+        size_t(img.width) * size_t(img.height) * size_t(img.component) * size_t(bytesPer) !=
+            img.image.size())
+        fail(ip, "decoded image has an unexpected layout (" + std::to_string(img.width) + "x" +
+                     std::to_string(img.height) + ", " + std::to_string(img.component) +
+                     " channels, " + std::to_string(img.bits) + " bits)");
+
+    TextureDesc d;
+    d.name = label;
+    d.width = img.width;
+    d.height = img.height;
+    d.channels = img.component;
+    const size_t n = size_t(img.width) * size_t(img.height) * size_t(img.component);
+    d.texels.resize(n);
+    const unsigned char* p = img.image.data();
+    for (size_t i = 0; i < n; ++i) {
+        if (bytesPer == 1) {
+            d.texels[i] = p[i] / 255.0f;
+        } else if (bytesPer == 2) {
+            uint16_t v; std::memcpy(&v, p + 2 * i, 2);
+            d.texels[i] = v / 65535.0f;
+        } else {
+            float v; std::memcpy(&v, p + 4 * i, 4);
+            d.texels[i] = std::isfinite(v) ? v : 0.0f;
+        }
+    }
+    if (t.sampler >= 0) {
+        if (size_t(t.sampler) >= model_.samplers.size())
+            fail(tp + ".sampler", std::to_string(t.sampler) + ": no such sampler");
+        const auto& s = model_.samplers[size_t(t.sampler)];
+        d.wrapRepeatS = s.wrapS != TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        d.wrapRepeatT = s.wrapT != TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        d.mirrorS = s.wrapS == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+        d.mirrorT = s.wrapT == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+        d.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+    cx_.out.textures.push_back(std::move(d));
+    textureMap_[size_t(index)] = int(cx_.out.textures.size() - 1);
+    return textureMap_[size_t(index)];
+}
+
+TextureRef MaterialLoader::textureRef(int index, int texCoord, const Value::Object* extensions,
+                                      const std::string& path) {
+    TextureRef r;
+    if (index < 0) return r;
+    r.texture = loadTexture(index, path);
+    r.texCoord = texCoord;
+    if (texCoord != 0)
+        warn(path + ".texCoord", std::to_string(texCoord) +
+                                     ": only TEXCOORD_0 is loaded; the texture uses it instead");
+    if (extensions)
+        for (const auto& kv : *extensions)
+            warn(path + ".extensions." + kv.first, "extension not supported, ignored");
+    return r;
+}
+
+MaterialDesc MaterialLoader::loadMaterial(size_t i) {
+    const auto& m = model_.materials[i];
+    const std::string mp = indexed("materials", i, m.name);
+    MaterialDesc d;
+    d.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+
+    const auto& pbr = m.pbrMetallicRoughness;
+    const std::string pp = mp + ".pbrMetallicRoughness";
+    if (pbr.baseColorFactor.size() != 4)
+        fail(pp + ".baseColorFactor", "must have 4 numbers");
+    for (int c = 0; c < 4; ++c) {
+        double x = pbr.baseColorFactor[size_t(c)];
+        if (!std::isfinite(x) || x < 0)
+            fail(pp + ".baseColorFactor", fmtNum(x) + ": must be finite and >= 0");
+        d.baseColor[c] = std::min(x, 1.0);
+    }
+    d.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                    &pbr.baseColorTexture.extensions, pp + ".baseColorTexture");
+    d.metallic = pbr.metallicFactor;
+    d.roughness = pbr.roughnessFactor;
+    if (!std::isfinite(d.metallic) || d.metallic < 0 || d.metallic > 1)
+        fail(pp + ".metallicFactor", fmtNum(d.metallic) + ": must be in [0, 1]");
+    if (!std::isfinite(d.roughness) || d.roughness < 0 || d.roughness > 1)
+        fail(pp + ".roughnessFactor", fmtNum(d.roughness) + ": must be in [0, 1]");
+    d.metallicRoughnessTexture =
+        textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                   &pbr.metallicRoughnessTexture.extensions, pp + ".metallicRoughnessTexture");
+
+    if (!m.emissiveFactor.empty()) {
+        if (m.emissiveFactor.size() != 3) fail(mp + ".emissiveFactor", "must have 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+            double x = m.emissiveFactor[size_t(c)];
+            if (!std::isfinite(x) || x < 0)
+                fail(mp + ".emissiveFactor", fmtNum(x) + ": must be finite and >= 0");
+            d.emissiveFactor[c] = x;
+        }
+    }
+    d.emissiveTexture = textureRef(m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                                   &m.emissiveTexture.extensions, mp + ".emissiveTexture");
+    d.normalTexture = textureRef(m.normalTexture.index, m.normalTexture.texCoord,
+                                 &m.normalTexture.extensions, mp + ".normalTexture");
+    d.normalScale = m.normalTexture.scale;
+    if (!std::isfinite(d.normalScale)) fail(mp + ".normalTexture.scale", fmtNum(d.normalScale));
+    d.doubleSided = m.doubleSided;
+    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
+        warn(mp + ".alphaMode", quoted(m.alphaMode) + ": not supported, rendered OPAQUE");
+
+    ExtrasParser& extras = cx_.extras;
+    bool hasKhrIor = false;
+    for (const auto& kv : m.extensions) {
+        const std::string ep = mp + ".extensions." + kv.first;
+        const Value& e = kv.second;
+        if (kv.first == "KHR_materials_emissive_strength") {
+            if (e.IsObject() && e.Has("emissiveStrength"))
+                d.emissiveStrength =
+                    extras.number(jsonOf(e.Get("emissiveStrength")), ep + ".emissiveStrength", 0,
+                                  std::numeric_limits<double>::infinity());
+        } else if (kv.first == "KHR_materials_ior") {
+            double ior = 1.5;
+            if (e.IsObject() && e.Has("ior"))
+                ior = extras.number(jsonOf(e.Get("ior")), ep + ".ior", 0,
+                                    std::numeric_limits<double>::infinity());
+            if (ior != 0 && ior < 1) fail(ep + ".ior", fmtNum(ior) + ": must be >= 1 (or 0)");
+            // ior 0 is the extension's "infinitely reflective" limit: keep a very large index.
+            d.ior = Spectrum::constant(ior == 0 ? 1e6 : ior);
+            hasKhrIor = true;
+        } else if (kv.first == "KHR_materials_transmission") {
+            if (e.IsObject() && e.Has("transmissionFactor"))
+                d.transmission = extras.number(jsonOf(e.Get("transmissionFactor")),
+                                               ep + ".transmissionFactor", 0, 1);
+            if (e.IsObject() && e.Has("transmissionTexture"))
+                warn(ep + ".transmissionTexture", "not supported, the factor alone is used");
+        } else {
+            warn(ep, "extension not supported, ignored");
+        }
+    }
+
+    // extras.terrell
+    bool hasIor = false;
+    const JsonValue mx = jsonOf(m.extras);
+    if (mx.isObject()) {
+        for (const auto& kv : mx.asObject()) {
+            if (kv.first != "terrell") warn(mp + ".extras." + kv.first, "unknown key, ignored");
+        }
+        if (mx.has("terrell")) {
+            const JsonValue& t = mx["terrell"];
+            const std::string tp = mp + ".extras.terrell";
+            if (!t.isObject()) fail(tp, toJson(t) + ": must be an object");
+            for (const auto& kv : t.asObject()) {
+                const std::string kp = tp + "." + kv.first;
+                if (kv.first == "bsdf") {
+                    if (!kv.second.isString())
+                        fail(kp, toJson(kv.second) +
+                                     ": must be \"gltf\", \"lambert\", \"mirror\" or \"glass\"");
+                    const std::string& b = kv.second.asString();
+                    if (b == "gltf") d.bsdf = BsdfKind::Gltf;
+                    else if (b == "lambert") d.bsdf = BsdfKind::Lambert;
+                    else if (b == "mirror") d.bsdf = BsdfKind::Mirror;
+                    else if (b == "glass") d.bsdf = BsdfKind::Glass;
+                    else
+                        fail(kp, quoted(b) + ": unknown bsdf (\"gltf\", \"lambert\", "
+                                             "\"mirror\" or \"glass\")");
+                } else if (kv.first == "reflectance") {
+                    d.reflectance = extras.spectrum(kv.second, kp, SpectrumRole::Reflectance);
+                    d.hasSpectralReflectance = true;
+                } else if (kv.first == "emission") {
+                    d.emission = extras.spectrum(kv.second, kp, SpectrumRole::Emission);
+                    d.hasSpectralEmission = true;
+                } else if (kv.first == "ior") {
+                    d.ior = extras.spectrum(kv.second, kp, SpectrumRole::Unitless);
+                    hasIor = true;
+                } else {
+                    warn(kp, "unknown key, ignored");
+                }
+            }
+        }
+    } else if (!mx.isBool() && !mx.isNull()) {
+        warn(mp + ".extras", toJson(mx) + ": not an object, ignored");
+    }
+    // IOR precedence: extras.terrell.ior, then KHR_materials_ior, then BK7 for glass.
+    if (!hasIor && !hasKhrIor && d.bsdf == BsdfKind::Glass) {
+        d.ior = Spectrum::sellmeierBK7();
+        d.ior.setName(mp + " ior (BK7)");
+    }
+    return d;
+}
+
+}  // namespace
+
+void loadMaterials(LoadContext& cx) {
+    MaterialLoader loader(cx);
+    cx.out.materials.reserve(cx.model.materials.size());
+    for (size_t i = 0; i < cx.model.materials.size(); ++i)
+        cx.out.materials.push_back(loader.loadMaterial(i));
+}
+
+}  // namespace terrell::gltf

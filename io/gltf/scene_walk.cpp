@@ -1,0 +1,569 @@
+#include "io/gltf/scene_walk.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/gltf/accessors.h"
+#include "io/gltf/json.h"
+
+namespace terrell::gltf {
+namespace {
+
+using tinygltf::Value;
+
+// One walk over the nodes; the vertex total across all meshes, which the accessor limit needs,
+// is its own state.
+class SceneWalker {
+public:
+    explicit SceneWalker(LoadContext& cx) : cx_(cx), model_(cx.model) {}
+
+    void walkScene();
+
+private:
+    [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+        cx_.diag.fail(where, what);
+    }
+    void warn(const std::string& where, const std::string& what) const {
+        cx_.diag.warn(where, what);
+    }
+
+    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot);
+    void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
+                  const std::string& path);
+    void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
+    void loadSceneExtras(int sceneIndex);
+
+    Mat4 localMatrix(size_t nodeIndex) const;
+    bool nodeVelocity(size_t nodeIndex, Vec3* beta);
+    AccessorData readAccessor(int index, const std::string& user, bool indices) const {
+        return gltf::readAccessor(model_, cx_.diag, index, user, indices, totalVertices_);
+    }
+
+    std::string nodePath(size_t i) const {
+        return indexed("nodes", i, i < model_.nodes.size() ? model_.nodes[i].name : "");
+    }
+
+    LoadContext& cx_;
+    const tinygltf::Model& model_;
+    size_t totalVertices_ = 0;  // vertices and indices of all MeshDescs, <= kMaxSceneVertices
+};
+
+Mat4 SceneWalker::localMatrix(size_t i) const {
+    const auto& n = model_.nodes[i];
+    const std::string np = nodePath(i);
+    auto finite = [&](const std::vector<double>& v, const char* key) {
+        for (double x : v)
+            if (!std::isfinite(x)) fail(np + "." + key, fmtNum(x) + ": must be finite");
+    };
+    Mat4 m;
+    if (!n.matrix.empty()) {
+        if (n.matrix.size() != 16) fail(np + ".matrix", "must have 16 numbers");
+        finite(n.matrix, "matrix");
+        for (int k = 0; k < 16; ++k) m.m[k] = n.matrix[size_t(k)];
+        return m;
+    }
+    Vec3 t(0, 0, 0), s(1, 1, 1);
+    double q[4] = {0, 0, 0, 1};
+    if (!n.translation.empty()) {
+        if (n.translation.size() != 3) fail(np + ".translation", "must have 3 numbers");
+        finite(n.translation, "translation");
+        t = {n.translation[0], n.translation[1], n.translation[2]};
+    }
+    if (!n.scale.empty()) {
+        if (n.scale.size() != 3) fail(np + ".scale", "must have 3 numbers");
+        finite(n.scale, "scale");
+        s = {n.scale[0], n.scale[1], n.scale[2]};
+    }
+    if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4) fail(np + ".rotation", "must have 4 numbers (x, y, z, w)");
+        finite(n.rotation, "rotation");
+        double len = std::sqrt(n.rotation[0] * n.rotation[0] + n.rotation[1] * n.rotation[1] +
+                               n.rotation[2] * n.rotation[2] + n.rotation[3] * n.rotation[3]);
+        if (!(len > 1e-12)) fail(np + ".rotation", "zero quaternion");
+        for (int k = 0; k < 4; ++k) q[k] = n.rotation[size_t(k)] / len;
+    }
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) m(row, col) = r[row][col] * s[col];
+        m(row, 3) = t[row];
+    }
+    return m;
+}
+
+// The node's own velocity (override or extras.velocity); false when it inherits.
+bool SceneWalker::nodeVelocity(size_t i, Vec3* beta) {
+    const auto& n = model_.nodes[i];
+    const std::string np = nodePath(i);
+    bool own = false;
+    const JsonValue extras = jsonOf(n.extras);
+    if (extras.isObject()) {
+        for (const auto& kv : extras.asObject()) {
+            if (kv.first == "velocity") {
+                *beta = cx_.extras.velocity(kv.second, np + ".extras.velocity");
+                own = true;
+            } else {
+                warn(np + ".extras." + kv.first, "unknown key, ignored");
+            }
+        }
+    }
+    auto o = cx_.options.velocityOverrides.find(n.name);
+    if (!n.name.empty() && o != cx_.options.velocityOverrides.end()) {
+        *beta = o->second;
+        own = true;
+    }
+    return own;
+}
+
+void SceneWalker::walkScene() {
+    if (!model_.animations.empty())
+        warn("animations", std::to_string(model_.animations.size()) +
+                               " animation(s) ignored: motion is extras.velocity (uniform translation)");
+    const size_t nn = model_.nodes.size();
+    for (size_t i = 0; i < nn; ++i)
+        for (size_t k = 0; k < model_.nodes[i].children.size(); ++k) {
+            int c = model_.nodes[i].children[k];
+            if (c < 0 || size_t(c) >= nn)
+                fail(nodePath(i) + ".children[" + std::to_string(k) + "]",
+                     std::to_string(c) + ": no such node");
+        }
+
+    std::vector<int> roots;
+    int sceneIndex = -1;
+    if (!model_.scenes.empty()) {
+        sceneIndex = model_.defaultScene;
+        if (sceneIndex < 0) sceneIndex = 0;
+        if (size_t(sceneIndex) >= model_.scenes.size())
+            fail("scene", std::to_string(sceneIndex) + ": no such scene");
+        const auto& sc = model_.scenes[size_t(sceneIndex)];
+        for (size_t k = 0; k < sc.nodes.size(); ++k) {
+            int r = sc.nodes[k];
+            if (r < 0 || size_t(r) >= nn)
+                fail(indexed("scenes", size_t(sceneIndex), sc.name) + ".nodes[" +
+                         std::to_string(k) + "]",
+                     std::to_string(r) + ": no such node");
+            roots.push_back(r);
+        }
+    } else {
+        std::vector<char> isChild(nn, 0);
+        for (const auto& n : model_.nodes)
+            for (int c : n.children) isChild[size_t(c)] = 1;
+        for (size_t i = 0; i < nn; ++i)
+            if (!isChild[i]) roots.push_back(int(i));
+    }
+
+    // A body is the subtree below the node that sets its velocity: all of it is authored as
+    // one rest-frame shape, and its pivot event is that node's (physics.md 2). Children that
+    // inherit the velocity inherit the pivot too, so a multi-node body stays rigid.
+    struct Item {
+        int node;
+        Mat4 parent;
+        Vec3 velocity;
+        Vec3 pivot;
+    };
+    std::vector<Item> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Mat4(), Vec3(), Vec3()});
+    std::vector<char> visited(nn, 0);
+    while (!stack.empty()) {
+        Item item = stack.back();
+        stack.pop_back();
+        const size_t i = size_t(item.node);
+        if (visited[i])
+            fail(nodePath(i), "node reached twice (a cycle, or more than one parent)");
+        visited[i] = 1;
+        const auto& n = model_.nodes[i];
+        const Mat4 world = item.parent * localMatrix(i);
+        Vec3 beta = item.velocity;
+        Vec3 pivot = item.pivot;
+        if (nodeVelocity(i, &beta) || lengthSquared(beta) == 0) pivot = world.translation();
+
+        if (n.mesh >= 0) addMesh(int(i), world, beta, pivot);
+        else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
+        if (n.camera >= 0) addCamera(int(i), world, beta);
+        auto le = n.extensions.find("KHR_lights_punctual");
+        if (le != n.extensions.end()) {
+            const std::string lp = nodePath(i) + ".extensions.KHR_lights_punctual";
+            const Value& v = le->second;
+            if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
+                fail(lp, toJson(jsonOf(v)) + ": must be {\"light\": index}");
+            addLight(int(i), v.Get("light").GetNumberAsInt(), world, beta, lp);
+        }
+        for (const auto& kv : n.extensions)
+            if (kv.first != "KHR_lights_punctual")
+                warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
+        if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
+        for (auto c = n.children.rbegin(); c != n.children.rend(); ++c)
+            stack.push_back({*c, world, beta, pivot});
+    }
+
+    if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
+}
+
+void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot) {
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    if (size_t(node.mesh) >= model_.meshes.size())
+        fail(nodePath(size_t(nodeIndex)) + ".mesh", std::to_string(node.mesh) + ": no such mesh");
+    const auto& mesh = model_.meshes[size_t(node.mesh)];
+    const std::string mp = indexed("meshes", size_t(node.mesh), mesh.name);
+
+    // Normals by the cofactor matrix (det · inverse-transpose): valid even for a singular
+    // matrix; the sign of det restores the orientation. A mirroring matrix (det < 0) flips
+    // the winding, so triangles are re-ordered to stay counter-clockwise (glTF 3.7.2.1).
+    double a[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) a[r][c] = world(r, c);
+    double cof[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            cof[r][c] = a[(r + 1) % 3][(c + 1) % 3] * a[(r + 2) % 3][(c + 2) % 3] -
+                        a[(r + 1) % 3][(c + 2) % 3] * a[(r + 2) % 3][(c + 1) % 3];
+    const double det = a[0][0] * cof[0][0] + a[0][1] * cof[0][1] + a[0][2] * cof[0][2];
+    const double sign = det < 0 ? -1.0 : 1.0;
+
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const auto& prim = mesh.primitives[p];
+        const std::string pp = mp + ".primitives[" + std::to_string(p) + "]";
+        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES) {
+            warn(pp + ".mode", std::to_string(mode) + ": only TRIANGLES (4) is rendered, skipped");
+            continue;
+        }
+        if (!prim.targets.empty()) warn(pp + ".targets", "morph targets are not supported");
+        if (prim.material < -1 || prim.material >= int(model_.materials.size()))
+            fail(pp + ".material", std::to_string(prim.material) + ": no such material");
+        auto attr = [&](const char* name) {
+            auto it = prim.attributes.find(name);
+            return it == prim.attributes.end() ? -1 : it->second;
+        };
+        for (const auto& kv : prim.attributes)
+            if (kv.first == "COLOR_0") warn(pp + ".attributes.COLOR_0", "vertex colours are ignored");
+        const int posIndex = attr("POSITION");
+        if (posIndex < 0) fail(pp + ".attributes", "POSITION is missing");
+
+        MeshDesc d;
+        d.node = nodeIndex;
+        d.nodeName = node.name;
+        d.material = prim.material;
+        d.velocity = velocity;
+        d.pivot = pivot;
+
+        AccessorData pos = readAccessor(posIndex, pp + ".attributes.POSITION", false);
+        if (pos.components != 3) fail(indexed("accessors", size_t(posIndex), model_.accessors[size_t(posIndex)].name) + ".type", "POSITION must be VEC3");
+        const size_t nv = pos.count;
+        if (nv > size_t(std::numeric_limits<uint32_t>::max()))
+            fail(pp + ".attributes.POSITION", "too many vertices");
+        if (totalVertices_ + nv > kMaxSceneVertices)
+            fail(pp, "scene too large (more than " + std::to_string(kMaxSceneVertices) +
+                         " vertices in all)");
+        totalVertices_ += nv;
+        auto checkCount = [&](int acc, const AccessorData& ad, const char* name, int comps) {
+            const std::string ap = indexed("accessors", size_t(acc), model_.accessors[size_t(acc)].name);
+            if (ad.components != comps)
+                fail(ap + ".type", std::string(name) + " must have " + std::to_string(comps) +
+                                       " components");
+            if (ad.count != nv)
+                fail(ap + ".count", std::to_string(ad.count) + ": " + name +
+                                        " must have as many elements as POSITION (" +
+                                        std::to_string(nv) + ")");
+        };
+
+        d.positions.resize(nv * 3);
+        for (size_t v = 0; v < nv; ++v) {
+            Vec3 w = world.point({pos.values[3 * v], pos.values[3 * v + 1], pos.values[3 * v + 2]});
+            if (!isFinite(w) || std::fabs(w.x) > 3e38 || std::fabs(w.y) > 3e38 ||
+                std::fabs(w.z) > 3e38)
+                fail(pp + ".attributes.POSITION",
+                     "vertex " + std::to_string(v) + " is not finite in world space");
+            d.positions[3 * v] = float(w.x);
+            d.positions[3 * v + 1] = float(w.y);
+            d.positions[3 * v + 2] = float(w.z);
+        }
+
+        const int nIndex = attr("NORMAL");
+        if (nIndex >= 0) {
+            AccessorData nor = readAccessor(nIndex, pp + ".attributes.NORMAL", false);
+            checkCount(nIndex, nor, "NORMAL", 3);
+            d.normals.resize(nv * 3);
+            bool degenerate = false;
+            for (size_t v = 0; v < nv && !degenerate; ++v) {
+                const double* n = &nor.values[3 * v];
+                Vec3 w(sign * (cof[0][0] * n[0] + cof[0][1] * n[1] + cof[0][2] * n[2]),
+                       sign * (cof[1][0] * n[0] + cof[1][1] * n[1] + cof[1][2] * n[2]),
+                       sign * (cof[2][0] * n[0] + cof[2][1] * n[1] + cof[2][2] * n[2]));
+                double len = length(w);
+                if (!(len > 0) || !std::isfinite(len)) {
+                    degenerate = true;
+                    break;
+                }
+                w = w / len;
+                d.normals[3 * v] = float(w.x);
+                d.normals[3 * v + 1] = float(w.y);
+                d.normals[3 * v + 2] = float(w.z);
+            }
+            if (degenerate) {
+                warn(pp + ".attributes.NORMAL", "zero-length normal; flat shading used");
+                d.normals.clear();
+            }
+        }
+
+        const int tIndex = attr("TANGENT");
+        if (tIndex >= 0 && !d.normals.empty()) {
+            AccessorData tan = readAccessor(tIndex, pp + ".attributes.TANGENT", false);
+            checkCount(tIndex, tan, "TANGENT", 4);
+            d.tangents.resize(nv * 4);
+            for (size_t v = 0; v < nv; ++v) {
+                const double* t = &tan.values[4 * v];
+                Vec3 w = world.vector({t[0], t[1], t[2]});
+                double len = length(w);
+                if (len > 0 && std::isfinite(len)) w = w / len;
+                d.tangents[4 * v] = float(w.x);
+                d.tangents[4 * v + 1] = float(w.y);
+                d.tangents[4 * v + 2] = float(w.z);
+                d.tangents[4 * v + 3] = float((t[3] < 0 ? -1.0 : 1.0) * sign);
+            }
+        }
+
+        const int uvIndex = attr("TEXCOORD_0");
+        if (uvIndex >= 0) {
+            AccessorData uv = readAccessor(uvIndex, pp + ".attributes.TEXCOORD_0", false);
+            checkCount(uvIndex, uv, "TEXCOORD_0", 2);
+            d.uvs.assign(uv.values.begin(), uv.values.end());
+        }
+
+        if (prim.indices >= 0) {
+            AccessorData idx = readAccessor(prim.indices, pp + ".indices", true);
+            const std::string ap = indexed("accessors", size_t(prim.indices),
+                                           model_.accessors[size_t(prim.indices)].name);
+            if (idx.count % 3 != 0)
+                fail(ap + ".count", std::to_string(idx.count) +
+                                        ": triangle indices must be a multiple of 3");
+            if (totalVertices_ + idx.count > kMaxSceneVertices)
+                fail(pp, "scene too large (more than " + std::to_string(kMaxSceneVertices) +
+                             " vertices and indices in all)");
+            totalVertices_ += idx.count;
+            d.indices.resize(idx.count);
+            for (size_t k = 0; k < idx.count; ++k) {
+                double v = idx.values[k];
+                if (v >= double(nv))
+                    fail(ap, "index " + fmtNum(v) + " at element " + std::to_string(k) +
+                                 " is out of range (" + std::to_string(nv) + " vertices)");
+                d.indices[k] = uint32_t(v);
+            }
+        } else {
+            if (nv % 3 != 0)
+                fail(pp + ".attributes.POSITION",
+                     std::to_string(nv) + " vertices: without indices the count must be a "
+                                          "multiple of 3");
+            d.indices.resize(nv);
+            for (size_t k = 0; k < nv; ++k) d.indices[k] = uint32_t(k);
+        }
+        if (det < 0)
+            for (size_t k = 0; k + 2 < d.indices.size(); k += 3) std::swap(d.indices[k + 1], d.indices[k + 2]);
+        if (d.indices.empty()) continue;
+        cx_.out.meshes.push_back(std::move(d));
+    }
+    if (mesh.extras.IsObject())
+        for (const auto& kv : mesh.extras.Get<Value::Object>())
+            if (kv.first == "velocity" || kv.first == "terrell")
+                warn(mp + ".extras." + kv.first,
+                     "ignored here: velocity belongs on the node, terrell on the material");
+}
+
+// KHR_lights_punctual intensity: glTF gives candela (point, spot) or lux (directional).
+// We take `intensity` as the luminance scale of the RGB illuminant, the same convention by
+// which emissive RGB becomes spectral radiance: spectrum = intensity · rgbIlluminant(color),
+// whose luminance (∫ s ȳ dλ / ∫ ȳ dλ) is intensity · Y(color), in W·sr⁻¹·nm⁻¹ (point, spot)
+// or W·m⁻²·nm⁻¹ (directional). No 683 lm/W factor: a white light of intensity 1 at 1 m
+// lights a white Lambertian surface to radiance 1/π, i.e. Y = 1/π on the renderer's scale.
+// extras.terrell.spectrum replaces color × intensity with an absolute spectrum.
+void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
+                      const std::string& path) {
+    if (lightIndex < 0 || size_t(lightIndex) >= model_.lights.size())
+        fail(path + ".light", std::to_string(lightIndex) + ": no such light");
+    const auto& l = model_.lights[size_t(lightIndex)];
+    const std::string lp = "extensions.KHR_lights_punctual." +
+                           indexed("lights", size_t(lightIndex), l.name);
+    if (lengthSquared(velocity) > 0)
+        fail(path, "light " + std::to_string(lightIndex) + (l.name.empty() ? "" : "(" + l.name + ")") +
+                       " under a node moving with " + vecJson(velocity) +
+                       ": punctual lights are at rest in the world frame; use an emissive mesh "
+                       "instead (it may move)");
+    LightDesc d;
+    d.node = nodeIndex;
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    d.name = !node.name.empty() ? node.name : (!l.name.empty() ? l.name : "light " + std::to_string(lightIndex));
+    if (l.type == "point") d.kind = LightKind::Point;
+    else if (l.type == "spot") d.kind = LightKind::Spot;
+    else if (l.type == "directional") d.kind = LightKind::Directional;
+    else fail(lp + ".type", quoted(l.type) + ": must be \"point\", \"spot\" or \"directional\"");
+    d.position = world.translation();
+    Vec3 dir = world.vector({0, 0, -1});
+    if (!(length(dir) > 0) || !isFinite(dir)) {
+        if (d.kind != LightKind::Point) fail(path, "degenerate node matrix: no light direction");
+        dir = {0, 0, -1};
+    }
+    d.direction = normalize(dir);
+
+    double color[3] = {1, 1, 1};
+    if (!l.color.empty()) {
+        if (l.color.size() != 3) fail(lp + ".color", "must have 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+            color[c] = l.color[size_t(c)];
+            if (!std::isfinite(color[c]) || color[c] < 0)
+                fail(lp + ".color", fmtNum(color[c]) + ": must be finite and >= 0");
+        }
+    }
+    if (!std::isfinite(l.intensity) || l.intensity < 0)
+        fail(lp + ".intensity", fmtNum(l.intensity) + ": must be finite and >= 0");
+    if (!std::isfinite(l.range) || l.range < 0)
+        fail(lp + ".range", fmtNum(l.range) + ": must be finite and >= 0");
+    d.range = l.range;
+    if (d.kind == LightKind::Spot) {
+        d.innerConeAngle = l.spot.innerConeAngle;
+        d.outerConeAngle = l.spot.outerConeAngle;
+        if (!std::isfinite(d.outerConeAngle) || d.outerConeAngle <= 0 ||
+            d.outerConeAngle > kPi / 2 + 1e-9)
+            fail(lp + ".spot.outerConeAngle", fmtNum(d.outerConeAngle) + ": must be in (0, pi/2]");
+        if (!std::isfinite(d.innerConeAngle) || d.innerConeAngle < 0 ||
+            d.innerConeAngle >= d.outerConeAngle)
+            fail(lp + ".spot.innerConeAngle",
+                 fmtNum(d.innerConeAngle) + ": must be in [0, outerConeAngle)");
+    }
+
+    bool hasSpectrum = false;
+    const JsonValue extras = jsonOf(l.extras);
+    if (extras.isObject()) {
+        for (const auto& kv : extras.asObject())
+            if (kv.first != "terrell") warn(lp + ".extras." + kv.first, "unknown key, ignored");
+        if (extras.has("terrell")) {
+            const JsonValue& t = extras["terrell"];
+            if (!t.isObject()) fail(lp + ".extras.terrell", toJson(t) + ": must be an object");
+            for (const auto& kv : t.asObject()) {
+                if (kv.first == "spectrum") {
+                    d.spectrum = cx_.extras.spectrum(kv.second, lp + ".extras.terrell.spectrum",
+                                          SpectrumRole::Emission);
+                    hasSpectrum = true;
+                } else {
+                    warn(lp + ".extras.terrell." + kv.first, "unknown key, ignored");
+                }
+            }
+        }
+    }
+    if (!hasSpectrum) {
+        if (l.intensity > 0 && (color[0] > 0 || color[1] > 0 || color[2] > 0)) {
+            d.spectrum = Spectrum::rgbIlluminant(color[0], color[1], color[2]).scaled(l.intensity);
+        } else {
+            d.spectrum = Spectrum();
+            warn(lp, "zero intensity, the light emits nothing");
+        }
+        d.spectrum.setName(lp);
+    }
+    cx_.out.lights.push_back(std::move(d));
+}
+
+void SceneWalker::addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity) {
+    const auto& node = model_.nodes[size_t(nodeIndex)];
+    const std::string np = nodePath(size_t(nodeIndex));
+    if (size_t(node.camera) >= model_.cameras.size())
+        fail(np + ".camera", std::to_string(node.camera) + ": no such camera");
+    const auto& c = model_.cameras[size_t(node.camera)];
+    const std::string cp = indexed("cameras", size_t(node.camera), c.name);
+    if (lengthSquared(velocity) > 0)
+        warn(np, "camera under a node moving with " + vecJson(velocity) +
+                     ": the camera defines the world frame and is at rest; velocity ignored");
+    CameraDesc d;
+    d.node = nodeIndex;
+    d.name = !node.name.empty() ? node.name
+             : !c.name.empty()  ? c.name
+                                : "camera " + std::to_string(cx_.out.cameras.size());
+    d.position = world.translation();
+    Vec3 f = world.vector({0, 0, -1}), u = world.vector({0, 1, 0});
+    if (!(length(f) > 0) || !isFinite(f)) fail(np, "degenerate camera matrix");
+    f = normalize(f);
+    u = u - f * dot(u, f);
+    if (!(length(u) > 1e-12) || !isFinite(u)) fail(np, "degenerate camera matrix");
+    u = normalize(u);
+    d.forward = f;
+    d.up = u;
+    d.right = cross(f, u);
+    if (c.type == "perspective") {
+        d.perspective = true;
+        d.yfov = c.perspective.yfov;
+        if (!std::isfinite(d.yfov) || d.yfov <= 0 || d.yfov >= kPi)
+            fail(cp + ".perspective.yfov", fmtNum(d.yfov) + ": must be in (0, pi)");
+        d.aspectRatio = c.perspective.aspectRatio;
+        if (!std::isfinite(d.aspectRatio) || d.aspectRatio < 0)
+            fail(cp + ".perspective.aspectRatio", fmtNum(d.aspectRatio) + ": must be > 0");
+    } else if (c.type == "orthographic") {
+        d.perspective = false;
+        d.xmag = std::fabs(c.orthographic.xmag);
+        d.ymag = std::fabs(c.orthographic.ymag);
+        if (!std::isfinite(d.xmag) || d.xmag == 0)
+            fail(cp + ".orthographic.xmag", fmtNum(c.orthographic.xmag) + ": must be non-zero");
+        if (!std::isfinite(d.ymag) || d.ymag == 0)
+            fail(cp + ".orthographic.ymag", fmtNum(c.orthographic.ymag) + ": must be non-zero");
+    } else {
+        fail(cp + ".type", quoted(c.type) + ": must be \"perspective\" or \"orthographic\"");
+    }
+    cx_.out.cameras.push_back(std::move(d));
+}
+
+void SceneWalker::loadSceneExtras(int sceneIndex) {
+    const auto& sc = model_.scenes[size_t(sceneIndex)];
+    const std::string sp = indexed("scenes", size_t(sceneIndex), sc.name);
+    const JsonValue extras = jsonOf(sc.extras);
+    if (!extras.isObject()) return;
+    for (const auto& kv : extras.asObject())
+        if (kv.first != "terrell") warn(sp + ".extras." + kv.first, "unknown key, ignored");
+    if (!extras.has("terrell")) return;
+    const JsonValue& t = extras["terrell"];
+    const std::string tp = sp + ".extras.terrell";
+    if (!t.isObject()) fail(tp, toJson(t) + ": must be an object");
+    for (const auto& kv : t.asObject()) {
+        const std::string kp = tp + "." + kv.first;
+        if (kv.first == "environment") {
+            cx_.out.environment = cx_.extras.spectrum(kv.second, kp, SpectrumRole::Emission);
+            cx_.out.hasEnvironment = true;
+        } else if (kv.first == "camera") {
+            if (!kv.second.isString()) fail(kp, toJson(kv.second) + ": must be a camera name");
+            const std::string& name = kv.second.asString();
+            std::string names;
+            bool found = false;
+            for (const auto& c : cx_.out.cameras) {
+                if (c.name == name) found = true;
+                names += (names.empty() ? "" : ", ") + quoted(c.name);
+            }
+            if (!found)
+                fail(kp, quoted(name) + ": no camera of that name in the scene (cameras: " +
+                             (names.empty() ? std::string("none") : names) + ")");
+            cx_.out.defaultCamera = name;
+        } else {
+            warn(kp, "unknown key, ignored");
+        }
+    }
+}
+
+}  // namespace
+
+void checkVelocityOverrides(const LoadContext& cx) {
+    for (const auto& o : cx.options.velocityOverrides) {
+        const std::string op = "--velocity " + o.first;
+        const Vec3& b = o.second;
+        if (!isFinite(b)) cx.diag.fail(op, vecJson(b) + ": components must be finite");
+        if (!(dot(b, b) < 1.0)) cx.diag.fail(op, vecJson(b) + ": |beta| must be < 1");
+        bool found = false;
+        for (const auto& n : cx.model.nodes) found = found || (!o.first.empty() && n.name == o.first);
+        if (!found) cx.diag.fail(op, quoted(o.first) + ": no node of that name");
+    }
+}
+
+void walkScene(LoadContext& cx) { SceneWalker(cx).walkScene(); }
+
+}  // namespace terrell::gltf
