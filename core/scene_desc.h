@@ -60,12 +60,17 @@ struct MaterialDesc {
 
 // One glTF primitive (mode TRIANGLES) under one node, in world axes: the node's world matrix
 // applied, so positions are the rest-frame shape placed at its pivot event (physics.md 2).
+// What a moving body's authored translation means (physics.md 2): its pivot at world time 0
+// (t0), or where the camera sees the pivot at the camera time (apparent).
+enum class Anchor { T0, Apparent };
+
 struct MeshDesc {
     int node = -1;            // glTF node index (the `object` AOV)
     std::string nodeName;
     int material = -1;        // into SceneDesc::materials; -1 = glTF default material
     Vec3 velocity;            // β in world axes, |β| < 1 (inherited or from --velocity)
     Vec3 pivot;               // world translation of the node that sets the velocity (the body's pivot)
+    Anchor anchor = Anchor::T0;  // what `pivot` means until resolveApparentAnchors
     std::vector<float> positions;   // xyz per vertex, world axes
     std::vector<float> normals;     // xyz per vertex, or empty (flat shading)
     std::vector<float> tangents;    // xyzw per vertex, or empty
@@ -113,6 +118,11 @@ struct SceneDesc {
     std::string defaultCamera;  // scenes[i].extras.terrell.camera
     std::vector<std::string> warnings;  // unknown keys, ignored features
 };
+
+// Moves every body anchored "apparent" so that the camera at `camera`, at camera time t_c,
+// sees its pivot where it was authored: p0 = q − β (t_c − |q − camera|) (physics.md 2). Its
+// pivot then means t = 0, like every other body's.
+void resolveApparentAnchors(SceneDesc& scene, const Vec3& camera, double cameraTime);
 
 struct LoadOptions {
     // --velocity NAME=bx,by,bz: sets node NAME and the children that inherit from it.

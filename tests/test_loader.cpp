@@ -193,6 +193,69 @@ TEST(Loader, ContentHashFollowsTheBytesNotThePath) {
     EXPECT_NE(a, c);
 }
 
+// A scene of single-triangle meshes: `nodes` is the JSON array of nodes (mesh 0 is the
+// triangle), `sceneExtras` the scene's extras object.
+std::string triangleScene(const std::string& name, const std::string& nodes, const std::string& roots,
+                          const std::string& sceneExtras = "{}") {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(TERRELL_TEST_OUT) / "anchor";
+    fs::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":)" << roots
+                        << R"(,"extras":)" << sceneExtras << R"(}],"nodes":)" << nodes
+                        << R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"bufferViews":[{"buffer":0,"byteLength":36}],
+"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
+    return path;
+}
+
+// extras.anchor is read on the node that sets the velocity and inherited by its children;
+// bodies that state none take the scene's extras.terrell.anchor, else t0.
+TEST(Loader, AnchorBelongsToTheBodyWithASceneDefault) {
+    const std::string nodes =
+        R"([{"name":"Body","mesh":0,"translation":[0,0,-5],"children":[1],
+             "extras":{"velocity":[0.5,0,0],"anchor":"apparent"}},
+            {"name":"Part","mesh":0,"translation":[1,0,0]},
+            {"name":"Other","mesh":0,"translation":[0,2,-5],"extras":{"velocity":[0,0.3,0]}},
+            {"name":"Still","mesh":0}])";
+    SceneDesc a = loadGltf(triangleScene("anchor_t0.gltf", nodes, "[0,2,3]"));
+    ASSERT_EQ(a.meshes.size(), 4u);
+    EXPECT_EQ(meshOf(a, "Body").anchor, Anchor::Apparent);
+    EXPECT_EQ(meshOf(a, "Part").anchor, Anchor::Apparent);
+    EXPECT_EQ(meshOf(a, "Other").anchor, Anchor::T0);
+    SceneDesc b = loadGltf(triangleScene("anchor_default.gltf", nodes, "[0,2,3]",
+                                         R"({"terrell":{"anchor":"apparent"}})"));
+    EXPECT_EQ(meshOf(b, "Other").anchor, Anchor::Apparent);
+    std::string m = loadError(triangleScene(
+        "anchor_bad.gltf", R"([{"name":"Body","mesh":0,"extras":{"velocity":[0.5,0,0],"anchor":"later"}}])",
+        "[0]"));
+    EXPECT_NE(m.find("nodes[0](Body).extras.anchor"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"later\""), std::string::npos) << m;
+}
+
+// Resolving an apparent anchor solves p0 = q − β (t_c − |q − c|) and moves the whole body,
+// its parts with it; bodies anchored at t = 0 and bodies at rest stay where they are.
+TEST(Loader, ApparentAnchorsMoveTheBodyToItsPivotAtTimeZero) {
+    const std::string nodes =
+        R"([{"name":"Body","mesh":0,"translation":[0,0,-8],"children":[1],
+             "extras":{"velocity":[0.6,0,0],"anchor":"apparent"}},
+            {"name":"Part","mesh":0,"translation":[1,0,0]},
+            {"name":"Other","mesh":0,"translation":[0,2,-5],"extras":{"velocity":[0,0.3,0]}}])";
+    SceneDesc d = loadGltf(triangleScene("anchor_resolve.gltf", nodes, "[0,2]"));
+    const Vec3 camera(0, 0, 0);
+    resolveApparentAnchors(d, camera, 0.0);
+    // By hand: q = (0, 0, −8), |q| = 8, t_c = 0: p0 = q + 0.6 · 8 x̂ = (4.8, 0, −8).
+    const MeshDesc& body = meshOf(d, "Body");
+    EXPECT_NEAR(body.pivot.x, 4.8, 1e-9);
+    EXPECT_NEAR(body.pivot.z, -8, 1e-9);
+    EXPECT_NEAR(body.positions[0], 4.8, 1e-5);       // the triangle's first vertex, at the node
+    EXPECT_NEAR(meshOf(d, "Part").positions[0], 5.8, 1e-5);
+    EXPECT_EQ(meshOf(d, "Part").pivot.x, body.pivot.x);
+    EXPECT_EQ(meshOf(d, "Other").pivot.y, 2.0);
+    EXPECT_EQ(body.anchor, Anchor::T0);
+}
+
 // ---------------------------------------------------------------------------------------
 // Good files
 

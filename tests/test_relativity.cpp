@@ -2,6 +2,7 @@
 // or an independent world-frame solution computed in the test.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "core/visibility/light_cone.h"
@@ -416,4 +417,45 @@ TEST(Relativity, SpectralChannelsOfAnApproachingBlackbody) {
         EXPECT_NEAR(mean, expected, (4 / samples + 0.002) * expected)
             << "bin " << bins.centre(k) << " nm, " << samples << " samples";
     }
+}
+
+// "anchor": "apparent": the camera sees the body's pivot where it was authored. A small sphere
+// authored at q moving at 0.6 c across the view: the centroid of its pixels is the projection
+// of q (a circle's image under aberration is a circle whose centre moves off the centre's
+// image only at second order in its angular radius, here 0.02 px); anchored at t = 0 it is
+// seen β·|q| away.
+TEST(Relativity, ApparentAnchorShowsThePivotWhereItWasAuthored) {
+    const int w = 96;
+    const Vec3 q(0.5, -0.3, -10), beta(0.6, 0, 0.2);
+    const CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -10), Vec3(0, 1, 0), 0.3);
+    auto centroid = [&](Anchor anchor) {
+        SceneDesc d;
+        d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
+        MeshDesc sphere = uvSphere(q, 0.1, 64, 32, true);
+        sphere.velocity = beta;
+        sphere.anchor = anchor;
+        d.meshes.push_back(sphere);
+        resolveApparentAnchors(d, cam.position, 0.0);
+        Rendered r = renderScene(std::move(d), cam, w, w, 16, 1);
+        double sx = 0, sy = 0, sa = 0;
+        for (int y = 0; y < w; ++y)
+            for (int x = 0; x < w; ++x) {
+                double a = r.alpha[size_t(y) * w + x];
+                sx += a * (x + 0.5);
+                sy += a * (y + 0.5);
+                sa += a;
+            }
+        return std::array<double, 3>{sx / sa, sy / sa, sa};
+    };
+    // The projection of q: raster coordinates of the direction q in this pinhole camera.
+    double halfH = std::tan(0.3 / 2), halfW = halfH;  // square image
+    Vec3 f = normalize(Vec3(0, 0, -10)), right = normalize(cross(f, Vec3(0, 1, 0))), up = cross(right, f);
+    double sx = dot(q, right) / dot(q, f), sy = dot(q, up) / dot(q, f);
+    double px = (sx / halfW + 1) * 0.5 * w, py = (1 - sy / halfH) * 0.5 * w;
+    auto seen = centroid(Anchor::Apparent);
+    ASSERT_GT(seen[2], 20);
+    EXPECT_NEAR(seen[0], px, 0.5);
+    EXPECT_NEAR(seen[1], py, 0.5);
+    auto t0 = centroid(Anchor::T0);  // seen 6 m off: out of the 3 m wide view
+    EXPECT_TRUE(t0[2] == 0 || std::abs(t0[0] - px) > 10) << t0[0] << " " << t0[2];
 }

@@ -108,6 +108,7 @@ int benchCommand(const std::vector<std::string>& argv) {
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(scenePath, load);
     CameraDesc camDesc = chooseCamera(desc, cameraName, false);
+    resolveApparentAnchors(desc, camDesc.position, time);
     Scene moving(desc), still(atRest(desc));
     Camera camera(camDesc, width, height, time);
     const ViewRange view = viewOf(camera);

@@ -412,6 +412,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     if (!o.quiet)
         for (const auto& w : desc.warnings) std::fprintf(stderr, "terrell: warning: %s\n", w.c_str());
     CameraDesc camDesc = chooseCamera(desc, o.camera, o.quiet);
+    resolveApparentAnchors(desc, camDesc.position, o.time);
     resolveResolution(camDesc, &o.width, &o.height);
 
     // Groups whose motion cannot show are rendered at rest (core/motion_tolerance.h).

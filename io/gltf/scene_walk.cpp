@@ -32,14 +32,23 @@ private:
         cx_.diag.warn(where, what);
     }
 
-    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot);
+    void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot,
+                 int anchor);
     void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                   const std::string& path);
     void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
     void loadSceneExtras(int sceneIndex);
 
     Mat4 localMatrix(size_t nodeIndex) const;
-    bool nodeVelocity(size_t nodeIndex, Vec3* beta);
+    bool nodeVelocity(size_t nodeIndex, Vec3* beta, int* anchor);
+    // "t0" or "apparent" (Anchor's values); InputError naming the path otherwise.
+    int parseAnchor(const JsonValue& v, const std::string& path) const {
+        if (v.isString() && v.asString() == "t0") return int(Anchor::T0);
+        if (v.isString() && v.asString() == "apparent") return int(Anchor::Apparent);
+        fail(path, toJson(v) + ": must be \"t0\" (the pivot at t = 0) or \"apparent\" (where the "
+                               "camera sees it)");
+    }
+    static constexpr int kAnchorUnset = -1;
     AccessorData readAccessor(int index, const std::string& user, bool indices) const {
         return gltf::readAccessor(model_, cx_.diag, index, user, indices, totalVertices_);
     }
@@ -51,6 +60,8 @@ private:
     LoadContext& cx_;
     const tinygltf::Model& model_;
     size_t totalVertices_ = 0;  // vertices and indices of all MeshDescs, <= kMaxSceneVertices
+    std::vector<int> meshAnchors_;  // per MeshDesc: its body's extras.anchor, or kAnchorUnset
+    Anchor sceneAnchor_ = Anchor::T0;  // scenes[i].extras.terrell.anchor
 };
 
 Mat4 SceneWalker::localMatrix(size_t i) const {
@@ -98,17 +109,21 @@ Mat4 SceneWalker::localMatrix(size_t i) const {
     return m;
 }
 
-// The node's own velocity (override or extras.velocity); false when it inherits.
-bool SceneWalker::nodeVelocity(size_t i, Vec3* beta) {
+// The node's own velocity (override or extras.velocity); false when it inherits. Its own
+// extras.anchor, if any, into *anchor (kAnchorUnset otherwise).
+bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
     const auto& n = model_.nodes[i];
     const std::string np = nodePath(i);
     bool own = false;
+    *anchor = kAnchorUnset;
     const JsonValue extras = jsonOf(n.extras);
     if (extras.isObject()) {
         for (const auto& kv : extras.asObject()) {
             if (kv.first == "velocity") {
                 *beta = cx_.extras.velocity(kv.second, np + ".extras.velocity");
                 own = true;
+            } else if (kv.first == "anchor") {
+                *anchor = parseAnchor(kv.second, np + ".extras.anchor");
             } else {
                 warn(np + ".extras." + kv.first, "unknown key, ignored");
             }
@@ -162,14 +177,18 @@ void SceneWalker::walkScene() {
     // A body is the subtree below the node that sets its velocity: all of it is authored as
     // one rest-frame shape, and its pivot event is that node's (physics.md 2). Children that
     // inherit the velocity inherit the pivot too, so a multi-node body stays rigid.
+    // The anchor belongs to the body too: the node that sets the velocity states it (or the
+    // scene's default does, resolved after the walk), and its children inherit it.
     struct Item {
         int node;
         Mat4 parent;
         Vec3 velocity;
         Vec3 pivot;
+        int anchor;
     };
     std::vector<Item> stack;
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Mat4(), Vec3(), Vec3()});
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+        stack.push_back({*it, Mat4(), Vec3(), Vec3(), kAnchorUnset});
     std::vector<char> visited(nn, 0);
     while (!stack.empty()) {
         Item item = stack.back();
@@ -182,9 +201,16 @@ void SceneWalker::walkScene() {
         const Mat4 world = item.parent * localMatrix(i);
         Vec3 beta = item.velocity;
         Vec3 pivot = item.pivot;
-        if (nodeVelocity(i, &beta) || lengthSquared(beta) == 0) pivot = world.translation();
+        int anchor = item.anchor, own;
+        if (nodeVelocity(i, &beta, &own) || lengthSquared(beta) == 0) {
+            pivot = world.translation();
+            anchor = own;
+        } else if (own != kAnchorUnset) {
+            warn(nodePath(i) + ".extras.anchor",
+                 "ignored: the anchor belongs to the node that sets the velocity (its body's pivot)");
+        }
 
-        if (n.mesh >= 0) addMesh(int(i), world, beta, pivot);
+        if (n.mesh >= 0) addMesh(int(i), world, beta, pivot, anchor);
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
         if (n.camera >= 0) addCamera(int(i), world, beta);
         auto le = n.extensions.find("KHR_lights_punctual");
@@ -200,13 +226,16 @@ void SceneWalker::walkScene() {
                 warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
         if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
         for (auto c = n.children.rbegin(); c != n.children.rend(); ++c)
-            stack.push_back({*c, world, beta, pivot});
+            stack.push_back({*c, world, beta, pivot, anchor});
     }
 
     if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
+    for (size_t k = 0; k < cx_.out.meshes.size(); ++k)
+        cx_.out.meshes[k].anchor = meshAnchors_[k] == kAnchorUnset ? sceneAnchor_ : Anchor(meshAnchors_[k]);
 }
 
-void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot) {
+void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot,
+                          int anchor) {
     const auto& node = model_.nodes[size_t(nodeIndex)];
     if (size_t(node.mesh) >= model_.meshes.size())
         fail(nodePath(size_t(nodeIndex)) + ".mesh", std::to_string(node.mesh) + ": no such mesh");
@@ -368,6 +397,7 @@ void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity
             for (size_t k = 0; k + 2 < d.indices.size(); k += 3) std::swap(d.indices[k + 1], d.indices[k + 2]);
         if (d.indices.empty()) continue;
         cx_.out.meshes.push_back(std::move(d));
+        meshAnchors_.push_back(anchor);
     }
     if (mesh.extras.IsObject())
         for (const auto& kv : mesh.extras.Get<Value::Object>())
@@ -544,6 +574,8 @@ void SceneWalker::loadSceneExtras(int sceneIndex) {
                 fail(kp, quoted(name) + ": no camera of that name in the scene (cameras: " +
                              (names.empty() ? std::string("none") : names) + ")");
             cx_.out.defaultCamera = name;
+        } else if (kv.first == "anchor") {
+            sceneAnchor_ = Anchor(parseAnchor(kv.second, kp));
         } else {
             warn(kp, "unknown key, ignored");
         }

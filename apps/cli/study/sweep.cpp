@@ -99,6 +99,7 @@ int sweep(const std::vector<std::string>& argv) {
     // The body as authored (without the probe velocity): where the camera sees it, and its
     // direction of motion unless --direction says otherwise.
     SceneDesc authored = loadGltf(o.scene, o.load);
+    resolveApparentAnchors(authored, study.camera().position, o.time);
     Vec3 beta0, pivot0;
     for (size_t i = 0; i < authored.meshes.size(); ++i)
         if (inBody[i]) {
