@@ -1,6 +1,7 @@
 #include "core/material.h"
 
 #include "core/texture.h"
+#include "spectral/photometry.h"
 #include "spectral/rgb_sampled.h"
 
 namespace terrell {
@@ -27,9 +28,11 @@ Material::Material(const MaterialDesc& desc, const std::vector<TextureDesc>& col
     if (desc.hasSpectralEmission) {
         emissionSpectrum_ = desc.emission;
     } else if (emissive_) {
+        // glTF emission is photometric: emissiveFactor × emissiveStrength in cd/m² (the factor's
+        // luminance times the strength, physics.md 9), upsampled as an illuminant.
         emissionSpectrum_ = Spectrum::rgbIlluminant(desc.emissiveFactor[0], desc.emissiveFactor[1],
                                                     desc.emissiveFactor[2])
-                                .scaled(desc.emissiveStrength);
+                                .scaled(desc.emissiveStrength / luminancePerY());
         emissionSpectrum_.setName("material '" + desc.name + "' emission");
     }
     emittedLuminance_ = emissive_ ? emissionSpectrum_.luminance() : 0.0;
@@ -97,7 +100,7 @@ SampledSpectrum Material::emitted(const Vec2& uv, const SampledWavelengths& l) c
         auto t = sampleTexture(*emissiveTex_, uv.x, uv.y);
         return sampleRgbIlluminant(t[0] * desc_.emissiveFactor[0], t[1] * desc_.emissiveFactor[1],
                                    t[2] * desc_.emissiveFactor[2], l) *
-               desc_.emissiveStrength;
+               (desc_.emissiveStrength / luminancePerY());
     }
     return emissionSpectrum_.sample(l);
 }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "core/vecmath.h"
 #include "io/exr_reader.h"
 
 namespace terrell {
@@ -255,6 +256,26 @@ TEST(CliRender, ColourSpaceNameIsResolvedToItsCanonicalForm) {
     ASSERT_TRUE(Imf::hasChromaticities(in.header()));
     EXPECT_FLOAT_EQ(Imf::chromaticities(in.header()).red.x, 0.713f);
     EXPECT_FLOAT_EQ(Imf::chromaticities(in.header()).white.x, 0.32168f);
+}
+
+// glTF's photometric units: a point light of I = 54,351 cd 2 m above a white Lambertian floor
+// (ρ = 0.8) gives it the luminance ρ/π · I/h² = 3,460 cd/m² (by hand), which the absolute EXR
+// holds as Y · terrell:luminancePerY.
+TEST(CliRender, PhotometricPointLightOnAWhiteFloor) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("photometric_floor.exr");
+    std::vector<std::string> args = {"render", kData + "/photometric_floor.gltf", "-o", exr, "--width",
+                                     "4", "--height", "4", "--spp", "64", "--colorspace", "CIE-XYZ-D65"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    ExrImage img = readExr(exr);
+    double Y = 0;
+    for (const auto& c : img.channels)
+        if (c.name == "G")  // CIE-XYZ-D65: G holds Y
+            for (float v : c.pixels) Y += v / c.pixels.size();
+    const double expected = 0.8 / kPi * 54351.0 / (2.0 * 2.0);
+    EXPECT_NEAR(img.doubles["terrell:luminancePerY"], 683 * 106.856917, 0.01);
+    EXPECT_NEAR(Y * img.doubles["terrell:luminancePerY"], expected, 0.03 * expected);
 }
 
 // Each frame of a motion picture reports its own spectral lookups: in a static scene two frames

@@ -356,9 +356,12 @@ TEST_F(Hierarchy, Lights) {
     expectVec(p.position, 0, 3, 0);
     EXPECT_NEAR(p.range, 10, 1e-12);
     if (rgbAvailable()) {
-        // intensity as the luminance scale of the rgb illuminant (io/gltf/scene_walk.cpp).
-        EXPECT_NEAR(p.spectrum(550.0), Spectrum::rgbIlluminant(1, 1, 1)(550.0) * 5.0, 1e-9);
-        EXPECT_NEAR(p.spectrum.luminance(), 5.0, 0.05);
+        // KHR_lights_punctual: 5 cd of white light, the rgb illuminant (1,1,1) (D65, luminance 1)
+        // scaled to 5 / (683 ∫ȳ) W·sr⁻¹·nm⁻¹ of Y; 683 · ∫ȳ = 683 · 106.856917 (the 1 nm sum of the
+        // CIE table, worked out apart from the code) = 72983.274 cd per unit Y.
+        const double perY = 72983.274;
+        EXPECT_NEAR(p.spectrum(550.0), Spectrum::rgbIlluminant(1, 1, 1)(550.0) * 5.0 / perY, 1e-9);
+        EXPECT_NEAR(p.spectrum.luminance() * perY, 5.0, 5e-5);
     }
     const LightDesc& s = scene.lights[1];
     EXPECT_EQ(s.name, "Spot");

@@ -23,6 +23,7 @@
 #include "io/exr_writer.h"
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
+#include "spectral/photometry.h"
 #include "spectral/rgb2spec.h"
 
 namespace terrell::cli {
@@ -270,6 +271,8 @@ ImageOutput outputFor(const RenderContext& c, int frame, const RenderStats& stat
     out.strings["terrell:aovs"] = o.aovs.names();
     out.strings["terrell:ocioConfig"] = c.ocioConfig;
     out.doubles["terrell:tolerance"] = o.tolerance;
+    // The EXR is absolute (physics.md 8): Y = 1 is this many cd/m².
+    out.doubles["terrell:luminancePerY"] = luminancePerY();
     out.ints["terrell:groupsAtRest"] = int(c.atRest.velocities.size());
     out.strings["terrell:seed"] = std::to_string(o.settings.seed);
     out.ints["terrell:spp"] = stats.sppCompleted;

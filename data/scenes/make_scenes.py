@@ -20,6 +20,7 @@ Writes
     tests/data/furnace_lambert.gltf       closed lambert sphere (0.8) in a uniform sky of 1
     tests/data/furnace_mirror.gltf        the same sphere as a perfect mirror
     tests/data/cornell.gltf               tiny Cornell-like box: emissive ceiling quad + point light
+    tests/data/photometric_floor.gltf     a white floor under a 54,351 cd point light (glTF units)
     tests/data/loader_hierarchy.gltf/.glb loader tests: hierarchy, velocities, materials, extras
     tests/data/bad/*                      one malformed file per loader error case
 """
@@ -103,6 +104,20 @@ def furnace(bsdf):
     return b
 
 
+def photometric_floor():
+    """A white Lambertian floor (ρ = 0.8) 2 m under a KHR point light of 54,351 cd (what
+    Blender writes for a 1000 W lamp: 1000 · 683 / 4π): photometric units, read as glTF says."""
+    b = GltfBuilder()
+    floor = lambert(b, "Floor", value=0.8)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(20, 20), floor))
+    lamp = b.add_light("Lamp", "point", color=(1, 1, 1), intensity=54351.0)
+    b.add_node("Lamp", light=lamp, translation=[0.0, 2.0, 0.0])
+    cam = b.add_camera("Camera", yfov=0.02, aspect=1.0)
+    b.add_node("Camera", camera=cam, **look_at((0, 3, 3), (0, 0, 0)))
+    b.set_scene(camera="Camera", environment=0.0)
+    return b
+
+
 def cornell():
     b = GltfBuilder()
     white = lambert(b, "White", value=0.75)
@@ -127,7 +142,9 @@ def cornell():
     b.add_node("ShortBox", mesh=b.add_mesh("ShortBox", box((0.6, 0.6, 0.6)), white),
                translation=[0.4, 0.3, 0.3],
                rotation=quat_axis_angle((0, 1, 0), math.radians(-20)))
-    light = b.add_light("Bulb", "point", color=(1.0, 0.9, 0.8), intensity=0.5)
+    # KHR_lights_punctual intensity is in candela (docs/physics.md 9): 36,000 cd, about the
+    # luminous intensity of a 0.5 W·sr⁻¹·nm⁻¹ white light.
+    light = b.add_light("Bulb", "point", color=(1.0, 0.9, 0.8), intensity=36000.0)
     b.add_node("Bulb", light=light, translation=[0.0, 1.6, 0.4])
     cam = b.add_camera("Camera", yfov=0.7, aspect=1.0)
     b.add_node("Camera", camera=cam, **look_at((0, 1, 3.6), (0, 1, 0)))
@@ -732,6 +749,7 @@ def main(argv):
     furnace("lambert").write(os.path.join(TEST_DATA, "furnace_lambert.gltf"))
     furnace("mirror").write(os.path.join(TEST_DATA, "furnace_mirror.gltf"))
     cornell().write(os.path.join(TEST_DATA, "cornell.gltf"))
+    photometric_floor().write(os.path.join(TEST_DATA, "photometric_floor.gltf"))
     embree_box = cornell_embree()
     if embree_box:
         embree_box.write(os.path.join(HERE, "cornell-embree.gltf"))

@@ -10,6 +10,7 @@
 
 #include "io/gltf/accessors.h"
 #include "io/gltf/json.h"
+#include "spectral/photometry.h"
 
 namespace terrell::gltf {
 namespace {
@@ -406,13 +407,10 @@ void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity
                      "ignored here: velocity belongs on the node, terrell on the material");
 }
 
-// KHR_lights_punctual intensity: glTF gives candela (point, spot) or lux (directional).
-// We take `intensity` as the luminance scale of the RGB illuminant, the same convention by
-// which emissive RGB becomes spectral radiance: spectrum = intensity · rgbIlluminant(color),
-// whose luminance (∫ s ȳ dλ / ∫ ȳ dλ) is intensity · Y(color), in W·sr⁻¹·nm⁻¹ (point, spot)
-// or W·m⁻²·nm⁻¹ (directional). No 683 lm/W factor: a white light of intensity 1 at 1 m
-// lights a white Lambertian surface to radiance 1/π, i.e. Y = 1/π on the renderer's scale.
-// extras.terrell.spectrum replaces color × intensity with an absolute spectrum.
+// KHR_lights_punctual intensity is photometric: candela (point, spot) or lux (directional).
+// It becomes the spectral intensity W·sr⁻¹·nm⁻¹ (irradiance W·m⁻²·nm⁻¹) of the light's colour
+// upsampled as an illuminant, with that luminous value (physics.md 9, spectral/photometry.h).
+// extras.terrell.spectrum replaces color × intensity with an absolute radiometric spectrum.
 void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                       const std::string& path) {
     if (lightIndex < 0 || size_t(lightIndex) >= model_.lights.size())
@@ -488,7 +486,7 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     }
     if (!hasSpectrum) {
         if (l.intensity > 0 && (color[0] > 0 || color[1] > 0 || color[2] > 0)) {
-            d.spectrum = Spectrum::rgbIlluminant(color[0], color[1], color[2]).scaled(l.intensity);
+            d.spectrum = fromPhotometric(l.intensity, Spectrum::rgbIlluminant(color[0], color[1], color[2]));
         } else {
             d.spectrum = Spectrum();
             warn(lp, "zero intensity, the light emits nothing");
