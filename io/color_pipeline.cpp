@@ -7,6 +7,7 @@
 #include <OpenColorIO/OpenColorIO.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -43,7 +44,7 @@ struct ColorPipeline::Impl {
 
     mutable std::mutex mutex;
     mutable std::map<std::pair<std::string, std::string>, OCIO::ConstCPUProcessorRcPtr> processors;
-    mutable OCIO::ConstCPUProcessorRcPtr toDisplay;
+    mutable std::map<std::string, OCIO::ConstCPUProcessorRcPtr> toDisplay;  // per view
 
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError(path + ": " + oneLine(what));
@@ -70,19 +71,22 @@ struct ColorPipeline::Impl {
         return cpu;
     }
 
-    OCIO::ConstCPUProcessorRcPtr processorToDisplay() const {
+    OCIO::ConstCPUProcessorRcPtr processorToDisplay(const std::string& v) const {
         std::lock_guard<std::mutex> lock(mutex);
-        if (toDisplay) return toDisplay;
+        auto it = toDisplay.find(v);
+        if (it != toDisplay.end()) return it->second;
+        OCIO::ConstCPUProcessorRcPtr cpu;
         try {
-            toDisplay = config
-                            ->getProcessor(xyzName.c_str(), display.c_str(), view.c_str(),
-                                           OCIO::TRANSFORM_DIR_FORWARD)
-                            ->getDefaultCPUProcessor();
+            cpu = config
+                      ->getProcessor(xyzName.c_str(), display.c_str(), v.c_str(),
+                                     OCIO::TRANSFORM_DIR_FORWARD)
+                      ->getDefaultCPUProcessor();
         } catch (const OCIO::Exception& e) {
-            fail("OCIO cannot convert " + xyzName + " to display '" + display + "' view '" +
-                 view + "': " + e.what());
+            fail("OCIO cannot convert " + xyzName + " to display '" + display + "' view '" + v +
+                 "': " + e.what());
         }
-        return toDisplay;
+        toDisplay.emplace(v, cpu);
+        return cpu;
     }
 
     static void apply(const OCIO::ConstCPUProcessorRcPtr& cpu, float* rgb, size_t pixelCount) {
@@ -192,7 +196,34 @@ void ColorPipeline::toXyz(const std::string& src, float* rgb, size_t pixelCount)
 }
 
 void ColorPipeline::xyzToDisplay(float* rgb, size_t pixelCount) const {
-    Impl::apply(impl_->processorToDisplay(), rgb, pixelCount);
+    xyzToDisplay(impl_->view, rgb, pixelCount);
 }
+
+void ColorPipeline::xyzToDisplay(const std::string& view, float* rgb, size_t pixelCount) const {
+    Impl::apply(impl_->processorToDisplay(view), rgb, pixelCount);
+}
+
+std::vector<std::string> ColorPipeline::views() const {
+    std::vector<std::string> names;
+    const char* d = impl_->display.c_str();
+    for (int i = 0; i < impl_->config->getNumViews(d); ++i) names.emplace_back(impl_->config->getView(d, i));
+    return names;
+}
+
+std::string ColorPipeline::view(const std::string& name) const {
+    auto lower = [](std::string s) {
+        for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+        return s;
+    };
+    std::string known;
+    for (const std::string& v : views()) {
+        if (lower(v) == lower(name)) return v;
+        known += (known.empty() ? "" : ", ") + v;
+    }
+    throw InputError("--view: '" + name + "': no such view of display '" + impl_->display + "' in " +
+                     impl_->path + " (views: " + known + ")");
+}
+
+const std::string& ColorPipeline::defaultView() const { return impl_->view; }
 
 }  // namespace terrell

@@ -33,9 +33,16 @@ public:
     // In place, interleaved RGB triples: colour space `src` -> XYZ (CIE-XYZ-D65), the inverse of
     // xyzTo (used to compare images in their CIE coordinates). Throws like requireColorspace.
     void toXyz(const std::string& src, float* rgb, size_t pixelCount) const;
-    // In place: XYZ -> the config's sRGB display, default view (display-referred, 0..1 for
-    // the PNG preview; values above 1 are the caller's to clip).
+    // In place: XYZ -> the config's default display through `view` (default: the display's
+    // default view), display-referred, 0..1 for the PNG preview; values above 1 are the
+    // caller's to clip.
     void xyzToDisplay(float* rgb, size_t pixelCount) const;
+    void xyzToDisplay(const std::string& view, float* rgb, size_t pixelCount) const;
+    // The views of the default display, and the config's own name of `name` (any case); throws
+    // InputError "--view: ..." listing them otherwise.
+    std::vector<std::string> views() const;
+    std::string view(const std::string& name) const;
+    const std::string& defaultView() const;
 
 private:
     struct Impl;

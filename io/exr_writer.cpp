@@ -127,7 +127,8 @@ extern "C" void pngError(png_structp png, png_const_charp msg) {
 extern "C" void pngWarning(png_structp, png_const_charp) {}
 
 // Writes 8-bit RGB rows to `fp`; returns false with `err` filled on failure.
-bool pngWriteRows(FILE* fp, int width, int height, png_bytep* rows, PngErrorState* err) {
+bool pngWriteRows(FILE* fp, int width, int height, png_bytep* rows, PngErrorState* err,
+                  const std::map<std::string, std::string>& text) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, pngError, pngWarning);
     if (!png) {
         std::snprintf(err->message, sizeof err->message, "out of memory");
@@ -149,6 +150,15 @@ bool pngWriteRows(FILE* fp, int width, int height, png_bytep* rows, PngErrorStat
                  PNG_FILTER_TYPE_DEFAULT);
     // Tag as sRGB (also writes the matching gAMA and cHRM chunks).
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    std::vector<png_text> chunks;
+    for (const auto& [key, value] : text) {
+        png_text t{};
+        t.compression = PNG_TEXT_COMPRESSION_NONE;
+        t.key = const_cast<char*>(key.c_str());  // libpng copies; keys of 1..79 Latin-1 bytes
+        t.text = const_cast<char*>(value.c_str());
+        chunks.push_back(t);
+    }
+    if (!chunks.empty()) png_set_text(png, info, chunks.data(), int(chunks.size()));
     png_write_info(png, info);
     png_write_image(png, rows);
     png_write_end(png, info);
@@ -248,7 +258,8 @@ void writeExr(const std::string& path, const ExrImage& image) {
     if (!reason.empty()) exrFail(path, reason);
 }
 
-void writePng(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+void writePng(const std::string& path, int width, int height, const std::vector<float>& rgb,
+              const std::map<std::string, std::string>& text) {
     if (width <= 0 || height <= 0) {
         std::ostringstream s;
         s << "invalid size " << width << "x" << height;
@@ -279,7 +290,7 @@ void writePng(const std::string& path, int width, int height, const std::vector<
     FILE* fp = std::fopen(tmp.c_str(), "wb");
     if (!fp) pngFail(path, "cannot create " + tmp + ": " + std::strerror(errno));
     PngErrorState err{};
-    const bool ok = pngWriteRows(fp, width, height, rows.data(), &err);
+    const bool ok = pngWriteRows(fp, width, height, rows.data(), &err, text);
     const bool closed = std::fclose(fp) == 0;
     if (!ok || !closed) {
         const int e = errno;

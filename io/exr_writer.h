@@ -15,6 +15,8 @@ void writeExr(const std::string& path, const ExrImage& image);
 void checkWritable(const std::string& path);
 
 // 8-bit sRGB-encoded (already display-referred) RGB preview; atomic like writeExr.
-void writePng(const std::string& path, int width, int height, const std::vector<float>& rgb);
+// `text` becomes tEXt chunks (keyword, value), e.g. the exposure the preview was made with.
+void writePng(const std::string& path, int width, int height, const std::vector<float>& rgb,
+              const std::map<std::string, std::string>& text = {});
 
 }  // namespace terrell

@@ -1,5 +1,8 @@
 #include "io/image_output.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include "io/exr_writer.h"
 #include "io/spectral_channels.h"
 
@@ -51,8 +54,14 @@ void writeImages(const Film& film, const ColorPipeline& colour, const ImageOutpu
     if (!out.exrPath.empty()) writeExr(out.exrPath, exrImageOf(film, colour, out));
     if (!out.pngPath.empty()) {
         std::vector<float> display = film.xyz();
-        colour.xyzToDisplay(display.data(), size_t(film.width()) * film.height());
-        writePng(out.pngPath, film.width(), film.height(), display);
+        const float scale = float(std::exp2(out.previewExposure));
+        for (float& v : display) v *= scale;
+        const std::string view = out.previewView.empty() ? colour.defaultView() : out.previewView;
+        colour.xyzToDisplay(view, display.data(), size_t(film.width()) * film.height());
+        char ev[32];
+        std::snprintf(ev, sizeof ev, "%+.3f", out.previewExposure);
+        writePng(out.pngPath, film.width(), film.height(), display,
+                 {{"Software", "terrell"}, {"terrell:exposure", ev}, {"terrell:view", view}});
     }
 }
 

@@ -15,6 +15,10 @@ struct ImageOutput {
     std::string pngPath;          // empty: no preview
     std::string colorspace = "Linear Rec.709 (sRGB)";
     bool halfFloat = false;
+    // The PNG preview: XYZ × 2^previewExposure through the display's `previewView` (empty: its
+    // default view); both are written into the PNG's text, never into the EXR's pixels.
+    double previewExposure = 0;
+    std::string previewView;
     std::map<std::string, std::string> strings;  // metadata
     std::map<std::string, double> doubles;
     std::map<std::string, int> ints;

@@ -104,6 +104,8 @@ std::vector<BadInvocation> badInvocations() {
         row("velocity_not_numbers", {"--velocity", "Car=a,b,c"}, {"--velocity", "Car=a,b,c"}),
         row("velocity_no_such_node", {"--velocity", "Nobody=0.1,0,0"}, {"--velocity", "Nobody"}),
         row("colorspace_unknown", {"--colorspace", "Nope"}, {"--colorspace", "Nope", "ACEScg"}),
+        row("view_unknown", {"--view", "Filmic"}, {"--view", "Filmic", "ACES 1.0 - SDR Video"}),
+        row("exposure_not_a_number", {"--exposure", "bright"}, {"--exposure", "bright"}),
         row("colorspace_display", {"--colorspace", "sRGB - Display"},
             {"--colorspace", "sRGB - Display", "not scene-linear", "Linear Rec.709 (sRGB)"}),
         row("ocio_config_missing", {"--ocio-config", "/nonexistent.ocio"},
@@ -276,6 +278,30 @@ TEST(CliRender, PhotometricPointLightOnAWhiteFloor) {
     const double expected = 0.8 / kPi * 54351.0 / (2.0 * 2.0);
     EXPECT_NEAR(img.doubles["terrell:luminancePerY"], 683 * 106.856917, 0.01);
     EXPECT_NEAR(Y * img.doubles["terrell:luminancePerY"], expected, 0.03 * expected);
+}
+
+// The preview's exposure is the preview's: the EXR's pixels are the same at any --exposure, the
+// PNG is brighter, and its text and the EXR's metadata say the EV used.
+TEST(CliRender, ExposureChangesThePreviewNotTheExr) {
+    fs::create_directories(kOut);
+    auto render = [&](const std::string& name, const std::string& ev) {
+        std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", outFile(name + ".exr"),
+                                         "--preview", outFile(name + ".png"), "--width", "8", "--height", "8",
+                                         "--spp", "2", "--exposure", ev};
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        std::ifstream png(outFile(name + ".png"), std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
+    };
+    std::string dark = render("exposure_m2", "-2"), bright = render("exposure_p1", "1");
+    ExrImage a = readExr(outFile("exposure_m2.exr")), b = readExr(outFile("exposure_p1.exr"));
+    for (size_t c = 0; c < a.channels.size(); ++c) EXPECT_EQ(a.channels[c].pixels, b.channels[c].pixels);
+    EXPECT_NEAR(a.doubles["terrell:previewExposure"], -2, 1e-12);
+    EXPECT_NEAR(b.doubles["terrell:previewExposure"], 1, 1e-12);
+    EXPECT_NE(dark.find(std::string("terrell:exposure\0-2.000", 23)), std::string::npos);
+    EXPECT_NE(bright.find(std::string("terrell:exposure\0+1.000", 23)), std::string::npos);
+    EXPECT_NE(bright.find(std::string("terrell:view\0Standard", 21)), std::string::npos);
+    EXPECT_NE(dark, bright);
 }
 
 // Each frame of a motion picture reports its own spectral lookups: in a static scene two frames

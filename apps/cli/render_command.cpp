@@ -20,6 +20,7 @@
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "core/visibility.h"
+#include "io/exposure.h"
 #include "io/exr_writer.h"
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
@@ -38,6 +39,10 @@ const char* const kRenderHelp =
     "output:\n"
     "  -o, --output FILE.exr    EXR to write (default: SCENE's name with .exr, in the current folder)\n"
     "  --preview FILE.png       also write an 8-bit sRGB preview through the OCIO display\n"
+    "  --exposure EV|auto       preview exposure in stops (default auto: the log-average luminance\n"
+    "                           to middle grey 0.18, Reinhard et al. 2002; the EXR is never scaled)\n"
+    "  --view NAME              OCIO view of the preview: Standard (default), 'ACES 1.0 - SDR Video'\n"
+    "                           (filmic), Raw\n"
     "  --half                   store R, G, B as half floats (AOVs stay 32-bit)\n"
     "  --colorspace NAME        scene-linear OCIO colour space of the EXR's RGB, any case (default\n"
     "                           'Linear Rec.709 (sRGB)'; also 'ACEScg', 'ACES2065-1', 'CIE-XYZ-D65')\n"
@@ -113,6 +118,8 @@ struct RenderOptions {
     std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
     AovSet aovs;
     SpectralBins spectral;
+    std::optional<double> exposure;  // EV of the preview; none: automatic (io/exposure.h)
+    std::string view;                // OCIO view of the preview; empty: the display's default
     bool half = false, quiet = false;
     size_t maxMemory = 0;  // bytes
     int width = 0, height = 0, threads = 0, frames = 1;
@@ -145,6 +152,11 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         else if (arg == "--ocio-config") o.ocioConfig = a.value(arg);
         else if (arg == "--aov") o.aovs = AovSet::parse(a.value(arg));
         else if (arg == "--spectral") o.spectral = SpectralBins::parse(arg, a.value(arg));
+        else if (arg == "--exposure") {
+            std::string v = a.value(arg);
+            if (v == "auto") o.exposure.reset();
+            else o.exposure = parseDouble(arg, v);
+        } else if (arg == "--view") o.view = a.value(arg);
         else if (arg == "--width") o.width = parseInt(arg, a.value(arg), 1, 16384);
         else if (arg == "--height") o.height = parseInt(arg, a.value(arg), 1, 16384);
         else if (arg == "--spp") o.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
@@ -302,7 +314,7 @@ ImageOutput outputFor(const RenderContext& c, int frame, const RenderStats& stat
 // kind on one line (stderr, like the progress bar).
 void printSummary(const RenderContext& c, const RenderStats& stats,
                   const std::vector<std::string>& written,
-                  const std::vector<SpectrumLookupStats>& lookups) {
+                  const std::vector<SpectrumLookupStats>& lookups, double previewExposure) {
     const RenderOptions& o = c.o;
     const Scene& scene = c.scene;
     const Model& model = c.model;
@@ -332,6 +344,9 @@ void printSummary(const RenderContext& c, const RenderStats& stats,
     std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M BVH queries/s\n", stats.seconds,
                  stats.cameraSamples / seconds / 1e6, stats.rays / seconds / 1e6);
     std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), o.colorspace.c_str(), o.half ? ", half" : "");
+    if (!o.preview.empty())
+        std::fprintf(stderr, "  preview exposure %+.2f EV%s, view '%s'\n", previewExposure,
+                     o.exposure ? "" : " (auto: log-average luminance to 0.18)", o.view.c_str());
 
     std::vector<std::string> warnings;
     char buf[512];
@@ -410,6 +425,7 @@ int renderCommand(const std::vector<std::string>& argv) {
                                                        : "OpenColorIO config",
                                  [&] { return ColorPipeline(o.ocioConfig); });
     o.colorspace = colour.sceneLinearColorspace(o.colorspace);
+    o.view = o.view.empty() ? colour.defaultView() : colour.view(o.view);
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(o.scene, o.load);
     if (!o.quiet)
@@ -448,6 +464,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     RenderStats total;
     std::vector<std::string> written;
     std::map<std::string, SpectrumLookupStats> lookupTotals;  // over all frames, for the summary
+    double previewExposure = 0;
     for (int k = 0; k < o.frames; ++k) {
         double time = o.time + k * o.frameDt;
         Camera camera(camDesc, o.width, o.height, time);
@@ -469,7 +486,14 @@ int renderCommand(const std::vector<std::string>& argv) {
             t.lookups += s.lookups;
             t.outside += s.outside;
         }
+        // One exposure for a whole motion picture: the first frame's, so frames do not flicker.
+        if (k == 0) previewExposure = o.exposure ? *o.exposure : autoExposure(film.xyz());
         ImageOutput out = outputFor(context, k, stats, time, lookups);
+        out.previewExposure = previewExposure;
+        out.previewView = o.view;
+        out.doubles["terrell:previewExposure"] = previewExposure;
+        out.ints["terrell:previewExposureAuto"] = o.exposure ? 0 : 1;
+        out.strings["terrell:previewView"] = o.view;
         writeImages(film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
@@ -488,7 +512,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     }
     std::vector<SpectrumLookupStats> lookups;
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
-    if (!o.quiet) printSummary(context, total, written, lookups);
+    if (!o.quiet) printSummary(context, total, written, lookups, previewExposure);
     if (total.cancelled) {
         if (o.quiet)
             std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",
