@@ -57,7 +57,7 @@ Vec3 Material::shadingNormal(const ShadingGeometry& g) const {
     Vec3 tangent = g.dpdu - n * dot(n, g.dpdu);
     if (lengthSquared(tangent) == 0) return n;
     tangent = normalize(tangent);
-    Vec3 bitangent = cross(n, tangent);
+    Vec3 bitangent = cross(n, tangent) * g.bitangentSign;
     double s = desc_.normalScale;
     Vec3 m = tangent * ((2 * t[0] - 1) * s) + bitangent * ((2 * t[1] - 1) * s) + n * (2 * t[2] - 1);
     if (lengthSquared(m) == 0) return n;

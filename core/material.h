@@ -14,6 +14,10 @@ struct ShadingGeometry {
     Vec3 ng;      // geometric normal (winding order), unit
     Vec3 ns;      // interpolated shading normal, unit, same side as ng
     Vec3 dpdu;    // tangent along increasing u (for normal maps), may be zero
+    // glTF's handedness of the tangent frame, bitangent = cross(ns, tangent) · sign: the
+    // TANGENT attribute's w, or from the uv parametrisation when there is none (−1 where the
+    // uvs are mirrored), so normal maps stay right on mirrored uvs.
+    double bitangentSign = 1;
     Vec2 uv;
 };
 

@@ -48,12 +48,19 @@ ShadingGeometry restGeometry(const Scene& scene, const RestMesh& m, int prim, do
         if (!m.tangents.empty()) {
             g.dpdu = attribute3(m.tangents, i0, 4) * b0 + attribute3(m.tangents, i1, 4) * b1 +
                      attribute3(m.tangents, i2, 4) * b2;
+            g.bitangentSign = m.tangents[4 * i0 + 3] < 0 ? -1.0 : 1.0;
         } else {
-            // dp/du from the uv parametrisation of the triangle.
+            // dp/du and dp/dv from the uv parametrisation of the triangle. glTF's v runs down the
+            // image, so an unmirrored mapping has dp/dv against cross(n, dp/du); where it runs
+            // with it the uvs are mirrored.
             Vec3 p0 = m.vertex(i0), p1 = m.vertex(i1), p2 = m.vertex(i2);
             double du1 = u1 - u0, dv1 = v1 - v0, du2 = u2 - u0, dv2 = v2 - v0;
             double det = du1 * dv2 - dv1 * du2;
-            if (det != 0) g.dpdu = ((p1 - p0) * dv2 - (p2 - p0) * dv1) / det;
+            if (det != 0) {
+                g.dpdu = ((p1 - p0) * dv2 - (p2 - p0) * dv1) / det;
+                Vec3 dpdv = ((p2 - p0) * du1 - (p1 - p0) * du2) / det;
+                if (dot(cross(g.ns, g.dpdu), dpdv) > 0) g.bitangentSign = -1;
+            }
         }
     }
     g.ns = scene.materialOf(m).shadingNormal(g);

@@ -304,6 +304,20 @@ TEST(CliRender, ExposureChangesThePreviewNotTheExr) {
     EXPECT_NE(dark, bright);
 }
 
+// An orthographic camera's image has the aspect of its half extents: loader_hierarchy's
+// OrthoCam has xmag 2, ymag 1, so 64 wide is 32 high.
+TEST(CliRender, OrthographicCameraAspectFromItsMagnification) {
+    fs::create_directories(kOut);
+    const std::string exr = outFile("ortho_aspect.exr");
+    std::vector<std::string> args = {"render", kData + "/loader_hierarchy.gltf", "-o", exr, "--camera",
+                                     "OrthoCam", "--width", "64", "--spp", "1", "-q"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    ExrImage img = readExr(exr);
+    EXPECT_EQ(img.width, 64);
+    EXPECT_EQ(img.height, 32);
+}
+
 // Each frame of a motion picture reports its own spectral lookups: in a static scene two frames
 // make the same lookups, so their counts must be equal (not the second twice the first).
 TEST(CliRender, EachFrameCountsItsOwnLookups) {

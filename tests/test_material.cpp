@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "core/material.h"
+#include "core/rest_frame_hit.h"
+#include "core/scene.h"
 
 using namespace terrell;
 
@@ -32,4 +34,50 @@ TEST(Material, TexturedEmissionCountsLookupsOutsideItsData) {
             EXPECT_EQ(s.outside, 2u);
         }
     EXPECT_TRUE(found);
+}
+
+namespace {
+
+// A unit quad z = 0 facing +z with uvs mapping the image upright (glTF: v runs down the image)
+// or mirrored left-right, a uniform normal map that tilts the normal towards the image's top,
+// with or without a TANGENT attribute. The shading normal at the centre.
+Vec3 mappedNormal(bool mirrored, bool tangents) {
+    TextureDesc tex;
+    tex.name = "tilt.png";
+    tex.width = tex.height = 1;
+    tex.channels = 3;
+    tex.texels = {0.5f, 0.75f, 1.0f};  // tangent space (0, 0.5, 1): towards +bitangent
+    SceneDesc d;
+    d.textures.push_back(tex);
+    MaterialDesc m;
+    m.bsdf = BsdfKind::Lambert;
+    m.normalTexture.texture = 0;
+    d.materials.push_back(m);
+    MeshDesc q;
+    q.material = 0;
+    q.positions = {0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0};  // top-left, bottom-left, bottom-right, top-right
+    q.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    q.uvs = mirrored ? std::vector<float>{1, 0, 1, 1, 0, 1, 0, 0} : std::vector<float>{0, 0, 0, 1, 1, 1, 1, 0};
+    if (tangents) {  // MikkTSpace: dp/du and the handedness that keeps the bitangent image-up
+        float tx = mirrored ? -1 : 1, w = mirrored ? -1 : 1;
+        q.tangents = {tx, 0, 0, w, tx, 0, 0, w, tx, 0, 0, w, tx, 0, 0, w};
+    }
+    q.indices = {0, 1, 2, 0, 2, 3};
+    d.meshes.push_back(q);
+    Scene scene(std::move(d));
+    return restGeometry(scene, scene.meshes()[0], 0, 0.5, 0.25).ns;
+}
+
+}  // namespace
+
+// glTF's bitangent is cross(normal, tangent) · w: on mirrored uvs the handedness flips, so a
+// normal map that tilts towards the top of its image tilts the surface up (+y) either way, with
+// tangents from the file or from the uvs.
+TEST(Material, NormalMapsKeepTheirHandednessOnMirroredUvs) {
+    for (bool tangents : {false, true})
+        for (bool mirrored : {false, true}) {
+            Vec3 n = mappedNormal(mirrored, tangents);
+            EXPECT_GT(n.y, 0.3) << "mirrored " << mirrored << " tangents " << tangents;
+            EXPECT_NEAR(n.x, 0, 1e-6);
+        }
 }

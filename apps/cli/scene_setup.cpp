@@ -38,7 +38,11 @@ CameraDesc chooseCamera(const SceneDesc& scene, const std::string& name, bool qu
 }
 
 void resolveResolution(const CameraDesc& camera, int* width, int* height) {
-    double aspect = camera.aspectRatio > 0 ? camera.aspectRatio : 4.0 / 3.0;
+    // glTF: a perspective camera may state its aspect ratio; an orthographic one states its
+    // half extents, whose ratio is its aspect.
+    double aspect = !camera.perspective ? camera.xmag / camera.ymag
+                    : camera.aspectRatio > 0 ? camera.aspectRatio
+                                             : 4.0 / 3.0;
     if (*width <= 0 && *height <= 0) *width = 640;
     if (*width <= 0) *width = std::max(1, int(std::lround(*height * aspect)));
     if (*height <= 0) *height = std::max(1, int(std::lround(*width / aspect)));

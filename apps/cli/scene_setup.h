@@ -10,7 +10,8 @@ namespace terrell::cli {
 // frames the scene's bounds from +z (said in a note on stderr unless quiet).
 CameraDesc chooseCamera(const SceneDesc& scene, const std::string& name, bool quiet);
 
-// Missing width/height follow the camera's aspect ratio (default 640 wide, 4:3).
+// Missing width/height follow the camera's aspect ratio (a perspective camera's aspectRatio,
+// an orthographic camera's xmag/ymag, else 4:3; default 640 wide).
 void resolveResolution(const CameraDesc& camera, int* width, int* height);
 
 }  // namespace terrell::cli
