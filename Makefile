@@ -5,7 +5,7 @@ FUZZ_BUILD  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
-         libopencolorio-dev libtinygltf-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev
+         libopencolorio-dev libtinygltf-dev nlohmann-json3-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev
 # What the test suite needs beyond building: the study charts' matplotlib (Debian's python3).
 TEST_DEBS := python3-matplotlib python3-numpy
 FUZZ_DEBS := clang libclang-rt-14-dev

@@ -28,6 +28,7 @@
 #include "io/gltf/images.h"
 #include "io/gltf/materials.h"
 #include "io/gltf/scene_walk.h"
+#include "io/gltf/schema.h"
 #include "io/messages.h"
 #include "io/one_line.h"
 #include "io/scene_folder.h"
@@ -122,6 +123,7 @@ void load(const std::string& path, const LoadOptions& options, SceneDesc& out) {
     const gltf::SceneFile file = gltf::readSceneFile(path, content);
     parseContainer(path, file, folder, content, model, out);
     checkExtensions(model, diag);
+    gltf::warnUnknownProperties(file, diag);
 
     ExtrasParser extras(diag, folder, &content);
     gltf::LoadContext cx{model, options, diag, extras, out};

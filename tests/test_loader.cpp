@@ -234,6 +234,28 @@ TEST(Loader, AnchorBelongsToTheBodyWithASceneDefault) {
     EXPECT_NE(m.find("\"later\""), std::string::npos) << m;
 }
 
+// A property glTF does not define is a warning naming its JSON path and the property meant,
+// not a silent loss: "roughness" for roughnessFactor, "yFov" for yfov.
+TEST(Loader, UnknownGltfPropertiesAreWarningsWithTheOneMeant) {
+    namespace fs = std::filesystem;
+    const std::string path = triangleScene("typos.gltf", R"([{"name":"Body","mesh":0,"translate":[0,0,1]}])", "[0]");
+    // Add a material with a typo by rewriting the file's JSON text.
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text.insert(text.rfind('}'), R"(,"materials":[{"name":"Paint","pbrMetallicRoughness":{"roughness":0.3}}])");
+    std::ofstream(path) << text;
+    SceneDesc d = loadGltf(path);
+    auto has = [&](const std::string& a, const std::string& b) {
+        for (const auto& w : d.warnings)
+            if (w.find(a) != std::string::npos && w.find(b) != std::string::npos) return true;
+        return false;
+    };
+    EXPECT_TRUE(has("materials[0](Paint).pbrMetallicRoughness.roughness", "\"roughnessFactor\""));
+    EXPECT_TRUE(has("nodes[0](Body).translate", "\"translation\""));
+    for (const auto& w : d.warnings) EXPECT_EQ(w.find("extras"), std::string::npos) << w;
+}
+
 // Resolving an apparent anchor solves p0 = q − β (t_c − |q − c|) and moves the whole body,
 // its parts with it; bodies anchored at t = 0 and bodies at rest stay where they are.
 TEST(Loader, ApparentAnchorsMoveTheBodyToItsPivotAtTimeZero) {

@@ -26,7 +26,9 @@ add_executable(fuzz_loader
   ${CMAKE_SOURCE_DIR}/io/messages.cpp
   ${CMAKE_SOURCE_DIR}/io/scene_folder.cpp
   ${CMAKE_SOURCE_DIR}/core/scene_desc.cpp
+  ${CMAKE_SOURCE_DIR}/core/lorentz.cpp
   ${CMAKE_SOURCE_DIR}/spectral/cie.cpp
+  ${CMAKE_SOURCE_DIR}/spectral/photometry.cpp
   ${CMAKE_SOURCE_DIR}/spectral/rgb2spec.cpp
   ${CMAKE_SOURCE_DIR}/spectral/rgb_sampled.cpp
   ${CMAKE_SOURCE_DIR}/spectral/spectrum.cpp
