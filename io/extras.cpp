@@ -45,6 +45,10 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
     const bool ior = role == SpectrumRole::Unitless;
     if (v.isNumber()) {
         double x = number(v, path, 0.0, std::numeric_limits<double>::infinity(), ior);
+        if (role == SpectrumRole::Reflectance && x > 1) {
+            d_.warn(path, fmtNum(x) + ": reflectance above 1 clamped to 1");
+            x = 1;
+        }
         return Spectrum::constant(x);
     }
     if (v.isString() && ior) {
@@ -143,7 +147,15 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
             d_.fail(kp, toJson(x) + ": " + e.what());
         }
     }
-    return scale == 1.0 ? s : s.scaled(scale);
+    if (scale != 1.0) s = s.scaled(scale);
+    // A reflectance above 1 creates energy: held to 1 whatever its form (rgb channels already
+    // are), as for a number.
+    if (role == SpectrumRole::Reflectance && s.maxValue() > 1 + 1e-12) {
+        d_.warn(path, toJson(v) + ": reflectance above 1 (up to " + fmtNum(s.maxValue()) +
+                          ") clamped to 1");
+        s = s.clampedTo(1.0);
+    }
+    return s;
 }
 
 Vec3 ExtrasParser::velocity(const JsonValue& v, const std::string& path) const {

@@ -394,6 +394,13 @@ Spectrum Spectrum::sellmeierBK7() {
 Spectrum Spectrum::scaled(double s) const {
     Spectrum r = *this;
     r.scale_ *= s;
+    if (std::isfinite(r.ceiling_)) r.ceiling_ *= s;
+    return r;
+}
+
+Spectrum Spectrum::clampedTo(double ceiling) const {
+    Spectrum r = *this;
+    r.ceiling_ = std::min(r.ceiling_, ceiling);
     return r;
 }
 
@@ -405,7 +412,7 @@ double Spectrum::operator()(double lambda) const {
         impl_->lookups.fetch_add(1, std::memory_order_relaxed);
         if (outside) impl_->outside.fetch_add(1, std::memory_order_relaxed);
     }
-    return v * scale_;
+    return std::min(v * scale_, ceiling_);
 }
 
 SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
@@ -453,6 +460,8 @@ SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
         im.lookups.fetch_add(static_cast<unsigned long long>(n), std::memory_order_relaxed);
         if (outside) im.outside.fetch_add(static_cast<unsigned long long>(outside), std::memory_order_relaxed);
     }
+    if (ceiling_ < std::numeric_limits<double>::infinity())
+        for (int i = 0; i < n; ++i) out[i] = std::min(out[i], ceiling_);
     return out;
 }
 
@@ -505,7 +514,7 @@ double Spectrum::maxValue() const {
     case SpectrumKind::Table: hi = im.table->maxValue; lo = im.table->minValue; break;
     case SpectrumKind::Sellmeier: hi = sellmeierBk7(kBk7Min); lo = sellmeierBk7(kBk7Max); break;
     }
-    return scale_ >= 0 ? scale_ * hi : scale_ * lo;
+    return std::min(scale_ >= 0 ? scale_ * hi : scale_ * lo, ceiling_);
 }
 
 double Spectrum::luminance() const {
@@ -513,7 +522,8 @@ double Spectrum::luminance() const {
     double sum = 0;
     for (int l = int(kLambdaMin); l <= int(kLambdaMax); ++l) {
         bool outside;
-        sum += impl_->eval(l, outside) * cie::yBar(l);
+        double v = impl_->eval(l, outside);
+        sum += (std::isfinite(ceiling_) ? std::min(v * scale_, ceiling_) / scale_ : v) * cie::yBar(l);
     }
     return scale_ * sum / cie::yIntegral();
 }

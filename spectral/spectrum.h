@@ -6,6 +6,7 @@
 // data; every lookup outside is counted so the render can report extrapolation.
 #pragma once
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ public:
     static Spectrum sellmeierBK7();
 
     Spectrum scaled(double s) const;
+    // The spectrum, but nowhere above `ceiling` (a reflectance held to 1: above it a surface
+    // would create energy). Applies after scaled().
+    Spectrum clampedTo(double ceiling) const;
 
     double operator()(double lambda) const;  // counts out-of-range lookups
     SampledSpectrum sample(const SampledWavelengths& lambdas) const;
@@ -78,6 +82,7 @@ private:
     struct Impl;
     std::shared_ptr<const Impl> impl_;
     double scale_ = 1.0;
+    double ceiling_ = std::numeric_limits<double>::infinity();
 };
 
 // Stats of every counting spectrum (see stats()) still alive that saw at least one lookup

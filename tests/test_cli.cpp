@@ -102,7 +102,8 @@ std::vector<BadInvocation> badInvocations() {
         row("velocity_no_equals", {"--velocity", "Car"}, {"--velocity", "Car"}),
         row("velocity_two_numbers", {"--velocity", "Car=0.1,0.2"}, {"--velocity", "Car=0.1,0.2"}),
         row("velocity_not_numbers", {"--velocity", "Car=a,b,c"}, {"--velocity", "Car=a,b,c"}),
-        row("velocity_no_such_node", {"--velocity", "Nobody=0.1,0,0"}, {"--velocity", "Nobody"}),
+        row("velocity_no_such_node", {"--velocity", "Nobody=0.1,0,0"},
+            {"--velocity", "Nobody", "nodes:", "\"Sphere\""}),
         row("colorspace_unknown", {"--colorspace", "Nope"}, {"--colorspace", "Nope", "ACEScg"}),
         row("view_unknown", {"--view", "Filmic"}, {"--view", "Filmic", "ACES 1.0 - SDR Video"}),
         row("exposure_not_a_number", {"--exposure", "bright"}, {"--exposure", "bright"}),
@@ -316,6 +317,22 @@ TEST(CliRender, OrthographicCameraAspectFromItsMagnification) {
     ExrImage img = readExr(exr);
     EXPECT_EQ(img.width, 64);
     EXPECT_EQ(img.height, 32);
+}
+
+// A scene in which nothing can emit renders black: said before rendering, not after.
+TEST(CliRender, NothingEmitsIsAWarning) {
+    fs::create_directories(kOut);
+    const std::string gltf = outFile("dark.gltf");
+    std::ofstream(gltf) << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+"nodes":[{"mesh":0,"extensions":{}}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"bufferViews":[{"buffer":0,"byteLength":36}],
+"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
+    std::vector<std::string> args = {"render", gltf, "-o", outFile("dark.exr"), "--width", "8", "--spp", "1"};
+    RunResult r = runCli(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find("warning: nothing in"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("extensions.KHR_lights_punctual.light"), std::string::npos) << r.err;
 }
 
 // Each frame of a motion picture reports its own spectral lookups: in a static scene two frames

@@ -288,3 +288,34 @@ TEST_F(Extras, VelocityMustBeThreeFiniteNumbers) {
 
 }  // namespace
 }  // namespace terrell
+
+namespace terrell {
+namespace {
+
+// A reflectance above 1 would create energy: every form of it is held to 1 with a warning
+// naming the path, as an rgb reflectance above 1 always was; an emission is not.
+TEST_F(Extras, ReflectancesAboveOneAreClampedWithAWarning) {
+    Spectrum two = parser.spectrum(num(2.0), "materials[0].extras.terrell.reflectance",
+                                   SpectrumRole::Reflectance);
+    EXPECT_EQ(two(500.0), 1.0);
+    Spectrum table = parser.spectrum(
+        obj({{"table", arr({arr({num(400), num(0.5)}), arr({num(700), num(1.5)})})}}),
+        "materials[1].extras.terrell.reflectance", SpectrumRole::Reflectance);
+    EXPECT_NEAR(table(400.0), 0.5, 1e-12);
+    EXPECT_EQ(table(700.0), 1.0);
+    EXPECT_NEAR(table(500.0), 0.5 + (1.5 - 0.5) / 3, 1e-12);  // interpolated, below 1: untouched
+    Spectrum scaled = parser.spectrum(obj({{"rgb", arr({num(0.5), num(0.5), num(0.5)})}, {"scale", num(3)}}),
+                                      "materials[2].extras.terrell.reflectance", SpectrumRole::Reflectance);
+    EXPECT_EQ(scaled(550.0), 1.0);
+    ASSERT_EQ(warnings.size(), 3u);
+    EXPECT_NE(warnings[0].find("materials[0].extras.terrell.reflectance"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("clamped to 1"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[1].find("up to 1.5"), std::string::npos) << warnings[1];
+    Spectrum emission = parser.spectrum(num(2.0), "materials[3].extras.terrell.emission",
+                                        SpectrumRole::Emission);
+    EXPECT_EQ(emission(500.0), 2.0);
+    EXPECT_EQ(warnings.size(), 3u);
+}
+
+}  // namespace
+}  // namespace terrell

@@ -256,6 +256,19 @@ TEST(Loader, UnknownGltfPropertiesAreWarningsWithTheOneMeant) {
     for (const auto& w : d.warnings) EXPECT_EQ(w.find("extras"), std::string::npos) << w;
 }
 
+// A velocity put in the material-style extras.terrell of a node is not lost without a word:
+// the warning says where it goes.
+TEST(Loader, VelocityUnderExtrasTerrellSaysWhereItGoes) {
+    SceneDesc d = loadGltf(triangleScene(
+        "velocity_misplaced.gltf", R"([{"name":"Car","mesh":0,"extras":{"terrell":{"velocity":[0.5,0,0]}}}])", "[0]"));
+    EXPECT_EQ(d.meshes[0].velocity.x, 0.0);
+    bool said = false;
+    for (const auto& w : d.warnings)
+        said = said || (w.find("nodes[0](Car).extras.terrell.velocity") != std::string::npos &&
+                        w.find("extras.velocity") != std::string::npos);
+    EXPECT_TRUE(said);
+}
+
 // Resolving an apparent anchor solves p0 = q − β (t_c − |q − c|) and moves the whole body,
 // its parts with it; bodies anchored at t = 0 and bodies at rest stay where they are.
 TEST(Loader, ApparentAnchorsMoveTheBodyToItsPivotAtTimeZero) {

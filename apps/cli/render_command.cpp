@@ -452,6 +452,12 @@ int renderCommand(const std::vector<std::string>& argv) {
     const Model& model = *modelPtr;
     double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const RenderContext context{o, scene, model, camDesc, colour.configPath(), atRest, buildSeconds};
+    if (scene.lights().empty() && !o.quiet)
+        std::fprintf(stderr,
+                     "terrell: warning: nothing in %s emits light (no KHR_lights_punctual light, no "
+                     "emissive material, no environment): the image will be black; a light belongs "
+                     "on a node as extensions.KHR_lights_punctual.light\n",
+                     o.scene.c_str());
     if (const SnapshotParameters* q = model.visibility->snapshots(); q && q->capped && !o.quiet)
         std::fprintf(stderr,
                      "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "

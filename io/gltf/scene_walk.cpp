@@ -125,6 +125,9 @@ bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
                 own = true;
             } else if (kv.first == "anchor") {
                 *anchor = parseAnchor(kv.second, np + ".extras.anchor");
+            } else if (kv.first == "terrell" && kv.second.isObject() && kv.second.has("velocity")) {
+                warn(np + ".extras.terrell.velocity",
+                     "ignored: a node's velocity goes in extras.velocity ([bx, by, bz], units of c)");
             } else {
                 warn(np + ".extras." + kv.first, "unknown key, ignored");
             }
@@ -590,7 +593,15 @@ void checkVelocityOverrides(const LoadContext& cx) {
         if (!(dot(b, b) < 1.0)) cx.diag.fail(op, vecJson(b) + ": |beta| must be < 1");
         bool found = false;
         for (const auto& n : cx.model.nodes) found = found || (!o.first.empty() && n.name == o.first);
-        if (!found) cx.diag.fail(op, quoted(o.first) + ": no node of that name");
+        if (!found) {
+            std::string names;
+            int listed = 0;
+            for (const auto& n : cx.model.nodes)
+                if (!n.name.empty() && listed++ < 24) names += (names.empty() ? "" : ", ") + quoted(n.name);
+            if (listed > 24) names += ", ...";
+            cx.diag.fail(op, quoted(o.first) + ": no node of that name (nodes: " +
+                                 (names.empty() ? std::string("none named") : names) + ")");
+        }
     }
 }
 
