@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 namespace terrell {
 
@@ -25,6 +27,12 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                    const RenderSettings& settings, Film& film, const ProgressCallback& progress,
                    const std::atomic<bool>* cancel) {
     auto start = std::chrono::steady_clock::now();
+    const int first = settings.firstSample;
+    const int end = settings.sampleCount > 0 ? first + settings.sampleCount : settings.spp;
+    if (first < 0 || settings.sampleCount < 0 || first >= end || end > settings.spp)
+        throw std::invalid_argument("render: samples [" + std::to_string(first) + ", " +
+                                    std::to_string(end) + ") not within [0, " +
+                                    std::to_string(settings.spp) + ")");
     PathIntegrator integrator(scene, model, settings.integrator);
     const bool snapshot = model.visibility->snapshots() != nullptr;
     const int w = film.width(), h = film.height();
@@ -35,9 +43,9 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
 
     // Passes of 1, 1, 2, 4, ... samples (at most 32): early feedback, cheap interruption.
     std::vector<int> passes;
-    for (int done = 0, size = 1; done < settings.spp; done += passes.back()) {
-        passes.push_back(std::min(size, settings.spp - done));
-        if (done > 0) size = std::min(size * 2, 32);
+    for (int done = first, size = 1; done < end; done += passes.back()) {
+        passes.push_back(std::min(size, end - done));
+        if (done > first) size = std::min(size * 2, 32);
     }
     std::atomic<long> tilesDone{0};
     const long totalTiles = long(tiles) * long(passes.size());
@@ -48,10 +56,10 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
     // what they received, so the image stays valid with fewer samples.
     // The time limit never cuts the first pass, so a timed render is always a whole image.
     std::atomic<bool> outOfTime{false};
-    int firstSample = 0;
+    int passStart = first;
     auto stopped = [&]() {
         if (cancel && cancel->load()) return true;
-        if (settings.timeLimit > 0 && firstSample > 0 && !outOfTime.load() &&
+        if (settings.timeLimit > 0 && passStart > first && !outOfTime.load() &&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
                 settings.timeLimit)
             outOfTime = true;
@@ -67,7 +75,7 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                 for (int y = y0; y < std::min(y0 + kTile, h); ++y)
                     for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
                         uint64_t pixel = uint64_t(y) * w + x;
-                        for (int s = firstSample; s < firstSample + passSpp; ++s) {
+                        for (int s = passStart; s < passStart + passSpp; ++s) {
                             Sampler sampler(settings.seed, pixel, uint64_t(s));
                             // The hero wavelength is stratified over the pixel's samples: with
                             // the n companions that makes n·spp strata of the visible range,
@@ -76,10 +84,10 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                             SampledWavelengths lambda =
                                 SampledWavelengths::sampleVisible(uLambda, settings.wavelengths);
                             double px = x + sampler.get1D(), py = y + sampler.get1D();
-                            // Snapshot statistics from each pixel's first sample: the
-                            // share of pixels with holes or smear (physics.md 5).
+                            // Snapshot statistics from each pixel's first sample of the
+                            // range: the share of pixels with holes or smear (physics.md 5).
                             SnapshotCoverage cover;
-                            SnapshotCoverage* coverage = snapshot && s == 0 ? &cover : nullptr;
+                            SnapshotCoverage* coverage = snapshot && s == first ? &cover : nullptr;
                             PathSample ps = integrator.trace(camera.generateRay(px, py), lambda,
                                                              sampler, coverage);
                             if (coverage) {
@@ -108,8 +116,8 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
             }
         });
         if (stopped()) break;
-        firstSample += passSpp;
-        stats.sppCompleted = firstSample;
+        passStart += passSpp;
+        stats.sppCompleted = passStart - first;
     }
     for (const Counters& c : counters) {
         stats.cameraSamples += c.samples;

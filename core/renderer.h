@@ -12,7 +12,12 @@
 namespace terrell {
 
 struct RenderSettings {
-    int spp = 16;
+    int spp = 16;  // the pixel's sample sequence: what the sampler's indexing is laid out for
+    // The samples [firstSample, firstSample + sampleCount) of it are rendered (sampleCount 0:
+    // up to spp), so a render can be split by sample range and the parts merged, and a prefix
+    // of a longer render is the same image as a render stopped early.
+    int firstSample = 0;
+    int sampleCount = 0;
     double timeLimit = 0;  // seconds; 0 = none. The render stops between tiles when it is up.
     int wavelengths = 4;
     uint64_t seed = 0;
@@ -21,7 +26,7 @@ struct RenderSettings {
 
 struct RenderStats {
     double seconds = 0;
-    int sppCompleted = 0;          // passes finished for every pixel
+    int sppCompleted = 0;          // samples of the range finished for every pixel
     uint64_t cameraSamples = 0;
     uint64_t rays = 0;             // BVH queries, primary + secondary + shadow, per group
     uint64_t nonFiniteSamples = 0; // NaN/Inf estimates: counted, written as zero
@@ -35,6 +40,7 @@ struct RenderStats {
 using ProgressCallback = std::function<void(double fraction)>;
 
 // Renders `scene` under `model` (built once for the scene, shared by every frame).
+// std::invalid_argument when the sample range is not within [0, spp).
 RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                    const RenderSettings& settings, Film& film,
                    const ProgressCallback& progress = {},

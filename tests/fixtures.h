@@ -76,22 +76,27 @@ struct Rendered {
 // The camera events of rays starting at `camera` at time t.
 inline ViewRange viewAt(const Vec3& camera, double t = 0) { return {camera, 0, t, t}; }
 
-inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
-                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true,
-                            const ModelSettings& modelSettings = {}) {
+inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
+                            const RenderSettings& settings, const ModelSettings& modelSettings = {}) {
     Scene scene(std::move(desc));
     Camera camera(cam, w, h, 0.0);
     Model model(scene, modelSettings, viewOf(camera));
     AovSet aovs;
     aovs.alpha = true;
     Film film(w, h, aovs);
+    render(scene, model, camera, settings, film);
+    return {film.xyz(), film.alpha(), w, h};
+}
+
+inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
+                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true,
+                            const ModelSettings& modelSettings = {}) {
     RenderSettings s;
     s.spp = spp;
     s.seed = seed;
     s.integrator.maxDepth = maxDepth;
     s.integrator.lightSampling = lightSampling;
-    render(scene, model, camera, s, film);
-    return {film.xyz(), film.alpha(), w, h};
+    return renderScene(std::move(desc), cam, w, h, s, modelSettings);
 }
 
 }  // namespace terrell::test

@@ -199,3 +199,29 @@ TEST(Render, DegenerateTrianglesAreHarmless) {
     Rendered r = renderScene(std::move(d), lookAt(Vec3(0, -2, 3), Vec3(), Vec3(0, 0, 1), 0.8), 16, 16, 8);
     for (float v : r.xyz) ASSERT_TRUE(std::isfinite(v));
 }
+
+// Sample i of a pixel does not depend on which other samples a render draws: the ranges
+// [0, 5) and [5, 16) of a 64-spp render, merged by their sample counts, are the range [0, 16).
+TEST(Render, SampleRangesMergeIntoTheWholeRange) {
+    SceneDesc d = furnace(BsdfKind::Gltf, 0.7, true);
+    d.materials[0].metallic = 0.3;
+    d.materials[0].roughness = 0.4;
+    auto range = [&](int first, int count) {
+        RenderSettings s;
+        s.spp = 64;
+        s.firstSample = first;
+        s.sampleCount = count;
+        s.seed = 7;
+        return renderScene(d, furnaceCamera(), 24, 16, s).xyz;
+    };
+    std::vector<float> a = range(0, 5), b = range(5, 11), whole = range(0, 16);
+    for (size_t i = 0; i < whole.size(); ++i) {
+        double merged = (5.0 * a[i] + 11.0 * b[i]) / 16.0;
+        ASSERT_NEAR(merged, whole[i], 1e-5 * (1 + std::abs(whole[i]))) << "value " << i;
+    }
+    RenderSettings bad;
+    bad.spp = 16;
+    bad.firstSample = 10;
+    bad.sampleCount = 7;
+    EXPECT_THROW(renderScene(d, furnaceCamera(), 4, 4, bad), std::invalid_argument);
+}
