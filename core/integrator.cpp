@@ -43,6 +43,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     double pathLength = 0;  // S, the world light path so far (snapshot acceptance)
 
     for (int depth = 0;; ++depth) {
+        sampler.startBounce(depth);
         ConeHit found;
         out.rays += int(scene_.groups().size());
         if (!visibility_.intersect(ray, &found, std::numeric_limits<double>::infinity(),
@@ -79,10 +80,11 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         // Step 3: sample a direction and leave the body's frame. A delta lobe reflects the
         // arriving wavelengths, which differ from the body's own only under the paper's rule.
-        double uc = sampler.get1D(), u1 = sampler.get1D(), u2 = sampler.get1D();
-        auto bs = bsdf.sample(woLocal, uc, u1, u2);
+        double uc = sampler.get1D(Sampler::Bounce::Lobe);
+        Vec2 u = sampler.get2D(Sampler::Bounce::Direction);
+        auto bs = bsdf.sample(woLocal, uc, u.x, u.y);
         if (bs && bs->delta && p.reemission != 1.0)
-            bs = mat.bsdf(p.geometry, p.received, cameraLambda).sample(woLocal, uc, u1, u2);
+            bs = mat.bsdf(p.geometry, p.received, cameraLambda).sample(woLocal, uc, u.x, u.y);
         if (!bs || bs->pdf <= 0 || bs->f.isBlack()) break;
         Vec3 wi = frame.toWorld(bs->wi);
         beta *= bs->f * (std::abs(dot(wi, p.geometry.ns)) / bs->pdf);
@@ -99,7 +101,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         if (depth + 1 >= settings_.rouletteDepth) {
             double q = std::max(0.05, 1 - beta.maxValue());
-            if (sampler.get1D() < q) break;
+            if (sampler.get1D(Sampler::Bounce::Roulette) < q) break;
             beta *= 1 / (1 - q);
         }
     }
@@ -131,7 +133,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
 SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& bsdf,
                                                   const Frame& frame, Sampler& sampler,
                                                   int& rays) const {
-    double u = sampler.get1D();
+    double u = sampler.get1D(Sampler::Bounce::LightChoice);
     if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     size_t i = lights_.sample(u);
     double pick = lights_.probability(i);
@@ -190,7 +192,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     const RestFrameHit& h = v.hit;
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
-    double u1 = sampler.get1D(), u2 = sampler.get1D();
+    Vec2 u = sampler.get2D(Sampler::Bounce::LightPosition);
     const RestMesh& m = scene_.meshes()[tl.mesh];
     const Material& mat = scene_.materialOf(m);
     // Emitters are sampled in their rest frame, where they are static: a moving one only on
@@ -198,7 +200,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     const Boost& emitterFrame = scene_.groups()[m.group].boost();
     uint32_t i0 = m.indices[3 * tl.prim], i1 = m.indices[3 * tl.prim + 1],
              i2 = m.indices[3 * tl.prim + 2];
-    double su = std::sqrt(u1), b0 = 1 - su, b1 = u2 * su, b2 = 1 - b0 - b1;
+    double su = std::sqrt(u.x), b0 = 1 - su, b1 = u.y * su, b2 = 1 - b0 - b1;
     Vec3 y = m.vertex(i0) * b0 + m.vertex(i1) * b1 + m.vertex(i2) * b2;
     Vec3 ny = triangleNormal(m, tl.prim);
     Vec3 x = m.group == h.group ? h.pBvh : emitterFrame.toRest(h.event).x;
@@ -246,11 +248,11 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, const Bsd
                                                       int& rays) const {
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
-    double u1 = sampler.get1D(), u2 = sampler.get1D();
+    Vec2 u = sampler.get2D(Sampler::Bounce::LightPosition);
     // Cosine-weighted about the normal on the viewer's side, in the shading frame: the pdf
     // there is known whatever the aberration of the sky.
     Vec3 nSide = viewerSideNormal(p);
-    Vec3 wi = Frame(nSide).toWorld(sampleCosineHemisphere(u1, u2));
+    Vec3 wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
     double lightPdf = environmentDirectionPdf(wi, nSide);
     if (lightPdf <= 0) return zero;
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *

@@ -34,6 +34,7 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                                     std::to_string(end) + ") not within [0, " +
                                     std::to_string(settings.spp) + ")");
     PathIntegrator integrator(scene, model, settings.integrator);
+    const SamplerKeys keys(settings.seed);
     const bool snapshot = model.visibility->snapshots() != nullptr;
     const int w = film.width(), h = film.height();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
@@ -74,16 +75,15 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                 int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
                 for (int y = y0; y < std::min(y0 + kTile, h); ++y)
                     for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
-                        uint64_t pixel = uint64_t(y) * w + x;
                         for (int s = passStart; s < passStart + passSpp; ++s) {
-                            Sampler sampler(settings.seed, pixel, uint64_t(s));
-                            // The hero wavelength is stratified over the pixel's samples: with
-                            // the n companions that makes n·spp strata of the visible range,
-                            // which removes most of the colour noise of smooth spectra.
-                            double uLambda = (s + sampler.get1D()) / settings.spp;
+                            Sampler sampler(keys, x, y, s);
+                            Vec2 u = sampler.getPixel2D();
+                            double px = x + u.x, py = y + u.y;
+                            // The hero wavelength is the sampler's wavelength dimension, so it
+                            // is stratified over every prefix of the pixel's samples and across
+                            // pixels; the companions sit at fixed offsets from it.
                             SampledWavelengths lambda =
-                                SampledWavelengths::sampleVisible(uLambda, settings.wavelengths);
-                            double px = x + sampler.get1D(), py = y + sampler.get1D();
+                                SampledWavelengths::sampleVisible(sampler.get1D(), settings.wavelengths);
                             // Snapshot statistics from each pixel's first sample of the
                             // range: the share of pixels with holes or smear (physics.md 5).
                             SnapshotCoverage cover;

@@ -113,7 +113,8 @@ inline std::vector<double> traceRay(const Scene& scene, const Event& origin, con
     s.maxDepth = maxDepth;
     Model model(scene, modelSettings, viewAt(origin.x, origin.t));
     PathIntegrator integrator(scene, model, s);
-    Sampler sampler(0, 0, 0);
+    SamplerKeys keys(0);
+    Sampler sampler(keys, 0, 0, 0);
     std::vector<double> out(lambdas.size());
     for (size_t i = 0; i < lambdas.size(); ++i) {
         // One wavelength at a time: sampleUniform(0, 1, lo, hi) is exactly lo.

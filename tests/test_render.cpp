@@ -66,12 +66,31 @@ TEST(Render, WhiteFurnaceLambertSmoothNormals) {
     EXPECT_NEAR(c.objectMean, 0.8, 0.008);
 }
 
-// A perfect mirror in a uniform sky reflects the sky: 1 everywhere.
+// A perfect mirror in a uniform sky reflects the sky: 1 everywhere, up to the colour noise
+// of the wavelengths. Where the smooth shading normals of the faceted sphere send a limb ray
+// into the surface, the integrator's leak guard ends the path: such a pixel loses one whole
+// sample of its 16. That happens to a pixel or two in about a third of the seeds whatever
+// the sampler (13 of 40 seeds with independent samples, 16 of 40 with the (0,2)-sequence),
+// so it is bounded apart: a few pixels, one sample each.
 TEST(Render, WhiteFurnaceMirror) {
     Rendered r = renderScene(furnace(BsdfKind::Mirror, 1.0, true), furnaceCamera(), 48, 48, 16);
     Coverage c = measure(r, 1.0);
     EXPECT_NEAR(c.objectMean, 1.0, 0.01);
-    EXPECT_LT(c.worstObject, 0.05);
+    int lostOne = 0;
+    double worstOther = 0;
+    for (int y = 0; y < r.height; ++y)
+        for (int x = 0; x < r.width; ++x) {
+            if (r.alpha[size_t(y) * r.width + x] != 1.0) continue;
+            double e = std::abs(r.Y(x, y) - 1.0);
+            if (e > 0.03) {
+                ++lostOne;
+                EXPECT_LT(e, 1.5 / 16) << "pixel " << x << ", " << y;
+            } else {
+                worstOther = std::max(worstOther, e);
+            }
+        }
+    EXPECT_LE(lostOne, c.objectPixels / 200);
+    EXPECT_LT(worstOther, 0.03);
 }
 
 // A smooth dielectric neither absorbs nor emits: radiance 1 is preserved through any number of

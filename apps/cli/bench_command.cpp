@@ -106,10 +106,11 @@ int benchCommand(const std::vector<std::string>& argv) {
     // 1. The same primary rays for bare Embree and for the visibility query.
     const size_t n = size_t(width) * height * spp;
     std::vector<CameraRay> rays(n);
+    const SamplerKeys keys(settings.seed);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
-        size_t pixel = i / spp;
-        Sampler s(settings.seed, pixel, i % spp);
-        rays[i] = camera.generateRay(double(pixel % width) + s.get1D(), double(pixel / width) + s.get1D());
+        const int x = int(i / spp % width), y = int(i / spp / width);
+        Vec2 u = Sampler(keys, x, y, int(i % spp)).getPixel2D();
+        rays[i] = camera.generateRay(x + u.x, y + u.y);
     });
     auto bare = [&](const Model& model) {
         return tbb::parallel_reduce(

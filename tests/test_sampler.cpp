@@ -1,0 +1,322 @@
+// The sampler (core/sampler.h) and its (0,2)-sequence (core/sobol02.h): the generator matrices
+// against Sobol's recurrence, the net property of every aligned block, the stratification of
+// every power-of-two prefix of a pixel and across pixels, uniformity (chi-square), the absence
+// of correlation between dimensions, and that a sample depends on (seed, pixel, index,
+// dimension) alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "core/sampler.h"
+#include "core/sobol02.h"
+
+using namespace terrell;
+
+namespace {
+
+// Every number one sample draws, in the order of the dimension layout (core/sampler.h), for
+// `bounces` bounces: the vector's index is the dimension.
+std::vector<double> draw(uint64_t seed, int x, int y, int s, int bounces) {
+    SamplerKeys keys(seed);
+    Sampler sampler(keys, x, y, s);
+    Vec2 pixel = sampler.getPixel2D();
+    std::vector<double> v = {pixel.x, pixel.y, sampler.get1D()};
+    for (int k = 0; k < bounces; ++k) {
+        sampler.startBounce(k);
+        double light = sampler.get1D(Sampler::Bounce::LightChoice);
+        Vec2 position = sampler.get2D(Sampler::Bounce::LightPosition);
+        double lobe = sampler.get1D(Sampler::Bounce::Lobe);
+        Vec2 direction = sampler.get2D(Sampler::Bounce::Direction);
+        double roulette = sampler.get1D(Sampler::Bounce::Roulette);
+        v.insert(v.end(), {light, position.x, position.y, lobe, direction.x, direction.y, roulette});
+    }
+    return v;
+}
+
+constexpr int kLambda = Sampler::kWavelengthDimension;
+int bounceDimension(int k, int slot) { return Sampler::kFirstBounceDimension + 7 * k + slot; }
+
+// True when the values fall one per stratum of [0, 1) / n (n = values.size()).
+bool onePerStratum(const std::vector<double>& values) {
+    std::set<long> strata;
+    for (double v : values) strata.insert(long(std::floor(v * double(values.size()))));
+    return strata.size() == values.size() && *strata.begin() >= 0 &&
+           *strata.rbegin() < long(values.size());
+}
+
+// True when the 2^m points are a (0,m,2)-net in base 2: one point in every elementary
+// interval of area 2^-m, for each of the m + 1 shapes 2^-k × 2^-(m−k).
+bool isNet(const std::vector<Vec2>& points, int m) {
+    if (points.size() != (size_t(1) << m)) return false;
+    for (int k = 0; k <= m; ++k) {
+        std::set<long> cells;
+        for (const Vec2& p : points)
+            cells.insert((long(std::ldexp(p.x, k)) << (m - k)) | long(std::ldexp(p.y, m - k)));
+        if (cells.size() != points.size()) return false;
+    }
+    return true;
+}
+
+// The sequence's point of `index`, Owen-scrambled with keys a and b.
+Vec2 point(uint32_t index, uint32_t a, uint32_t b) {
+    return {toUnit(owenScrambledFraction(subsetSums(index), a)),
+            toUnit(owenScrambledFraction(supersetSums(index), b))};
+}
+
+// Upper quantile of χ² with `dof` degrees of freedom at normal deviate z (Wilson & Hilferty
+// 1931): accurate to a few tenths of a percent for dof ≈ 60.
+double chiSquareQuantile(int dof, double z) {
+    double a = 2.0 / (9.0 * dof);
+    return dof * std::pow(1 - a + z * std::sqrt(a), 3);
+}
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+    double n = double(a.size()), ma = 0, mb = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        ma += a[i] / n;
+        mb += b[i] / n;
+    }
+    double sab = 0, saa = 0, sbb = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        sab += (a[i] - ma) * (b[i] - mb);
+        saa += (a[i] - ma) * (a[i] - ma);
+        sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+}
+
+}  // namespace
+
+// The generator matrices, digit by digit, against binomial coefficients mod 2 from Pascal's
+// rule C(n, k) = C(n − 1, k − 1) + C(n − 1, k): the first coordinate's digit i is
+// Σ_c C(i, c) s_c, the second's Σ_c C(c, i) s_c.
+TEST(Sobol02, DigitsArePascalsTriangleAndItsTranspose) {
+    int C[32][32] = {};
+    for (int n = 0; n < 32; ++n) {
+        C[n][0] = 1;
+        for (int k = 1; k <= n; ++k) C[n][k] = (C[n - 1][k - 1] + C[n - 1][k]) % 2;
+    }
+    uint32_t index = 1;
+    for (int t = 0; t < 5000; ++t, index = index * 747796405u + 2891336453u) {
+        uint32_t first = 0, second = 0;
+        for (int i = 0; i < 32; ++i) {
+            int a = 0, b = 0;
+            for (int c = 0; c < 32; ++c) {
+                if (!(index >> c & 1)) continue;
+                a ^= C[i][c];
+                b ^= C[c][i];
+            }
+            first |= uint32_t(a) << i;
+            second |= uint32_t(b) << i;
+        }
+        ASSERT_EQ(subsetSums(index), first) << index;
+        ASSERT_EQ(supersetSums(index), second) << index;
+    }
+}
+
+// The second coordinate is Sobol's dimension 1, built from its direction numbers for the
+// primitive polynomial x + 1 with m_1 = 1: v_1 = 1/2, v_k = v_(k−1) ⊕ v_(k−1)/2 (Bratley & Fox
+// 1988, ACM TOMS 14), the point the ⊕ of v_(j+1) over the set bits j of the index.
+TEST(Sobol02, SecondCoordinateIsSobolsDimensionOne) {
+    uint32_t v[32];
+    v[0] = 1u << 31;
+    for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+    EXPECT_EQ(v[3] >> 28, 0xFu);  // the familiar 1/2, 3/4, 5/8, 15/16
+    uint32_t i = 1;
+    for (int n = 0; n < 20000; ++n, i = i * 747796405u + 2891336453u) {
+        for (uint32_t index : {uint32_t(n), i}) {
+            uint32_t expected = 0;
+            for (int j = 0; j < 32; ++j)
+                if (index >> j & 1) expected ^= v[j];
+            ASSERT_EQ(reverseBits32(supersetSums(index)), expected) << index;
+        }
+    }
+}
+
+// The (0,2)-sequence property: every aligned block of 2^m indices is a (0,m,2)-net, and Owen
+// scrambling keeps it one.
+TEST(Sobol02, AlignedBlocksAreNetsScrambledOrNot) {
+    for (int m = 0; m <= 12; ++m)
+        for (uint32_t block : {0u, 1u, 7u, 0x12345u, 0xABCDEu}) {
+            std::vector<Vec2> plain, scrambled;
+            for (uint32_t i = block << m; i < (block + 1) << m; ++i) {
+                plain.push_back({toUnit(reverseBits32(subsetSums(i))),
+                                 toUnit(reverseBits32(supersetSums(i)))});
+                scrambled.push_back(point(i, 0x9e3779b9u, 0x7f4a7c15u));
+            }
+            EXPECT_TRUE(isNet(plain, m)) << "m " << m << " block " << block;
+            EXPECT_TRUE(isNet(scrambled, m)) << "m " << m << " block " << block;
+        }
+}
+
+// A nested uniform scramble is a permutation that maps every aligned block of 2^k values onto
+// an aligned block (bit b depends only on the bits above it), and changes with the key.
+TEST(Sobol02, NestedUniformScrambleKeepsAlignedBlocks) {
+    for (uint32_t key : {0u, 1u, 0xdeadbeefu, 0x80000000u}) {
+        std::set<uint32_t> image;
+        for (uint32_t v = 0; v < (1u << 16); ++v) image.insert(nestedUniformScramble(v, key));
+        EXPECT_EQ(image.size(), size_t(1) << 16) << key;
+        for (int k = 0; k <= 16; ++k)
+            for (uint32_t block : {0u, 3u, 0x1234u}) {
+                std::set<uint32_t> high;
+                for (uint32_t v = block << k; v < (block + 1) << k; ++v)
+                    high.insert(nestedUniformScramble(v, key) >> k);
+                EXPECT_EQ(high.size(), 1u) << "key " << key << " k " << k;
+            }
+    }
+    int moved = 0;
+    for (uint32_t v = 0; v < 256; ++v) moved += nestedUniformScramble(v, 1) != nestedUniformScramble(v, 2);
+    EXPECT_GT(moved, 200);
+}
+
+// Test 1. Every power-of-two prefix of a pixel's samples is stratified: the first 2^k
+// wavelengths (and lobe choices) one per 1/2^k stratum (k <= 10), the first 2^m pixel
+// positions (and BSDF directions) a (0,m,2)-net, so the first 4^k one per cell of the
+// 2^k × 2^k grid. Also an aligned block of samples that does not start at 0 (what one process
+// of a split render draws).
+TEST(Sampler, PowerOfTwoPrefixesOfAPixelAreStratified) {
+    for (int p : {0, 1, 37, 4095}) {
+        const int x = p % 64, y = p / 64;
+        std::vector<std::vector<double>> samples;
+        for (int s = 0; s < 1024; ++s) samples.push_back(draw(17, x, y, s, 2));
+        for (int k = 0; k <= 10; ++k) {
+            std::vector<double> lambda, lobe;
+            std::vector<Vec2> pixel, direction;
+            for (int s = 0; s < (1 << k); ++s) {
+                lambda.push_back(samples[s][kLambda]);
+                lobe.push_back(samples[s][bounceDimension(1, 3)]);
+                pixel.push_back({samples[s][0], samples[s][1]});
+                direction.push_back({samples[s][bounceDimension(1, 4)], samples[s][bounceDimension(1, 5)]});
+            }
+            EXPECT_TRUE(onePerStratum(lambda)) << "pixel " << p << ", 2^" << k << " samples";
+            EXPECT_TRUE(onePerStratum(lobe)) << "pixel " << p << ", 2^" << k << " samples";
+            EXPECT_TRUE(isNet(pixel, k)) << "pixel " << p << ", 2^" << k << " samples";
+            EXPECT_TRUE(isNet(direction, k)) << "pixel " << p << ", 2^" << k << " samples";
+        }
+        std::vector<double> lambda;
+        for (int s = 256; s < 512; ++s) lambda.push_back(samples[s][kLambda]);
+        EXPECT_TRUE(onePerStratum(lambda)) << "samples [256, 512) of pixel " << p;
+    }
+}
+
+// Across pixels: the first 2^k samples of the pixels of an aligned 2^j × 2^j square fall
+// jointly one per 1/(4^j 2^k) stratum of a 1D dimension (and of the first coordinate of a 2D
+// one) — at k = 0 sample 0 of the square alone — so an image stopped after a few samples per
+// pixel is stratified over the image, and neighbouring pixels do not repeat each other's
+// values at any prefix.
+TEST(Sampler, PixelSquaresAndPrefixesAreStratifiedJointly) {
+    for (int j : {0, 1, 2, 3})
+        for (int k : {0, 1, 2, 4}) {
+            const int n = 1 << j, x0 = 8, y0 = 16;
+            std::vector<double> lambda, roulette, lightX;
+            for (int y = y0; y < y0 + n; ++y)
+                for (int x = x0; x < x0 + n; ++x)
+                    for (int s = 0; s < (1 << k); ++s) {
+                        std::vector<double> v = draw(3, x, y, s, 3);
+                        lambda.push_back(v[kLambda]);
+                        roulette.push_back(v[bounceDimension(2, 6)]);
+                        lightX.push_back(v[bounceDimension(1, 1)]);
+                    }
+            EXPECT_TRUE(onePerStratum(lambda)) << n << " x " << n << " pixels, 2^" << k << " samples";
+            EXPECT_TRUE(onePerStratum(roulette)) << n << " x " << n << " pixels, 2^" << k << " samples";
+            EXPECT_TRUE(onePerStratum(lightX)) << n << " x " << n << " pixels, 2^" << k << " samples";
+        }
+    // Sample 5 alone, over a 16 × 16 square: 256 strata.
+    std::vector<double> lambda;
+    for (int y = 32; y < 48; ++y)
+        for (int x = 16; x < 32; ++x) lambda.push_back(draw(3, x, y, 5, 0)[kLambda]);
+    EXPECT_TRUE(onePerStratum(lambda));
+}
+
+// Test 2a. Each dimension is uniform: chi-square of a 64-bin histogram at p = 1e-6, over
+// 64 × 64 pixels × 16 samples, over 128 × 128 pixels × the one sample index 5, and over the
+// 16 samples [1000, 1016) of 32 × 32 pixels at odd offsets (no aligned structure to hide in).
+TEST(Sampler, EveryDimensionIsUniform) {
+    const int bins = 64;
+    const double limit = chiSquareQuantile(bins - 1, 4.753);
+    EXPECT_NEAR(limit, 131.6, 1.0);
+    struct Case {
+        int x0, size, first, count;
+    };
+    for (Case c : {Case{0, 64, 0, 16}, Case{0, 128, 5, 1}, Case{3, 32, 1000, 16}}) {
+        const int dims = Sampler::kFirstBounceDimension + 7 * 4;
+        std::vector<std::vector<int>> histogram(dims, std::vector<int>(bins, 0));
+        int n = 0;
+        for (int y = c.x0; y < c.x0 + c.size; ++y)
+            for (int x = c.x0; x < c.x0 + c.size; ++x)
+                for (int s = c.first; s < c.first + c.count; ++s, ++n) {
+                    std::vector<double> v = draw(99, x, y, s, 4);
+                    for (int d = 0; d < dims; ++d) ++histogram[d][int(v[d] * bins)];
+                }
+        for (int d = 0; d < dims; ++d) {
+            double expected = double(n) / bins, chi2 = 0;
+            for (int b = 0; b < bins; ++b)
+                chi2 += (histogram[d][b] - expected) * (histogram[d][b] - expected) / expected;
+            EXPECT_LT(chi2, limit) << "dimension " << d << ", " << c.size << "² pixels from "
+                                   << c.x0 << ", samples [" << c.first << ", "
+                                   << c.first + c.count << ")";
+        }
+    }
+}
+
+// Test 2b. Different dimensions are uncorrelated: over the 4096 samples of one pixel, and over
+// sample 0 of 64 × 64 pixels, |r| < 0.12 for every pair. For 4096 independent pairs r has
+// σ = 1/64; nested permutations pair two dimensions a little less freely, σ ≈ 0.02 (measured
+// over 276 pairs and 8 seeds, worst 0.089), so the bound is 6σ. The pairs include those a
+// shared scramble would tie: two 1D dimensions (wavelength and light choice), the same slot in
+// consecutive bounces (roulette at bounces 0 and 1), the first coordinates of two 2D
+// dimensions (light position and direction); a sample or pixel scramble shared by all
+// dimensions, or keyed by the slot instead of the dimension, gives |r| near 1.
+TEST(Sampler, DimensionsAreUncorrelated) {
+    const int dims = Sampler::kFirstBounceDimension + 7 * 3;
+    std::vector<std::vector<double>> inPixel(dims), acrossPixels(dims);
+    for (int s = 0; s < 4096; ++s) {
+        std::vector<double> v = draw(5, 21, 7, s, 3);
+        for (int d = 0; d < dims; ++d) inPixel[d].push_back(v[d]);
+    }
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            std::vector<double> v = draw(5, x, y, 0, 3);
+            for (int d = 0; d < dims; ++d) acrossPixels[d].push_back(v[d]);
+        }
+    for (int a = 0; a < dims; ++a)
+        for (int b = a + 1; b < dims; ++b) {
+            EXPECT_LT(std::abs(correlation(inPixel[a], inPixel[b])), 0.12)
+                << "dimensions " << a << ", " << b << " in one pixel";
+            EXPECT_LT(std::abs(correlation(acrossPixels[a], acrossPixels[b])), 0.12)
+                << "dimensions " << a << ", " << b << " across pixels";
+        }
+}
+
+// Test 3. A sample depends on (seed, pixel, sample index, dimension) only: drawn in another
+// order, by another Sampler, after other samples or dimensions, it is the same number; another
+// seed, pixel or index gives another.
+TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
+    std::vector<std::vector<double>> forward;
+    for (int s = 0; s < 256; ++s) forward.push_back(draw(42, 5, 9, s, 4));
+    for (int s = 255; s >= 0; --s) {
+        // Bounces and slots in reverse order, with keys of their own.
+        SamplerKeys keys(42);
+        Sampler sampler(keys, 5, 9, s);
+        for (int k = 3; k >= 0; --k) {
+            sampler.startBounce(k);
+            EXPECT_EQ(sampler.get1D(Sampler::Bounce::Roulette), forward[s][bounceDimension(k, 6)]);
+            Vec2 d = sampler.get2D(Sampler::Bounce::Direction);
+            EXPECT_EQ(d.y, forward[s][bounceDimension(k, 5)]);
+            EXPECT_EQ(sampler.get1D(Sampler::Bounce::LightChoice), forward[s][bounceDimension(k, 0)]);
+        }
+        EXPECT_EQ(sampler.get1D(), forward[s][bounceDimension(0, 1)]);  // the slot's next dimension
+        EXPECT_EQ(sampler.getPixel2D().y, forward[s][1]);
+        EXPECT_EQ(sampler.get1D(), forward[s][kLambda]);
+        EXPECT_EQ(sampler.dimension(), kLambda + 1);
+    }
+    std::vector<double> other = draw(43, 5, 9, 3, 4), left = draw(42, 4, 9, 3, 4),
+                        next = draw(42, 5, 9, 4, 4);
+    for (size_t d = 0; d < other.size(); ++d) {
+        EXPECT_NE(other[d], forward[3][d]) << "seed, dimension " << d;
+        EXPECT_NE(left[d], forward[3][d]) << "pixel, dimension " << d;
+        EXPECT_NE(next[d], forward[3][d]) << "index, dimension " << d;
+    }
+}
