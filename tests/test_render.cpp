@@ -219,6 +219,50 @@ TEST(Render, DegenerateTrianglesAreHarmless) {
     for (float v : r.xyz) ASSERT_TRUE(std::isfinite(v));
 }
 
+namespace {
+
+CameraDesc skyCamera() { return lookAt(Vec3(0, 0, 0), Vec3(0, 0, -1), Vec3(0, 1, 0), 0.8); }
+
+SceneDesc d65Sky() {
+    SceneDesc d;
+    d.hasEnvironment = true;
+    d.environment = Spectrum::cieIlluminant("D65");
+    return d;
+}
+
+XYZ imageMean(const Rendered& r) {
+    XYZ m;
+    const size_t n = r.xyz.size() / 3;
+    for (size_t i = 0; i < n; ++i) {
+        m.x += r.xyz[3 * i] / double(n);
+        m.y += r.xyz[3 * i + 1] / double(n);
+        m.z += r.xyz[3 * i + 2] / double(n);
+    }
+    return m;
+}
+
+}  // namespace
+
+// A render stopped after k of its spp samples (time limit, Ctrl-C) is the prefix [0, k) of the
+// pixel's sample sequence, and every prefix must be an unbiased image, colour included: a
+// uniform D65 sky keeps the D65 white point (0.3127, 0.3290) (ITU-R BT.709) over the image at
+// every k, not only at k = spp. With one stratum of [0, 1)/spp per sample index it came out
+// yellow, (0.359, 0.379) at k = 1 to (0.370, 0.404) at k = 100. Unbiased is not enough at
+// k = 1: 64 independent hero wavelengths leave the mean 0.006–0.01 off (hero from a hash:
+// (0.306, 0.319)); the sampler's stratification across pixels keeps it within 0.0012.
+TEST(Render, StoppedRenderKeepsTheColourOfD65) {
+    for (int k : {1, 2, 3, 5, 16, 100}) {
+        RenderSettings s;
+        s.spp = 4096;
+        s.sampleCount = k;
+        s.seed = 1;
+        XYZ m = imageMean(renderScene(d65Sky(), skyCamera(), 8, 8, s));
+        double sum = m.x + m.y + m.z;
+        EXPECT_NEAR(m.x / sum, 0.3127, 0.002) << k << " of 4096 samples";
+        EXPECT_NEAR(m.y / sum, 0.3290, 0.002) << k << " of 4096 samples";
+    }
+}
+
 // Sample i of a pixel does not depend on which other samples a render draws: the ranges
 // [0, 5) and [5, 16) of a 64-spp render, merged by their sample counts, are the range [0, 16).
 TEST(Render, SampleRangesMergeIntoTheWholeRange) {
@@ -243,4 +287,43 @@ TEST(Render, SampleRangesMergeIntoTheWholeRange) {
     bad.firstSample = 10;
     bad.sampleCount = 7;
     EXPECT_THROW(renderScene(d, furnaceCamera(), 4, 4, bad), std::invalid_argument);
+}
+
+// Inside a closed, double-sided Lambertian emitter of albedo a and radiance Le on both sides,
+// every point sees L = Le + a L, so L = Le / (1 − a) = 5 for a = 0.8, Le = 1, everywhere and in
+// every direction. With 200 bounces the truncation leaves 5 · 0.8^200 ≈ 2e-19 out: the sum of
+// the series is Russian roulette's to get right, with its 1/(1 − q) compensation (without it
+// the image reads 3.03).
+TEST(Render, InteriorFurnaceWithRussianRoulette) {
+    SceneDesc d;
+    MaterialDesc m = constantMaterial(BsdfKind::Lambert, 0.8);
+    m.hasSpectralEmission = true;
+    m.emission = Spectrum::constant(1.0);
+    m.doubleSided = true;
+    d.materials.push_back(m);
+    d.meshes.push_back(uvSphere(Vec3(0, 0, 0), 1.0, 48, 24, false));
+    Rendered r = renderScene(std::move(d), skyCamera(), 16, 16, 64, 200);
+    EXPECT_NEAR(imageMean(r).y, 5.0, 0.05);
+}
+
+// The hero wavelength is stratified over each pixel's samples, so colour noise is small in
+// every pixel, not only on average. An emitter with a 3000 K blackbody spectrum filling the
+// view, seen directly, has no other randomness than the wavelengths: each pixel's Y must be
+// close to Y = (1/∫ȳ) ∫ Le ȳ dλ with Le = B(λ, T) / B(λ_peak, T) (Planck's law; the midpoint
+// rule on 0.01 nm). With 64 samples of 4 wavelengths over 16 × 16 pixels, independent hero
+// wavelengths leave the worst pixel 1.1 % off; stratified ones 0.06 % (this sampler) or 0.18 %
+// (one stratum of [0, 1)/spp per sample, the sampler before it): the bound is 0.5 %.
+TEST(Render, PerPixelColourNoiseOfStratifiedWavelengths) {
+    const double T = 3000, peak = planck(2.897771955e6 / T, T);
+    double sum = 0;
+    for (double l = 360.005; l < 830; l += 0.01) sum += planck(l, T) / peak * cie::yBar(l) * 0.01;
+    const double exact = sum / cie::yIntegral();
+    SceneDesc d;
+    d.materials.push_back(emitterMaterial(Spectrum::blackbody(T)));
+    d.meshes.push_back(rectangleZ(-100, 100, -100, 100, -1, true, 0));
+    Rendered r = renderScene(std::move(d), skyCamera(), 16, 16, 64, 1);
+    double worst = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) worst = std::max(worst, std::abs(r.Y(x, y) - exact) / exact);
+    EXPECT_LT(worst, 0.005);
 }
