@@ -12,10 +12,11 @@
 namespace terrell {
 
 struct RenderSettings {
-    int spp = 16;  // the pixel's sample sequence: what the sampler's indexing is laid out for
-    // The samples [firstSample, firstSample + sampleCount) of it are rendered (sampleCount 0:
-    // up to spp), so a render can be split by sample range and the parts merged, and a prefix
-    // of a longer render is the same image as a render stopped early.
+    int spp = 16;
+    // The samples [firstSample, firstSample + sampleCount) of each pixel are rendered
+    // (sampleCount 0: up to spp), so a render can be split by sample range and the parts
+    // merged. The sampler does not depend on spp: a render stopped after k samples is the
+    // range [0, k), and so is a k-spp render.
     int firstSample = 0;
     int sampleCount = 0;
     double timeLimit = 0;  // seconds; 0 = none. The render stops between tiles when it is up.

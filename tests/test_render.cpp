@@ -264,7 +264,8 @@ TEST(Render, StoppedRenderKeepsTheColourOfD65) {
 }
 
 // Sample i of a pixel does not depend on which other samples a render draws: the ranges
-// [0, 5) and [5, 16) of a 64-spp render, merged by their sample counts, are the range [0, 16).
+// [0, 5) and [5, 16) of a 64-spp render, merged by their sample counts, are the range [0, 16),
+// and that is the 16-spp render (the sampler does not depend on the spp).
 TEST(Render, SampleRangesMergeIntoTheWholeRange) {
     SceneDesc d = furnace(BsdfKind::Gltf, 0.7, true);
     d.materials[0].metallic = 0.3;
@@ -282,6 +283,7 @@ TEST(Render, SampleRangesMergeIntoTheWholeRange) {
         double merged = (5.0 * a[i] + 11.0 * b[i]) / 16.0;
         ASSERT_NEAR(merged, whole[i], 1e-5 * (1 + std::abs(whole[i]))) << "value " << i;
     }
+    EXPECT_EQ(renderScene(d, furnaceCamera(), 24, 16, 16, 8, 7).xyz, whole);
     RenderSettings bad;
     bad.spp = 16;
     bad.firstSample = 10;
