@@ -22,8 +22,8 @@
 //     pixels of an aligned 2^j × 2^j square are jointly one value per 1/(4^j 2^k) stratum:
 //     Pᵀ puts a sample's bits into digits below the pixel's (the windows of Pᵀ are invertible),
 //     so an image stopped after a few samples per pixel is stratified over the image, colour
-//     included, and neighbouring pixels never repeat each other's values (the blue-noise
-//     ordering of pixels that ZSobol gets at the full spp, here at every power of two);
+//     included, and neighbouring pixels never repeat each other's values (the hierarchical
+//     ordering of pixels behind ZSobol's blue noise, which it has at the full spp only);
 //   - different dimensions use independent keys, so they are uncorrelated.
 //
 // Dimension layout, the same in every path so that a dimension is always the same decision:
@@ -43,8 +43,8 @@
 namespace terrell {
 
 // The scrambling keys of a render's dimensions, a function of its seed alone. Hashed once per
-// render for the first dimensions (a path of 64 bounces) rather than at every draw, which
-// is a fifth of a draw's cost; deeper dimensions are hashed when asked.
+// render for the first dimensions (a path of 64 bounces) rather than at every draw, where
+// they were 15 % of a draw's cost; deeper dimensions are hashed when asked.
 class SamplerKeys {
 public:
     struct Dimension {
@@ -69,8 +69,8 @@ public:
     static constexpr int kBounceDimensions = 7;
     enum class Bounce : int { LightChoice = 0, LightPosition = 1, Lobe = 3, Direction = 4, Roulette = 6 };
 
-    // Sample `sampleIndex` of pixel (x, y) (each < 65536) of the render whose keys are given
-    // (they must outlive the sampler), at dimension 0.
+    // Sample `sampleIndex` (>= 0) of pixel (x, y), 0 <= x, y < 65536, of the render whose keys
+    // are given (they must outlive the sampler), at dimension 0.
     Sampler(const SamplerKeys& keys, int x, int y, int sampleIndex);
 
     // The next one or two dimensions, in [0, 1).
@@ -98,7 +98,7 @@ public:
     int dimension() const { return dimension_; }
 
 private:
-    double firstCoordinate(const SamplerKeys::Dimension& k, uint32_t reversedS) const;
+    double firstCoordinate(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S reversed
     double sample1D(int dimension) const;
     Vec2 sample2D(int dimension) const;
 

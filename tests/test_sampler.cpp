@@ -18,8 +18,7 @@ namespace {
 
 // Every number one sample draws, in the order of the dimension layout (core/sampler.h), for
 // `bounces` bounces: the vector's index is the dimension.
-std::vector<double> draw(uint64_t seed, int x, int y, int s, int bounces) {
-    SamplerKeys keys(seed);
+std::vector<double> draw(const SamplerKeys& keys, int x, int y, int s, int bounces) {
     Sampler sampler(keys, x, y, s);
     Vec2 pixel = sampler.getPixel2D();
     std::vector<double> v = {pixel.x, pixel.y, sampler.get1D()};
@@ -171,16 +170,17 @@ TEST(Sobol02, NestedUniformScrambleKeepsAlignedBlocks) {
     EXPECT_GT(moved, 200);
 }
 
-// Test 1. Every power-of-two prefix of a pixel's samples is stratified: the first 2^k
+// Every power-of-two prefix of a pixel's samples is stratified: the first 2^k
 // wavelengths (and lobe choices) one per 1/2^k stratum (k <= 10), the first 2^m pixel
 // positions (and BSDF directions) a (0,m,2)-net, so the first 4^k one per cell of the
 // 2^k × 2^k grid. Also an aligned block of samples that does not start at 0 (what one process
 // of a split render draws).
 TEST(Sampler, PowerOfTwoPrefixesOfAPixelAreStratified) {
+    const SamplerKeys keys(17);
     for (int p : {0, 1, 37, 4095}) {
         const int x = p % 64, y = p / 64;
         std::vector<std::vector<double>> samples;
-        for (int s = 0; s < 1024; ++s) samples.push_back(draw(17, x, y, s, 2));
+        for (int s = 0; s < 1024; ++s) samples.push_back(draw(keys, x, y, s, 2));
         for (int k = 0; k <= 10; ++k) {
             std::vector<double> lambda, lobe;
             std::vector<Vec2> pixel, direction;
@@ -207,6 +207,7 @@ TEST(Sampler, PowerOfTwoPrefixesOfAPixelAreStratified) {
 // pixel is stratified over the image, and neighbouring pixels do not repeat each other's
 // values at any prefix.
 TEST(Sampler, PixelSquaresAndPrefixesAreStratifiedJointly) {
+    const SamplerKeys keys(3);
     for (int j : {0, 1, 2, 3})
         for (int k : {0, 1, 2, 4}) {
             const int n = 1 << j, x0 = 8, y0 = 16;
@@ -214,7 +215,7 @@ TEST(Sampler, PixelSquaresAndPrefixesAreStratifiedJointly) {
             for (int y = y0; y < y0 + n; ++y)
                 for (int x = x0; x < x0 + n; ++x)
                     for (int s = 0; s < (1 << k); ++s) {
-                        std::vector<double> v = draw(3, x, y, s, 3);
+                        std::vector<double> v = draw(keys, x, y, s, 3);
                         lambda.push_back(v[kLambda]);
                         roulette.push_back(v[bounceDimension(2, 6)]);
                         lightX.push_back(v[bounceDimension(1, 1)]);
@@ -226,14 +227,15 @@ TEST(Sampler, PixelSquaresAndPrefixesAreStratifiedJointly) {
     // Sample 5 alone, over a 16 × 16 square: 256 strata.
     std::vector<double> lambda;
     for (int y = 32; y < 48; ++y)
-        for (int x = 16; x < 32; ++x) lambda.push_back(draw(3, x, y, 5, 0)[kLambda]);
+        for (int x = 16; x < 32; ++x) lambda.push_back(draw(keys, x, y, 5, 0)[kLambda]);
     EXPECT_TRUE(onePerStratum(lambda));
 }
 
-// Test 2a. Each dimension is uniform: chi-square of a 64-bin histogram at p = 1e-6, over
+// Each dimension is uniform: chi-square of a 64-bin histogram at p = 1e-6, over
 // 64 × 64 pixels × 16 samples, over 128 × 128 pixels × the one sample index 5, and over the
 // 16 samples [1000, 1016) of 32 × 32 pixels at odd offsets (no aligned structure to hide in).
 TEST(Sampler, EveryDimensionIsUniform) {
+    const SamplerKeys keys(99);
     const int bins = 64;
     const double limit = chiSquareQuantile(bins - 1, 4.753);
     EXPECT_NEAR(limit, 131.6, 1.0);
@@ -247,7 +249,7 @@ TEST(Sampler, EveryDimensionIsUniform) {
         for (int y = c.x0; y < c.x0 + c.size; ++y)
             for (int x = c.x0; x < c.x0 + c.size; ++x)
                 for (int s = c.first; s < c.first + c.count; ++s, ++n) {
-                    std::vector<double> v = draw(99, x, y, s, 4);
+                    std::vector<double> v = draw(keys, x, y, s, 4);
                     for (int d = 0; d < dims; ++d) ++histogram[d][int(v[d] * bins)];
                 }
         for (int d = 0; d < dims; ++d) {
@@ -261,7 +263,7 @@ TEST(Sampler, EveryDimensionIsUniform) {
     }
 }
 
-// Test 2b. Different dimensions are uncorrelated: over the 4096 samples of one pixel, and over
+// Different dimensions are uncorrelated: over the 4096 samples of one pixel, and over
 // sample 0 of 64 × 64 pixels, |r| < 0.12 for every pair. For 4096 independent pairs r has
 // σ = 1/64; nested permutations pair two dimensions a little less freely, σ ≈ 0.02 (measured
 // over 276 pairs and 8 seeds, worst 0.089), so the bound is 6σ. The pairs include those a
@@ -270,15 +272,16 @@ TEST(Sampler, EveryDimensionIsUniform) {
 // dimensions (light position and direction); a sample or pixel scramble shared by all
 // dimensions, or keyed by the slot instead of the dimension, gives |r| near 1.
 TEST(Sampler, DimensionsAreUncorrelated) {
+    const SamplerKeys keys(5);
     const int dims = Sampler::kFirstBounceDimension + 7 * 3;
     std::vector<std::vector<double>> inPixel(dims), acrossPixels(dims);
     for (int s = 0; s < 4096; ++s) {
-        std::vector<double> v = draw(5, 21, 7, s, 3);
+        std::vector<double> v = draw(keys, 21, 7, s, 3);
         for (int d = 0; d < dims; ++d) inPixel[d].push_back(v[d]);
     }
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x) {
-            std::vector<double> v = draw(5, x, y, 0, 3);
+            std::vector<double> v = draw(keys, x, y, 0, 3);
             for (int d = 0; d < dims; ++d) acrossPixels[d].push_back(v[d]);
         }
     for (int a = 0; a < dims; ++a)
@@ -290,16 +293,17 @@ TEST(Sampler, DimensionsAreUncorrelated) {
         }
 }
 
-// Test 3. A sample depends on (seed, pixel, sample index, dimension) only: drawn in another
+// A sample depends on (seed, pixel, sample index, dimension) only: drawn in another
 // order, by another Sampler, after other samples or dimensions, it is the same number; another
 // seed, pixel or index gives another.
 TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
+    const SamplerKeys keys(42);
     std::vector<std::vector<double>> forward;
-    for (int s = 0; s < 256; ++s) forward.push_back(draw(42, 5, 9, s, 4));
+    for (int s = 0; s < 256; ++s) forward.push_back(draw(keys, 5, 9, s, 4));
     for (int s = 255; s >= 0; --s) {
         // Bounces and slots in reverse order, with keys of their own.
-        SamplerKeys keys(42);
-        Sampler sampler(keys, 5, 9, s);
+        SamplerKeys again(42);
+        Sampler sampler(again, 5, 9, s);
         for (int k = 3; k >= 0; --k) {
             sampler.startBounce(k);
             EXPECT_EQ(sampler.get1D(Sampler::Bounce::Roulette), forward[s][bounceDimension(k, 6)]);
@@ -312,8 +316,8 @@ TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
         EXPECT_EQ(sampler.get1D(), forward[s][kLambda]);
         EXPECT_EQ(sampler.dimension(), kLambda + 1);
     }
-    std::vector<double> other = draw(43, 5, 9, 3, 4), left = draw(42, 4, 9, 3, 4),
-                        next = draw(42, 5, 9, 4, 4);
+    std::vector<double> other = draw(SamplerKeys(43), 5, 9, 3, 4), left = draw(keys, 4, 9, 3, 4),
+                        next = draw(keys, 5, 9, 4, 4);
     for (size_t d = 0; d < other.size(); ++d) {
         EXPECT_NE(other[d], forward[3][d]) << "seed, dimension " << d;
         EXPECT_NE(left[d], forward[3][d]) << "pixel, dimension " << d;
