@@ -98,7 +98,7 @@ public:
     int dimension() const { return dimension_; }
 
 private:
-    double firstCoordinate(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S reversed
+    uint32_t firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S reversed
     double sample1D(int dimension) const;
     Vec2 sample2D(int dimension) const;
 

@@ -27,6 +27,13 @@ inline uint32_t reverseBits32(uint32_t v) {
     return __builtin_bswap32(v);
 }
 
+inline uint64_t reverseBits64(uint64_t v) {
+    v = ((v >> 1) & 0x5555555555555555ULL) | ((v & 0x5555555555555555ULL) << 1);
+    v = ((v >> 2) & 0x3333333333333333ULL) | ((v & 0x3333333333333333ULL) << 2);
+    v = ((v >> 4) & 0x0F0F0F0F0F0F0F0FULL) | ((v & 0x0F0F0F0F0F0F0F0FULL) << 4);
+    return __builtin_bswap64(v);
+}
+
 // Bit i = ⊕ of the bits c ⊆ i: the first coordinate's digits of an index.
 inline uint32_t subsetSums(uint32_t index) {
     uint32_t d = index;
