@@ -82,8 +82,8 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                             // The hero wavelength is the sampler's wavelength dimension, so it
                             // is stratified over every prefix of the pixel's samples and across
                             // pixels; the companions sit at fixed offsets from it.
-                            SampledWavelengths lambda =
-                                SampledWavelengths::sampleVisible(sampler.get1D(), settings.wavelengths);
+                            SampledWavelengths lambda = SampledWavelengths::sampleVisible(
+                                sampler.get1D(), settings.wavelengths);
                             // Snapshot statistics from each pixel's first sample of the
                             // range: the share of pixels with holes or smear (physics.md 5).
                             SnapshotCoverage cover;

@@ -6,7 +6,8 @@
 namespace terrell {
 namespace {
 
-constexpr int kTabulatedDimensions = Sampler::kFirstBounceDimension + Sampler::kBounceDimensions * 64;
+constexpr int kTabulatedDimensions =
+    Sampler::kFirstBounceDimension + Sampler::kBounceDimensions * 64;
 
 // Bits of v spread to the even positions of a 32-bit word.
 uint32_t spreadBits(uint32_t v) {

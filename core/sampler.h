@@ -48,7 +48,8 @@ namespace terrell {
 class SamplerKeys {
 public:
     struct Dimension {
-        uint32_t pixel, sample, first, second;  // scrambles of M and S, Owen keys of the coordinates
+        uint32_t pixel, sample;  // the scrambles of M and S
+        uint32_t first, second;  // the Owen scrambles of the two coordinates
     };
     explicit SamplerKeys(uint64_t seed);
     Dimension operator[](int dimension) const {
@@ -67,7 +68,9 @@ public:
     static constexpr int kWavelengthDimension = 2;
     static constexpr int kFirstBounceDimension = 3;
     static constexpr int kBounceDimensions = 7;
-    enum class Bounce : int { LightChoice = 0, LightPosition = 1, Lobe = 3, Direction = 4, Roulette = 6 };
+    enum class Bounce : int {
+        LightChoice = 0, LightPosition = 1, Lobe = 3, Direction = 4, Roulette = 6
+    };
 
     // Sample `sampleIndex` (>= 0) of pixel (x, y), 0 <= x, y < 65536, of the render whose keys
     // are given (they must outlive the sampler), at dimension 0.

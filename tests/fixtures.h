@@ -77,7 +77,8 @@ struct Rendered {
 inline ViewRange viewAt(const Vec3& camera, double t = 0) { return {camera, 0, t, t}; }
 
 inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
-                            const RenderSettings& settings, const ModelSettings& modelSettings = {}) {
+                            const RenderSettings& settings,
+                            const ModelSettings& modelSettings = {}) {
     Scene scene(std::move(desc));
     Camera camera(cam, w, h, 0.0);
     Model model(scene, modelSettings, viewOf(camera));

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "core/sampler.h"
@@ -29,7 +30,8 @@ std::vector<double> draw(const SamplerKeys& keys, int x, int y, int s, int bounc
         double lobe = sampler.get1D(Sampler::Bounce::Lobe);
         Vec2 direction = sampler.get2D(Sampler::Bounce::Direction);
         double roulette = sampler.get1D(Sampler::Bounce::Roulette);
-        v.insert(v.end(), {light, position.x, position.y, lobe, direction.x, direction.y, roulette});
+        v.insert(v.end(),
+                 {light, position.x, position.y, lobe, direction.x, direction.y, roulette});
     }
     return v;
 }
@@ -166,7 +168,8 @@ TEST(Sobol02, NestedUniformScrambleKeepsAlignedBlocks) {
             }
     }
     int moved = 0;
-    for (uint32_t v = 0; v < 256; ++v) moved += nestedUniformScramble(v, 1) != nestedUniformScramble(v, 2);
+    for (uint32_t v = 0; v < 256; ++v)
+        moved += nestedUniformScramble(v, 1) != nestedUniformScramble(v, 2);
     EXPECT_GT(moved, 200);
 }
 
@@ -188,7 +191,8 @@ TEST(Sampler, PowerOfTwoPrefixesOfAPixelAreStratified) {
                 lambda.push_back(samples[s][kLambda]);
                 lobe.push_back(samples[s][bounceDimension(1, 3)]);
                 pixel.push_back({samples[s][0], samples[s][1]});
-                direction.push_back({samples[s][bounceDimension(1, 4)], samples[s][bounceDimension(1, 5)]});
+                direction.push_back(
+                    {samples[s][bounceDimension(1, 4)], samples[s][bounceDimension(1, 5)]});
             }
             EXPECT_TRUE(onePerStratum(lambda)) << "pixel " << p << ", 2^" << k << " samples";
             EXPECT_TRUE(onePerStratum(lobe)) << "pixel " << p << ", 2^" << k << " samples";
@@ -220,9 +224,11 @@ TEST(Sampler, PixelSquaresAndPrefixesAreStratifiedJointly) {
                         roulette.push_back(v[bounceDimension(2, 6)]);
                         lightX.push_back(v[bounceDimension(1, 1)]);
                     }
-            EXPECT_TRUE(onePerStratum(lambda)) << n << " x " << n << " pixels, 2^" << k << " samples";
-            EXPECT_TRUE(onePerStratum(roulette)) << n << " x " << n << " pixels, 2^" << k << " samples";
-            EXPECT_TRUE(onePerStratum(lightX)) << n << " x " << n << " pixels, 2^" << k << " samples";
+            const std::string what = std::to_string(n) + " x " + std::to_string(n) +
+                                     " pixels, 2^" + std::to_string(k) + " samples";
+            EXPECT_TRUE(onePerStratum(lambda)) << what;
+            EXPECT_TRUE(onePerStratum(roulette)) << what;
+            EXPECT_TRUE(onePerStratum(lightX)) << what;
         }
     // Sample 5 alone, over a 16 × 16 square: 256 strata.
     std::vector<double> lambda;
@@ -309,7 +315,8 @@ TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
             EXPECT_EQ(sampler.get1D(Sampler::Bounce::Roulette), forward[s][bounceDimension(k, 6)]);
             Vec2 d = sampler.get2D(Sampler::Bounce::Direction);
             EXPECT_EQ(d.y, forward[s][bounceDimension(k, 5)]);
-            EXPECT_EQ(sampler.get1D(Sampler::Bounce::LightChoice), forward[s][bounceDimension(k, 0)]);
+            EXPECT_EQ(sampler.get1D(Sampler::Bounce::LightChoice),
+                      forward[s][bounceDimension(k, 0)]);
         }
         EXPECT_EQ(sampler.get1D(), forward[s][bounceDimension(0, 1)]);  // the slot's next dimension
         EXPECT_EQ(sampler.getPixel2D().y, forward[s][1]);
