@@ -76,8 +76,8 @@ struct Rendered {
 // The camera events of rays starting at `camera` at time t.
 inline ViewRange viewAt(const Vec3& camera, double t = 0) { return {camera, 0, t, t}; }
 
-inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
-                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true,
+inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
+                            const RenderSettings& settings,
                             const ModelSettings& modelSettings = {}) {
     Scene scene(std::move(desc));
     Camera camera(cam, w, h, 0.0);
@@ -85,13 +85,19 @@ inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
     AovSet aovs;
     aovs.alpha = true;
     Film film(w, h, aovs);
+    render(scene, model, camera, settings, film);
+    return {film.xyz(), film.alpha(), w, h};
+}
+
+inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h, int spp,
+                            int maxDepth = 8, uint64_t seed = 1, bool lightSampling = true,
+                            const ModelSettings& modelSettings = {}) {
     RenderSettings s;
     s.spp = spp;
     s.seed = seed;
     s.integrator.maxDepth = maxDepth;
     s.integrator.lightSampling = lightSampling;
-    render(scene, model, camera, s, film);
-    return {film.xyz(), film.alpha(), w, h};
+    return renderScene(std::move(desc), cam, w, h, s, modelSettings);
 }
 
 }  // namespace terrell::test
@@ -108,7 +114,8 @@ inline std::vector<double> traceRay(const Scene& scene, const Event& origin, con
     s.maxDepth = maxDepth;
     Model model(scene, modelSettings, viewAt(origin.x, origin.t));
     PathIntegrator integrator(scene, model, s);
-    Sampler sampler(0, 0, 0);
+    SamplerKeys keys(0);
+    Sampler sampler(keys, 0, 0, 0);
     std::vector<double> out(lambdas.size());
     for (size_t i = 0; i < lambdas.size(); ++i) {
         // One wavelength at a time: sampleUniform(0, 1, lo, hi) is exactly lo.
