@@ -12,7 +12,7 @@ option(TERRELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TERRELL_TESTS "Build the test suite" ON)
 option(TERRELL_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang only)" OFF)
 
-# Every dependency comes from Debian 12 (see README.md and ../shared/debian12-notes.md).
+# Every dependency comes from Debian 12 (README.md, "Dependencies").
 find_package(embree 3 CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)   # Debian ships it as a shared library

@@ -48,8 +48,9 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
         passes.push_back(std::min(size, end - done));
         if (done > first) size = std::min(size * 2, 32);
     }
-    std::atomic<long> tilesDone{0};
-    const long totalTiles = long(tiles) * long(passes.size());
+    // Progress counts samples, not passes: passes grow 1, 1, 2, 4, ... samples long.
+    std::atomic<long long> samplesDone{0};
+    const long long totalSamples = (long long)w * h * (end - first);
     std::mutex progressMutex;
     auto lastReport = std::chrono::steady_clock::now();
 
@@ -104,13 +105,14 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                             c.rays += uint64_t(ps.rays);
                         }
                     }
-                long done = ++tilesDone;
+                long long done = samplesDone += (long long)(std::min(x0 + kTile, w) - x0) *
+                                                (std::min(y0 + kTile, h) - y0) * passSpp;
                 if (progress) {
                     std::lock_guard<std::mutex> lock(progressMutex);
                     auto now = std::chrono::steady_clock::now();
-                    if (now - lastReport > std::chrono::milliseconds(100) || done == totalTiles) {
+                    if (now - lastReport > std::chrono::milliseconds(100) || done == totalSamples) {
                         lastReport = now;
-                        progress(double(done) / double(totalTiles));
+                        progress(double(done) / double(totalSamples));
                     }
                 }
             }

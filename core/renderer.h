@@ -37,7 +37,8 @@ struct RenderStats {
     bool timedOut = false;         // stopped by the time limit
 };
 
-// fraction in [0,1]; called from worker threads, serialised, at most every few ms.
+// The share of the render's samples done, in [0, 1]; called from worker threads, serialised,
+// at most every 100 ms.
 using ProgressCallback = std::function<void(double fraction)>;
 
 // Renders `scene` under `model` (built once for the scene, shared by every frame).

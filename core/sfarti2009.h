@@ -1,5 +1,6 @@
-// The seed paper's prescription (Sfarti 2009, shared/seed/sfarti-2009-relativistic-raytracing.md),
-// equation by equation, as physics.md section 5 makes it precise. This is the `sfarti2009`
+// The seed paper's prescription (A. Sfarti, "The correct representation of objects moving at
+// relativistic speeds", 2009), equation by equation, as docs/physics.md section 5 makes it
+// precise. This is the `sfarti2009`
 // model: it is implemented faithfully, *including where it is wrong*; physics.md section 6
 // lists where it parts from exact special relativity (core/lorentz.h, the `lorentz` model).
 //

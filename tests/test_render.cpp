@@ -329,3 +329,26 @@ TEST(Render, PerPixelColourNoiseOfStratifiedWavelengths) {
         for (int x = 0; x < 16; ++x) worst = std::max(worst, std::abs(r.Y(x, y) - exact) / exact);
     EXPECT_LT(worst, 0.005);
 }
+
+// Progress counts samples: passes hold 1, 1, 2, 4, ... samples, so a render stopped after k of
+// 4096 spp has reported about k/4096 done, not the share of passes it finished.
+TEST(Render, ProgressIsTheShareOfSamplesDone) {
+    SceneDesc d = furnace(BsdfKind::Lambert, 0.8, false);
+    Scene scene(std::move(d));
+    Camera camera(furnaceCamera(), 24, 24, 0.0);
+    Model model(scene, ModelSettings{}, viewOf(camera));
+    Film film(24, 24, AovSet{});
+    RenderSettings s;
+    s.spp = 4096;
+    s.timeLimit = 0.3;
+    std::vector<double> reported;
+    RenderStats st = render(scene, model, camera, s, film, [&](double f) { reported.push_back(f); });
+    ASSERT_FALSE(reported.empty());
+    ASSERT_TRUE(st.timedOut);
+    ASSERT_LT(st.sppCompleted, 4096);
+    for (size_t i = 1; i < reported.size(); ++i) EXPECT_GE(reported[i], reported[i - 1]);
+    // At most the samples of the pass that was cut short beyond the completed ones.
+    double done = double(st.sppCompleted) / 4096;
+    EXPECT_GE(reported.back(), 0.5 * done);
+    EXPECT_LE(reported.back(), 2.0 * done + 1.0 / 4096);
+}

@@ -1,6 +1,6 @@
 // core/sfarti2009: the seed paper's equations (2.5)–(2.7), (3.1)–(3.8), (4.1)–(4.2) and the
 // snapshot-fusion helpers. Every expected value is worked out by hand in the comments from the
-// paper's printed formula (shared/seed/sfarti-2009-relativistic-raytracing.md) with the
+// paper's printed formula (A. Sfarti 2009, docs/physics.md 5) with the
 // conventions of physics.md 5, never by the function under test. Where the paper disagrees
 // with exact SR (physics.md 6) both values are asserted.
 #include <gtest/gtest.h>

@@ -29,7 +29,7 @@ const char* const kBenchHelp =
     "\n"
     "Measures, in one run (best of --repeat, interleaved so drift hits all alike):\n"
     "  rays      the same primary rays traced by bare rtcIntersect1 and by terrell's visibility\n"
-    "            query (physics.md 4.1: boost, intersect, map back), per velocity group\n"
+    "            query (docs/physics.md 4.1: boost, intersect, map back), per velocity group\n"
     "  paths     full spectral path tracing: the scene at rest, as it moves under the exact\n"
     "            model (lorentz) and under the paper's (sfarti2009)\n"
     "  snapshot  for a moving scene: snapshot fusion at several slice spacings delta (epsilon =\n"

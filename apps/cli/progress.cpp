@@ -23,9 +23,11 @@ void ProgressBar::update(double f) {
     const int width = 40;
     int filled = int(f * width + 0.5);
     double elapsed = now() - start_;
-    double eta = f > 0.01 ? elapsed * (1 - f) / f : 0;
-    std::fprintf(stderr, "\r%s [%-*s] %5.1f%%  %6.1fs elapsed, ~%.0fs left ", label_.c_str(), width,
-                 std::string(filled, '#').c_str(), 100 * f, elapsed, eta);
+    // f is the share of samples done, so the time left is the samples left at the rate so far.
+    char left[32] = "";
+    if (f > 0.005 && f < 1) std::snprintf(left, sizeof left, ", ~%.1f s left", elapsed * (1 - f) / f);
+    std::fprintf(stderr, "\r%s [%-*s] %5.1f%%  %6.1f s elapsed%s \033[K", label_.c_str(), width,
+                 std::string(filled, '#').c_str(), 100 * f, elapsed, left);
     std::fflush(stderr);
 }
 

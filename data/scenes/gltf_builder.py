@@ -1,7 +1,7 @@
 """Minimal glTF 2.0 writer for terrell scenes (Python 3 standard library only).
 
 Writes a .gltf with one embedded base64 ``data:`` buffer (or a .glb). Everything relativistic
-or spectral goes into ``extras`` exactly as shared/scene-format.md defines:
+or spectral goes into ``extras`` exactly as docs/scene-format.md defines:
 
     node extras:      {"velocity": [bx, by, bz]}
     material extras:  {"terrell": {"bsdf": ..., "reflectance": ..., "emission": ..., "ior": ...}}
