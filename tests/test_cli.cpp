@@ -263,22 +263,35 @@ TEST(CliRender, ColourSpaceNameIsResolvedToItsCanonicalForm) {
 
 // glTF's photometric units: a point light of I = 54,351 cd 2 m above a white Lambertian floor
 // (ρ = 0.8) gives it the luminance ρ/π · I/h² = 3,460 cd/m² (by hand), which the absolute EXR
-// holds as Y · terrell:luminancePerY.
+// holds as Y · terrell:luminancePerY. The light's colour scales as well as tints: intensity ·
+// Y(colour), with Y = 0.2126 R + 0.7152 G + 0.0722 B (linear Rec.709).
 TEST(CliRender, PhotometricPointLightOnAWhiteFloor) {
     fs::create_directories(kOut);
-    const std::string exr = outFile("photometric_floor.exr");
-    std::vector<std::string> args = {"render", kData + "/photometric_floor.gltf", "-o", exr, "--width",
-                                     "4", "--height", "4", "--spp", "64", "--colorspace", "CIE-XYZ-D65"};
-    RunResult r = runCli(args);
-    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
-    ExrImage img = readExr(exr);
-    double Y = 0;
-    for (const auto& c : img.channels)
-        if (c.name == "G")  // CIE-XYZ-D65: G holds Y
-            for (float v : c.pixels) Y += v / c.pixels.size();
-    const double expected = 0.8 / kPi * 54351.0 / (2.0 * 2.0);
-    EXPECT_NEAR(img.doubles["terrell:luminancePerY"], 683 * 106.856917, 0.01);
-    EXPECT_NEAR(Y * img.doubles["terrell:luminancePerY"], expected, 0.03 * expected);
+    std::ifstream in(kData + "/photometric_floor.gltf");
+    const std::string white((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string whiteColour = "\"color\":[1,1,1]";
+    ASSERT_NE(white.find(whiteColour), std::string::npos);
+    struct Row { const char* colour; double luminanceOfColour; };
+    for (Row row : {Row{"[1,1,1]", 1.0}, Row{"[0.5,0.5,0.5]", 0.5}, Row{"[1,0,0]", 0.2126},
+                    Row{"[0,0,1]", 0.0722}}) {
+        std::string gltf = white;
+        gltf.replace(gltf.find(whiteColour), whiteColour.size(), std::string("\"color\":") + row.colour);
+        const std::string scene = outFile("photometric_floor.gltf");
+        std::ofstream(scene) << gltf;
+        const std::string exr = outFile("photometric_floor.exr");
+        std::vector<std::string> args = {"render", scene, "-o", exr, "--width", "4", "--height", "4",
+                                         "--spp", "64", "--colorspace", "CIE-XYZ-D65"};
+        RunResult r = runCli(args);
+        ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        ExrImage img = readExr(exr);
+        double Y = 0;
+        for (const auto& c : img.channels)
+            if (c.name == "G")  // CIE-XYZ-D65: G holds Y
+                for (float v : c.pixels) Y += v / c.pixels.size();
+        const double expected = row.luminanceOfColour * 0.8 / kPi * 54351.0 / (2.0 * 2.0);
+        EXPECT_NEAR(img.doubles["terrell:luminancePerY"], 683 * 106.856917, 0.01);
+        EXPECT_NEAR(Y * img.doubles["terrell:luminancePerY"], expected, 0.03 * expected) << row.colour;
+    }
 }
 
 // The preview's exposure is the preview's: the EXR's pixels are the same at any --exposure, the

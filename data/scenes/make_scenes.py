@@ -142,9 +142,10 @@ def cornell():
     b.add_node("ShortBox", mesh=b.add_mesh("ShortBox", box((0.6, 0.6, 0.6)), white),
                translation=[0.4, 0.3, 0.3],
                rotation=quat_axis_angle((0, 1, 0), math.radians(-20)))
-    # KHR_lights_punctual intensity is in candela (docs/physics.md 9): 36,000 cd, about the
-    # luminous intensity of a 0.5 W·sr⁻¹·nm⁻¹ white light.
-    light = b.add_light("Bulb", "point", color=(1.0, 0.9, 0.8), intensity=36000.0)
+    # KHR_lights_punctual intensity is in candela, scaled by the colour's luminance Y = 0.914
+    # (docs/physics.md 9): 39,370 cd × 0.914 = 36,000 cd, about the luminous intensity of a
+    # 0.5 W·sr⁻¹·nm⁻¹ white light.
+    light = b.add_light("Bulb", "point", color=(1.0, 0.9, 0.8), intensity=39370.0)
     b.add_node("Bulb", light=light, translation=[0.0, 1.6, 0.4])
     cam = b.add_camera("Camera", yfov=0.7, aspect=1.0)
     b.add_node("Camera", camera=cam, **look_at((0, 1, 3.6), (0, 1, 0)))

@@ -489,7 +489,11 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     }
     if (!hasSpectrum) {
         if (l.intensity > 0 && (color[0] > 0 || color[1] > 0 || color[2] > 0)) {
-            d.spectrum = fromPhotometric(l.intensity, Spectrum::rgbIlluminant(color[0], color[1], color[2]));
+            // The colour scales as well as tints (as for emissiveFactor, and as Blender, three.js
+            // and Filament read it): the luminous intensity is intensity · Y(colour), Y of
+            // linear Rec.709 primaries, the glTF colour space (physics.md 9).
+            double Y = 0.2126 * color[0] + 0.7152 * color[1] + 0.0722 * color[2];
+            d.spectrum = fromPhotometric(l.intensity * Y, Spectrum::rgbIlluminant(color[0], color[1], color[2]));
         } else {
             d.spectrum = Spectrum();
             warn(lp, "zero intensity, the light emits nothing");
