@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -292,6 +293,34 @@ TEST(CliRender, PhotometricPointLightOnAWhiteFloor) {
         EXPECT_NEAR(img.doubles["terrell:luminancePerY"], 683 * 106.856917, 0.01);
         EXPECT_NEAR(Y * img.doubles["terrell:luminancePerY"], expected, 0.03 * expected) << row.colour;
     }
+}
+
+// --progress log is for log files: plain lines, rising percentages, the last one 100 %; none
+// and --quiet print no progress.
+TEST(CliRender, ProgressLogIsPlainLinesEndingAtOneHundredPercent) {
+    fs::create_directories(kOut);
+    auto run = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o",
+                                         outFile("progress.exr"), "--width", "16", "--height", "16",
+                                         "--spp", "16"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        std::vector<double> percents;
+        std::istringstream lines(r.err);
+        for (std::string line; std::getline(lines, line);) {
+            EXPECT_EQ(line.find('\r'), std::string::npos) << line;
+            double p;
+            if (std::sscanf(line.c_str(), "terrell: render %lf%%", &p) == 1) percents.push_back(p);
+        }
+        return percents;
+    };
+    std::vector<double> log = run({"--progress", "log"});
+    ASSERT_FALSE(log.empty());
+    EXPECT_DOUBLE_EQ(log.back(), 100.0);
+    EXPECT_TRUE(std::is_sorted(log.begin(), log.end()));
+    EXPECT_TRUE(run({"--progress", "none"}).empty());
+    EXPECT_TRUE(run({"--progress", "log", "--quiet"}).empty());
 }
 
 // The preview's exposure is the preview's: the EXR's pixels are the same at any --exposure, the

@@ -96,7 +96,9 @@ const char* const kRenderHelp =
     "  --allow-external-files   allow buffer, image and spectrum URIs outside the scene's folder\n"
     "  Ctrl-C (SIGINT) or SIGTERM stops the render and writes the partial image (exit status 130).\n"
     "\n"
-    "  -q, --quiet              no progress bar and no summary\n"
+    "  --progress STYLE         auto (default: a bar on a terminal, else nothing), bar, log (a line\n"
+    "                           per percent, at most one a second: for log files), none\n"
+    "  -q, --quiet              no progress and no summary\n"
     "  -h, --help               this text\n"
     "\n"
     "examples:\n"
@@ -121,6 +123,7 @@ struct RenderOptions {
     std::optional<double> exposure;  // EV of the preview; none: automatic (io/exposure.h)
     std::string view;                // OCIO view of the preview; empty: the display's default
     bool half = false, quiet = false;
+    ProgressStyle progress = ProgressStyle::None;
     size_t maxMemory = 0;  // bytes
     int width = 0, height = 0, threads = 0, frames = 1;
     double time = 0, frameDt = 0;
@@ -139,6 +142,7 @@ RenderOptions parse(const std::vector<std::string>& argv) {
     std::optional<DopplerModel> doppler;
     std::optional<double> sliceDt, epsilon;
     std::optional<int> maxSlices;
+    ProgressStyle progress = parseProgressStyle("--progress", "auto", isatty(STDERR_FILENO));
     Args a(argv);
     while (!a.done()) {
         std::string arg = a.next();
@@ -187,6 +191,7 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         }
         else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
+        else if (arg == "--progress") progress = parseProgressStyle(arg, a.value(arg), isatty(STDERR_FILENO));
         else if (arg == "--allow-external-files") o.load.allowExternalFiles = true;
         else if (arg == "--time-limit") {
             o.settings.timeLimit = parseDouble(arg, a.value(arg));
@@ -209,6 +214,7 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         throw InputError(std::string(sliceDt ? "--slice-dt" : epsilon ? "--epsilon" : "--max-slices") +
                          ": only meaningful with --geometry snapshot (or --model sfarti2009)");
     o.model = model;
+    o.progress = o.quiet ? ProgressStyle::None : progress;
     if (o.frames > 1 && o.frameDt == 0)
         throw InputError("--frames " + std::to_string(o.frames) +
                          ": needs --frame-dt (the camera time between frames); without it every "
@@ -481,7 +487,7 @@ int renderCommand(const std::vector<std::string>& argv) {
             std::string label = o.frames > 1 ? "frame " + std::to_string(k + 1) + "/" +
                                                    std::to_string(o.frames)
                                              : "render";
-            ProgressBar bar(label, o.quiet);
+            ProgressBar bar(label, o.progress);
             stats = render(scene, model, camera, o.settings, film, [&](double f) { bar.update(f); },
                            &interrupted);
         }
