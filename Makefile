@@ -53,14 +53,16 @@ check: setup-test build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # Everything CI runs: the Release suite, the suite again under AddressSanitizer and
-# UndefinedBehaviorSanitizer, and the scene-loader fuzzer for FUZZ_SECONDS.
+# UndefinedBehaviorSanitizer (without the tests labelled `integration`, which drive other
+# programs — Blender, Slurm — and test no code of ours the unit tests miss), and the
+# scene-loader fuzzer for FUZZ_SECONDS.
 test: check test-sanitize fuzz
 
 test-sanitize: setup-test
 	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRELL_SANITIZE=ON
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -LE integration
 
 fuzz: setup-fuzz
 	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
