@@ -4,6 +4,8 @@ project(terrell VERSION 0.1 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The libraries go into the Python module (a shared object) as well as the executables.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -59,11 +61,17 @@ add_custom_command(OUTPUT ${TERRELL_RGB2SPEC_TABLE}
   COMMENT "Optimising the RGB -> spectrum sigmoid table")
 add_custom_target(rgb2spec_table ALL DEPENDS ${TERRELL_RGB2SPEC_TABLE})
 
+# What the programs share: one render as a user asks for it (apps/job/render_job.h), for the
+# command line and the Python module alike.
+file(GLOB TERRELL_JOB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/job/*.cpp)
+add_library(terrell_job STATIC ${TERRELL_JOB_SOURCES})
+target_link_libraries(terrell_job PUBLIC terrell_lib)
+
 file(GLOB TERRELL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp
   ${CMAKE_SOURCE_DIR}/apps/cli/*/*.cpp)
 add_executable(terrell apps/terrell.cpp ${TERRELL_CLI_SOURCES})
 target_compile_definitions(terrell PRIVATE TERRELL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(terrell PRIVATE terrell_lib)
+target_link_libraries(terrell PRIVATE terrell_job)
 add_dependencies(terrell rgb2spec_table)
 
 if(TERRELL_TESTS)
@@ -72,7 +80,7 @@ if(TERRELL_TESTS)
   include(GoogleTest)
   file(GLOB TERRELL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(terrell_tests ${TERRELL_TEST_SOURCES})
-  target_link_libraries(terrell_tests PRIVATE terrell_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(terrell_tests PRIVATE terrell_job GTest::gtest GTest::gtest_main)
   target_compile_definitions(terrell_tests PRIVATE
     TERRELL_CLI="$<TARGET_FILE:terrell>"
     TERRELL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"

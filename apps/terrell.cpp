@@ -17,6 +17,7 @@ const char* const kUsage =
     "\n"
     "commands:\n"
     "  render SCENE.gltf|.glb   render a glTF scene to EXR (and a PNG preview)\n"
+    "  merge OUT.exr PARTS...   combine the parts of a split render (sample ranges, tiles)\n"
     "  compare A.exr B.exr      compare an image with a reference (metrics, --max bounds)\n"
     "  study KIND SCENE         speed-accuracy, stability or sweep studies with CSV and charts\n"
     "  bench  SCENE.gltf|.glb   measure throughput against bare Embree traversal\n"
@@ -32,6 +33,7 @@ struct Command {
 };
 const Command kCommands[] = {
     {"render", terrell::cli::renderCommand, &terrell::cli::kRenderHelp},
+    {"merge", terrell::cli::mergeCommand, &terrell::cli::kMergeHelp},
     {"compare", terrell::cli::compareCommand, &terrell::cli::kCompareHelp},
     {"study", terrell::cli::studyCommand, &terrell::cli::kStudyHelp},
     {"bench", terrell::cli::benchCommand, &terrell::cli::kBenchHelp},

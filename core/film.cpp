@@ -79,9 +79,87 @@ std::string SpectralBins::text() const {
     return buf;
 }
 
-Film::Film(int width, int height, AovSet aovs, SpectralBins bins)
-    : width_(width), height_(height), aovs_(aovs), bins_(bins), pixels_(size_t(width) * height),
-      spectral_(size_t(width) * height * size_t(bins.count()), 0.0) {}
+PixelBounds PixelBounds::parse(const std::string& option, const std::string& value) {
+    PixelBounds b;
+    char extra;
+    if (std::sscanf(value.c_str(), "%d,%d,%d,%d%c", &b.x0, &b.y0, &b.x1, &b.y1, &extra) != 4 || b.x0 < 0 ||
+        b.y0 < 0 || b.empty())
+        throw InputError(option + ": '" + value +
+                         "': expected X0,Y0,X1,Y1, pixels [X0, X1) x [Y0, Y1) with 0 <= X0 < X1, 0 <= Y0 < Y1");
+    return b;
+}
+
+std::string PixelBounds::text() const {
+    return std::to_string(x0) + "," + std::to_string(y0) + "," + std::to_string(x1) + "," + std::to_string(y1);
+}
+
+Film::Film(int imageWidth, int imageHeight, AovSet aovs, SpectralBins bins, PixelBounds bounds)
+    : imageWidth_(imageWidth),
+      imageHeight_(imageHeight),
+      bounds_(bounds.empty() ? PixelBounds{0, 0, imageWidth, imageHeight} : bounds),
+      width_(bounds_.width()),
+      height_(bounds_.height()),
+      aovs_(aovs),
+      bins_(bins),
+      pixels_(size_t(width_) * height_),
+      spectral_(size_t(width_) * height_ * size_t(bins.count()), 0.0) {}
+
+unsigned Film::minSamples() const {
+    unsigned m = pixels_.empty() ? 0 : pixels_[0].samples;
+    for (const Pixel& p : pixels_) m = std::min(m, p.samples);
+    return m;
+}
+
+std::vector<float> Film::sampleCounts() const {
+    return channel([](const Pixel& p) { return double(p.samples); });
+}
+std::vector<float> Film::hitCounts() const {
+    return channel([](const Pixel& p) { return double(p.hits); });
+}
+
+void Film::restore(const State& st) {
+    const size_t n = pixels_.size();
+    const int nb = bins_.count();
+    auto at = [](const std::vector<float>& v, size_t i) { return v.empty() ? 0.0 : double(v[i]); };
+    for (size_t i = 0; i < n; ++i) {
+        Pixel& p = pixels_[i];
+        p.samples = unsigned(std::lround(st.samples[i]));
+        p.hits = unsigned(std::lround(st.hits[i]));
+        p.X = double(st.xyz[3 * i]) * p.samples;
+        p.Y = double(st.xyz[3 * i + 1]) * p.samples;
+        p.Z = double(st.xyz[3 * i + 2]) * p.samples;
+        p.depth = at(st.depth, i) * p.hits;
+        p.doppler = at(st.doppler, i) * p.hits;
+        p.time = at(st.time, i) * p.hits;
+        p.normal = Vec3(at(st.normalX, i), at(st.normalY, i), at(st.normalZ, i)) * double(p.hits);
+        p.object = st.object.empty() ? -1 : int(std::lround(st.object[i]));
+        for (int k = 0; k < nb; ++k)
+            spectral_[i * nb + k] = double(st.spectral[k][i]) * p.samples * (bins_.hi(k) - bins_.lo(k));
+    }
+}
+
+void Film::accumulate(const Film& later) {
+    const PixelBounds& b = later.bounds_;
+    const int nb = bins_.count();
+    for (int y = 0; y < later.height_; ++y)
+        for (int x = 0; x < later.width_; ++x) {
+            const size_t j = size_t(y) * later.width_ + x;
+            const size_t i = size_t(b.y0 - bounds_.y0 + y) * width_ + (b.x0 - bounds_.x0 + x);
+            Pixel& p = pixels_[i];
+            const Pixel& q = later.pixels_[j];
+            if (p.hits == 0) p.object = q.object;  // the first hit's node, as addSample keeps it
+            p.X += q.X;
+            p.Y += q.Y;
+            p.Z += q.Z;
+            p.samples += q.samples;
+            p.hits += q.hits;
+            p.depth += q.depth;
+            p.doppler += q.doppler;
+            p.time += q.time;
+            p.normal += q.normal;
+            for (int k = 0; k < nb; ++k) spectral_[i * nb + k] += later.spectral_[j * nb + k];
+        }
+}
 
 void Film::addSpectrum(int x, int y, const SampledSpectrum& L, const SampledWavelengths& lambda) {
     const int n = bins_.count();
@@ -153,11 +231,10 @@ std::vector<float> Film::doppler() const {
 std::vector<float> Film::time() const {
     return channel([](const Pixel& p) { return p.hits ? p.time / p.hits : 0.0; });
 }
+// The mean of the hits' unit normals, as pbrt-v4's and Mitsuba 3's normal AOVs: shorter than 1
+// where a pixel straddles an edge, and exactly mergeable across sample ranges.
 std::vector<float> Film::normal(int axis) const {
-    return channel([axis](const Pixel& p) {
-        double len = length(p.normal);
-        return len > 0 ? p.normal[axis] / len : 0.0;
-    });
+    return channel([axis](const Pixel& p) { return p.hits ? p.normal[axis] / p.hits : 0.0; });
 }
 std::vector<float> Film::object() const {
     return channel([](const Pixel& p) { return double(p.object); });

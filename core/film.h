@@ -36,12 +36,39 @@ struct SpectralBins {
     std::string text() const;        // "START:END:STEP"
 };
 
+// The pixels of the full image a film covers, [x0, x1) × [y0, y1): the whole image, or a tile
+// of it (--crop; a split render's part). Pixel (x, y) of the film is pixel (x0 + x, y0 + y) of
+// the image: the camera and the sampler see the image's coordinates, so a tile holds exactly
+// the samples the whole render gives those pixels.
+struct PixelBounds {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    bool operator==(const PixelBounds& o) const {
+        return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1;
+    }
+    // "X0,Y0,X1,Y1" with 0 <= X0 < X1 and 0 <= Y0 < Y1; InputError naming `option`.
+    static PixelBounds parse(const std::string& option, const std::string& value);
+    std::string text() const;  // "X0,Y0,X1,Y1"
+};
+
 class Film {
 public:
-    Film(int width, int height, AovSet aovs, SpectralBins bins = {});
+    // A film of the image (imageWidth × imageHeight) over `bounds` (empty: the whole image).
+    Film(int imageWidth, int imageHeight, AovSet aovs, SpectralBins bins = {}, PixelBounds bounds = {});
 
+    // The film's own pixels: bounds().width() × bounds().height().
     int width() const { return width_; }
     int height() const { return height_; }
+    int imageWidth() const { return imageWidth_; }
+    int imageHeight() const { return imageHeight_; }
+    const PixelBounds& bounds() const { return bounds_; }
+    // The samples a pixel holds. A film holds samples [first, first + n) of its pixels, first the
+    // start of the render's range: the renderer continues each pixel where its film stopped,
+    // which is how an interrupted render is resumed exactly.
+    unsigned samples(int x, int y) const { return pixels_[size_t(y) * width_ + x].samples; }
+    unsigned minSamples() const;
     const AovSet& aovs() const { return aovs_; }
     const SpectralBins& bins() const { return bins_; }
     void addSample(int x, int y, const XYZ& xyz, const FirstHit& first);
@@ -58,6 +85,24 @@ public:
     std::vector<float> doppler() const;
     std::vector<float> time() const;
     std::vector<float> spectral(int bin) const;  // bin average, W·m⁻²·sr⁻¹·nm⁻¹
+    // Per pixel: the samples it holds and how many of them hit something (AOVs average over
+    // hits): with the averages above, a film's whole state (io/film_state.h).
+    std::vector<float> sampleCounts() const;
+    std::vector<float> hitCounts() const;
+
+    // The film's state from its averages and counts (io/film_state.h reads them from an EXR):
+    // each channel as the accessors above return it, sizes width × height (× 3 for xyz; one
+    // vector per bin for spectral; empty for AOVs the set does not hold).
+    struct State {
+        std::vector<float> xyz, samples, hits, depth, normalX, normalY, normalZ, object, doppler, time;
+        std::vector<std::vector<float>> spectral;
+    };
+    void restore(const State& state);
+
+    // Adds `later`'s samples, whose indices follow this film's in every pixel (the next sample
+    // range of a split render), or a tile within this film's bounds: sums add, and object.id
+    // stays the first hit's. The films must have the same image size, AOVs and bins.
+    void accumulate(const Film& later);
 
 private:
     struct Pixel {
@@ -70,6 +115,8 @@ private:
     template <class F>
     std::vector<float> channel(F f) const;
 
+    int imageWidth_, imageHeight_;
+    PixelBounds bounds_;
     int width_, height_;
     AovSet aovs_;
     SpectralBins bins_;

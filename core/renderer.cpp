@@ -25,7 +25,7 @@ ViewRange viewOf(const Camera& camera, double tMin, double tMax) {
 
 RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                    const RenderSettings& settings, Film& film, const ProgressCallback& progress,
-                   const std::atomic<bool>* cancel) {
+                   const std::atomic<bool>* cancel, const PassCallback& betweenPasses) {
     auto start = std::chrono::steady_clock::now();
     const int first = settings.firstSample;
     const int end = settings.sampleCount > 0 ? first + settings.sampleCount : settings.spp;
@@ -36,7 +36,10 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
     PathIntegrator integrator(scene, model, settings.integrator);
     const SamplerKeys keys(settings.seed);
     const bool snapshot = model.visibility->snapshots() != nullptr;
+    // The film may be a tile of the image (film.h, PixelBounds): the camera and the sampler
+    // see the image's pixel coordinates, so a tile holds the samples of the whole render.
     const int w = film.width(), h = film.height();
+    const int ox = film.bounds().x0, oy = film.bounds().y0;
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const int tiles = tilesX * tilesY;
     tbb::enumerable_thread_specific<Counters> counters;
@@ -49,8 +52,13 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
         if (done > first) size = std::min(size * 2, 32);
     }
     // Progress counts samples, not passes: passes grow 1, 1, 2, 4, ... samples long.
+    // A film that already holds samples [first, first + n) of a pixel (a resumed render)
+    // continues it at first + n.
+    auto heldEnd = [&](int x, int y) { return first + int(film.samples(x, y)); };
+    long long totalSamples = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) totalSamples += std::max(0, end - heldEnd(x, y));
     std::atomic<long long> samplesDone{0};
-    const long long totalSamples = (long long)w * h * (end - first);
     std::mutex progressMutex;
     auto lastReport = std::chrono::steady_clock::now();
 
@@ -74,12 +82,15 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 if (stopped()) return;
                 int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+                long long tileSamples = 0;
                 for (int y = y0; y < std::min(y0 + kTile, h); ++y)
                     for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
-                        for (int s = passStart; s < passStart + passSpp; ++s) {
-                            Sampler sampler(keys, x, y, s);
+                        const int from = std::max(passStart, heldEnd(x, y));
+                        tileSamples += std::max(0, passStart + passSpp - from);
+                        for (int s = from; s < passStart + passSpp; ++s) {
+                            Sampler sampler(keys, ox + x, oy + y, s);
                             Vec2 u = sampler.getPixel2D();
-                            double px = x + u.x, py = y + u.y;
+                            double px = ox + x + u.x, py = oy + y + u.y;
                             // The hero wavelength is the sampler's wavelength dimension, so it
                             // is stratified over every prefix of the pixel's samples and across
                             // pixels; the companions sit at fixed offsets from it.
@@ -105,9 +116,8 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                             c.rays += uint64_t(ps.rays);
                         }
                     }
-                long long done = samplesDone += (long long)(std::min(x0 + kTile, w) - x0) *
-                                                (std::min(y0 + kTile, h) - y0) * passSpp;
-                if (progress) {
+                long long done = samplesDone += tileSamples;
+                if (progress && totalSamples > 0) {
                     std::lock_guard<std::mutex> lock(progressMutex);
                     auto now = std::chrono::steady_clock::now();
                     if (now - lastReport > std::chrono::milliseconds(100) || done == totalSamples) {
@@ -119,8 +129,9 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
         });
         if (stopped()) break;
         passStart += passSpp;
-        stats.sppCompleted = passStart - first;
+        if (betweenPasses && passStart < end) betweenPasses();
     }
+    stats.sppCompleted = int(film.minSamples());
     for (const Counters& c : counters) {
         stats.cameraSamples += c.samples;
         stats.rays += c.rays;

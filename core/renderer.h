@@ -41,12 +41,19 @@ struct RenderStats {
 // at most every 100 ms.
 using ProgressCallback = std::function<void(double fraction)>;
 
-// Renders `scene` under `model` (built once for the scene, shared by every frame).
+// Called between passes, when no worker touches the film: a consistent moment to save it
+// (checkpoints).
+using PassCallback = std::function<void()>;
+
+// Renders `scene` under `model` (built once for the scene, shared by every frame) into `film`,
+// which may be a tile of the image and may already hold samples (film.h): each pixel continues
+// at the range's first sample plus those it holds.
 // std::invalid_argument when the sample range is not within [0, spp).
 RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                    const RenderSettings& settings, Film& film,
                    const ProgressCallback& progress = {},
-                   const std::atomic<bool>* cancel = nullptr);
+                   const std::atomic<bool>* cancel = nullptr,
+                   const PassCallback& betweenPasses = {});
 
 // The camera events a render from `camera` starts rays from, over camera times [tMin, tMax].
 ViewRange viewOf(const Camera& camera, double tMin, double tMax);

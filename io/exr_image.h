@@ -13,7 +13,10 @@ struct ExrChannel {
 };
 
 struct ExrImage {
-    int width = 0, height = 0;
+    int width = 0, height = 0;  // of the data window: the pixels held
+    // Where the data window lies in the display window (a crop: one tile of a bigger image, as
+    // Nuke and OpenImageIO read it). displayWidth 0: the display window is the data window.
+    int x0 = 0, y0 = 0, displayWidth = 0, displayHeight = 0;
     // Writing: store R, G, B as HALF (every other channel, A and the AOVs, stays FLOAT).
     // Reading: the file stores R, G or B as HALF (the pixels are floats either way).
     bool halfFloat = false;

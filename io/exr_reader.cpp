@@ -39,9 +39,7 @@ bool isLayoutAttribute(const std::string& name) {
     return kLayout.count(name) != 0;
 }
 
-}  // namespace
-
-ExrImage readExr(const std::string& path) {
+ExrImage readExrFile(const std::string& path, bool withPixels) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) fail(path, std::strerror(errno));
     if (S_ISDIR(st.st_mode)) fail(path, "is a folder");
@@ -58,6 +56,15 @@ ExrImage readExr(const std::string& path) {
         const Imath::Box2i dw = header.dataWindow();
         image.width = dw.max.x - dw.min.x + 1;
         image.height = dw.max.y - dw.min.y + 1;
+        const Imath::Box2i disp = header.displayWindow();
+        if (!(disp == dw)) {
+            if (disp.min.x != 0 || disp.min.y != 0)
+                fail(path, "a display window that does not start at (0, 0) is not supported");
+            image.x0 = dw.min.x;
+            image.y0 = dw.min.y;
+            image.displayWidth = disp.max.x + 1;
+            image.displayHeight = disp.max.y + 1;
+        }
         const size_t w = size_t(image.width), pixels = w * size_t(image.height);
 
         for (auto c = header.channels().begin(); c != header.channels().end(); ++c) {
@@ -66,19 +73,21 @@ ExrImage readExr(const std::string& path) {
                 fail(path, "channel '" + name + "' is subsampled (not supported)");
             if (c.channel().type == Imf::HALF && (name == "R" || name == "G" || name == "B"))
                 image.halfFloat = true;
-            image.channels.push_back({name, std::vector<float>(pixels)});
+            image.channels.push_back({name, std::vector<float>(withPixels ? pixels : 0)});
         }
-        Imf::FrameBuffer fb;
-        for (ExrChannel& ch : image.channels) {
-            // OpenEXR addresses a slice by absolute pixel coordinates: shift the base by the
-            // data window's origin so (min.x, min.y) lands on element 0.
-            char* base = reinterpret_cast<char*>(ch.pixels.data()) -
-                         (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(w)) *
-                             std::ptrdiff_t(sizeof(float));
-            fb.insert(ch.name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+        if (withPixels) {
+            Imf::FrameBuffer fb;
+            for (ExrChannel& ch : image.channels) {
+                // OpenEXR addresses a slice by absolute pixel coordinates: shift the base by the
+                // data window's origin so (min.x, min.y) lands on element 0.
+                char* base = reinterpret_cast<char*>(ch.pixels.data()) -
+                             (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(w)) *
+                                 std::ptrdiff_t(sizeof(float));
+                fb.insert(ch.name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+            }
+            in.setFrameBuffer(fb);
+            in.readPixels(dw.min.y, dw.max.y);
         }
-        in.setFrameBuffer(fb);
-        in.readPixels(dw.min.y, dw.max.y);
 
         for (auto a = header.begin(); a != header.end(); ++a) {
             const std::string name = a.name();
@@ -100,5 +109,10 @@ ExrImage readExr(const std::string& path) {
     }
     return image;
 }
+
+}  // namespace
+
+ExrImage readExr(const std::string& path) { return readExrFile(path, true); }
+ExrImage readExrHeader(const std::string& path) { return readExrFile(path, false); }
 
 }  // namespace terrell

@@ -17,5 +17,7 @@ namespace terrell {
 // Throws InputError "PATH: cannot read EXR: REASON" (one line): missing or unreadable file, not
 // an OpenEXR file, truncated or corrupt data, deep data.
 ExrImage readExr(const std::string& path);
+// The same without the pixels: every channel named, with no pixels (for checks before reading).
+ExrImage readExrHeader(const std::string& path);
 
 }  // namespace terrell

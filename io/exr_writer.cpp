@@ -166,6 +166,14 @@ bool pngWriteRows(FILE* fp, int width, int height, png_bytep* rows, PngErrorStat
     return true;
 }
 
+// OpenEXR addresses a slice by absolute pixel coordinates: the base pointer is shifted by the
+// data window's origin so that pixel (x0, y0) lands on element 0.
+template <class T>
+char* originShifted(T* pixels, const ExrImage& image) {
+    return reinterpret_cast<char*>(pixels) -
+           (std::ptrdiff_t(image.x0) + std::ptrdiff_t(image.y0) * image.width) * std::ptrdiff_t(sizeof(T));
+}
+
 }  // namespace
 
 void checkWritable(const std::string& path) {
@@ -190,6 +198,10 @@ void writeExr(const std::string& path, const ExrImage& image) {
         exrFail(path, s.str());
     }
     if (image.channels.empty()) exrFail(path, "no channels");
+    if (image.displayWidth > 0 &&
+        (image.x0 < 0 || image.y0 < 0 || image.x0 + image.width > image.displayWidth ||
+         image.y0 + image.height > image.displayHeight))
+        exrFail(path, "data window outside the display window");
     const size_t pixelCount = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
     std::set<std::string> seen;
     for (const ExrChannel& ch : image.channels) {
@@ -211,7 +223,13 @@ void writeExr(const std::string& path, const ExrImage& image) {
 
     const std::string tmp = tempPathFor(path);
     try {
-        Imf::Header header(image.width, image.height);
+        const Imath::Box2i data(Imath::V2i(image.x0, image.y0),
+                                Imath::V2i(image.x0 + image.width - 1, image.y0 + image.height - 1));
+        const Imath::Box2i display =
+            image.displayWidth > 0
+                ? Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(image.displayWidth - 1, image.displayHeight - 1))
+                : data;
+        Imf::Header header(display, data);
         header.compression() = Imf::ZIP_COMPRESSION;
         for (const auto& [key, value] : image.strings)
             header.insert(key, Imf::StringAttribute(value));
@@ -231,12 +249,12 @@ void writeExr(const std::string& path, const ExrImage& image) {
                 std::vector<half>& h = halves.emplace_back(pixelCount);
                 for (size_t i = 0; i < pixelCount; ++i) h[i] = half(ch.pixels[i]);
                 header.channels().insert(ch.name, Imf::Channel(Imf::HALF));
-                fb.insert(ch.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(h.data()),
+                fb.insert(ch.name, Imf::Slice(Imf::HALF, originShifted(h.data(), image),
                                               sizeof(half), sizeof(half) * rowFloats));
             } else {
                 header.channels().insert(ch.name, Imf::Channel(Imf::FLOAT));
                 // OpenEXR only reads through the pointer when writing.
-                char* base = reinterpret_cast<char*>(const_cast<float*>(ch.pixels.data()));
+                char* base = originShifted(const_cast<float*>(ch.pixels.data()), image);
                 fb.insert(ch.name,
                           Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * rowFloats));
             }

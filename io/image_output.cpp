@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/exr_writer.h"
+#include "io/film_state.h"
 #include "io/spectral_channels.h"
 
 namespace terrell {
@@ -16,6 +17,12 @@ ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOu
     ExrImage img;
     img.width = w;
     img.height = h;
+    if (w != film.imageWidth() || h != film.imageHeight()) {  // a tile: its place in the image
+        img.x0 = film.bounds().x0;
+        img.y0 = film.bounds().y0;
+        img.displayWidth = film.imageWidth();
+        img.displayHeight = film.imageHeight();
+    }
     img.halfFloat = out.halfFloat;
     const char* names[3] = {"R", "G", "B"};
     for (int c = 0; c < 3; ++c) {
@@ -38,6 +45,7 @@ ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOu
     const SpectralBins& bins = film.bins();
     for (int k = 0; k < bins.count(); ++k)
         img.channels.push_back({spectralChannelName(bins.centre(k)), film.spectral(k)});
+    if (out.filmState) addFilmState(film, img);
     img.strings = out.strings;
     if (bins.count() > 0) {
         img.strings[kSpectralLayoutVersionKey] = kSpectralLayoutVersion;

@@ -15,6 +15,9 @@ struct ImageOutput {
     std::string pngPath;          // empty: no preview
     std::string colorspace = "Linear Rec.709 (sRGB)";
     bool halfFloat = false;
+    // Also write the film's state (io/film_state.h): for parts and renders cut short, which
+    // `terrell merge` and --resume continue exactly.
+    bool filmState = false;
     // The PNG preview: XYZ × 2^previewExposure through the display's `previewView` (empty: its
     // default view); both are written into the PNG's text, never into the EXR's pixels.
     double previewExposure = 0;

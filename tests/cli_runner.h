@@ -33,8 +33,9 @@ inline std::string describe(const std::vector<std::string>& args) {
 
 // fork/exec with stdout and stderr captured, in TERRELL_TEST_OUT/cli, without $OCIO (so the shipped config is
 // the default); killed after timeoutSeconds.
+// With interruptAfterMs >= 0, `interruptSignal` is sent that long after the start.
 inline RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
-                        int interruptAfterMs = -1) {
+                        int interruptAfterMs = -1, int interruptSignal = SIGINT) {
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)
         if (std::strncmp(*e, "OCIO=", 5) != 0) env.emplace_back(*e);
@@ -72,7 +73,7 @@ inline RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds
     while (open > 0) {
         if (interruptAfterMs >= 0 && !interrupted &&
             std::chrono::steady_clock::now() - started > std::chrono::milliseconds(interruptAfterMs)) {
-            kill(pid, SIGINT);
+            kill(pid, interruptSignal);
             interrupted = true;
         }
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -65,7 +65,9 @@ TEST(Bsdf, ImportanceSamplingAgreesWithUniformHemisphere) {
             albedoTwoWays(c.b, dirFromAngle(theta), &uni, &imp);
             EXPECT_NEAR(uni, imp, 0.02 * imp) << "theta " << theta;
             EXPECT_LE(imp, 1.0 + 0.01);  // no energy gain
-            if (c.expect > 0) EXPECT_NEAR(imp, c.expect, 0.005);
+            if (c.expect > 0) {
+                EXPECT_NEAR(imp, c.expect, 0.005);
+            }
         }
 }
 

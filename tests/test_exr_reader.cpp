@@ -6,6 +6,7 @@
 #include <ImfFloatAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <half.h>
 
@@ -149,6 +150,38 @@ TEST(ExrReader, OffsetDataWindowAndFloatAttribute) {
     EXPECT_EQ(read.channels[0].pixels, y);
     ASSERT_EQ(read.doubles.count("exposure"), 1u);
     EXPECT_EQ(read.doubles.at("exposure"), 0.5);
+}
+
+// A tile of a bigger image (a crop, a split render's part) is its data window inside the
+// display window, as OpenEXR itself records it; it reads back where it was written.
+TEST(ExrReader, CropIsADataWindowInsideTheDisplayWindow) {
+    const std::string path = freshDir("crop") + "/tile.exr";
+    ExrImage tile;
+    tile.width = 3;
+    tile.height = 2;
+    tile.x0 = 5;
+    tile.y0 = 3;
+    tile.displayWidth = 10;
+    tile.displayHeight = 8;
+    tile.channels.push_back({"Y", {1, 2, 3, 4, 5, 6}});
+    writeExr(path, tile);
+    {
+        Imf::InputFile in(path.c_str());
+        const Imath::Box2i dw = in.header().dataWindow(), disp = in.header().displayWindow();
+        EXPECT_EQ(dw.min, Imath::V2i(5, 3));
+        EXPECT_EQ(dw.max, Imath::V2i(7, 4));
+        EXPECT_EQ(disp.min, Imath::V2i(0, 0));
+        EXPECT_EQ(disp.max, Imath::V2i(9, 7));
+    }
+    const ExrImage read = readExr(path);
+    EXPECT_EQ(read.x0, 5);
+    EXPECT_EQ(read.y0, 3);
+    EXPECT_EQ(read.displayWidth, 10);
+    EXPECT_EQ(read.displayHeight, 8);
+    ASSERT_EQ(read.channels.size(), 1u);
+    EXPECT_EQ(read.channels[0].pixels, tile.channels[0].pixels);
+    tile.x0 = 8;  // 8 + 3 > 10
+    EXPECT_THROW(writeExr(path, tile), InputError);
 }
 
 TEST(ExrReader, MissingFileIsOneLineNamingIt) {

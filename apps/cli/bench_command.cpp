@@ -15,7 +15,7 @@
 #include "apps/cli/bench.h"
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
-#include "apps/cli/scene_setup.h"
+#include "apps/job/scene_setup.h"
 #include "core/visibility.h"
 #include "core/renderer.h"
 #include "core/scene.h"

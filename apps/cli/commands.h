@@ -10,10 +10,12 @@ int renderCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 int compareCommand(const std::vector<std::string>& args);
 int studyCommand(const std::vector<std::string>& args);
+int mergeCommand(const std::vector<std::string>& args);
 
 extern const char* const kRenderHelp;
 extern const char* const kBenchHelp;
 extern const char* const kCompareHelp;
 extern const char* const kStudyHelp;
+extern const char* const kMergeHelp;
 
 }  // namespace terrell::cli

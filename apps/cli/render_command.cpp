@@ -14,7 +14,8 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/cli/progress.h"
-#include "apps/cli/scene_setup.h"
+#include "apps/job/render_job.h"
+#include "apps/job/scene_setup.h"
 #include "core/doppler_rule.h"
 #include "core/motion_tolerance.h"
 #include "core/renderer.h"
@@ -61,6 +62,14 @@ const char* const kRenderHelp =
     "  --wavelengths N          wavelengths per path, 1..16 (default 4, hero + companions)\n"
     "  --max-depth N            bounces per path, 1 = direct light only (default 8)\n"
     "  --seed N                 random seed; same seed and options -> identical image (default 0)\n"
+    "  --samples A:B            render only the sample indices [A, B) of every pixel (B <= --spp):\n"
+    "                           a part of the --spp render, for 'terrell merge'\n"
+    "  --crop X0,Y0,X1,Y1       render only the pixels [X0, X1) x [Y0, Y1) of the image (a tile, its\n"
+    "                           data window in the full display window), for 'terrell merge'\n"
+    "  --resume PART.exr        continue a render cut short (Ctrl-C, --time-limit, a checkpoint)\n"
+    "                           or a part, given the same options: equals the uninterrupted render\n"
+    "  --checkpoint SECONDS     write the image so far (with its film state) to the output this\n"
+    "                           often, between passes: a killed render resumes from it\n"
     "  --threads N              worker threads (default: all cores)\n"
     "\n"
     "scene:\n"
@@ -69,6 +78,7 @@ const char* const kRenderHelp =
     "  --frames N               a motion picture: N frames at camera times T + k DT, written as\n"
     "                           NAME.0000.exr, NAME.0001.exr, ... (and .png previews)\n"
     "  --frame-dt DT            camera time between frames (required with --frames)\n"
+    "  --frame-range K0:K1      render only frames K0 .. K1-1 of --frames (frame-parallel jobs)\n"
     "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
     "\n"
     "model (see README.md, 'Two models'):\n"
@@ -106,6 +116,8 @@ const char* const kRenderHelp =
     "  terrell render car.gltf --velocity Car=0,0,0.6 --aov alpha,doppler,time --spp 256\n"
     "  terrell render car.gltf --model sfarti2009 --slice-dt 0.1 -o paper.exr\n"
     "  terrell render car.gltf --frames 48 --frame-dt 0.25 -o anim/car.exr   (anim/car.0000.exr ...)\n"
+    "  terrell render car.gltf --spp 256 --samples 0:128 -o a.exr   (and 128:256 -o b.exr elsewhere;\n"
+    "                                                                  terrell merge car.exr a.exr b.exr)\n"
     "\n"
     "Exit status: 0 on success, 1 for a bad scene, option or file (one line on stderr says which),\n"
     "130 when interrupted.\n";
@@ -116,32 +128,34 @@ namespace {
 std::atomic<bool> interrupted{false};
 extern "C" void onSignal(int) { interrupted.store(true); }
 
+// The command line's request (apps/job/render_job.h) and what only a terminal needs.
 struct RenderOptions {
-    std::string scene, output, preview, colorspace = "Linear Rec.709 (sRGB)", ocioConfig, camera;
-    AovSet aovs;
-    SpectralBins spectral;
-    std::optional<double> exposure;  // EV of the preview; none: automatic (io/exposure.h)
-    std::string view;                // OCIO view of the preview; empty: the display's default
-    bool half = false, quiet = false;
+    RenderRequest request;
+    bool quiet = false;
+    int threads = 0;
     ProgressStyle progress = ProgressStyle::None;
-    size_t maxMemory = 0;  // bytes
-    int width = 0, height = 0, threads = 0, frames = 1;
-    double time = 0, frameDt = 0;
-    double tolerance = 1e-4;  // core/motion_tolerance.h
-    LoadOptions load;
-    RenderSettings settings;
-    ModelSettings model;
 };
+
+// "A:B" with 0 <= A < B; InputError naming the option otherwise.
+std::pair<int, int> parseRange(const std::string& option, const std::string& value, const char* what) {
+    int lo, hi;
+    char extra;
+    if (std::sscanf(value.c_str(), "%d:%d%c", &lo, &hi, &extra) != 2 || lo < 0 || hi <= lo)
+        throw InputError(option + ": '" + value + "': expected A:B, the " + what + " [A, B) with 0 <= A < B");
+    return {lo, hi};
+}
 
 RenderOptions parse(const std::vector<std::string>& argv) {
     RenderOptions o;
-    o.settings.spp = 64;
+    RenderRequest& r = o.request;
+    r.settings.spp = 64;
     // --model sets both strategies; an explicit --geometry/--doppler overrides, in any order.
     ModelSettings model;
     std::optional<GeometryModel> geometry;
     std::optional<DopplerModel> doppler;
     std::optional<double> sliceDt, epsilon;
     std::optional<int> maxSlices;
+    std::optional<std::pair<int, int>> samples, frameRange;
     ProgressStyle progress = parseProgressStyle("--progress", "auto", isatty(STDERR_FILENO));
     Args a(argv);
     while (!a.done()) {
@@ -149,30 +163,37 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         if (arg == "-h" || arg == "--help") {
             std::fputs(kRenderHelp, stdout);
             std::exit(0);
-        } else if (arg == "-o" || arg == "--output") o.output = a.value(arg);
-        else if (arg == "--preview") o.preview = a.value(arg);
-        else if (arg == "--half") o.half = true;
-        else if (arg == "--colorspace") o.colorspace = a.value(arg);
-        else if (arg == "--ocio-config") o.ocioConfig = a.value(arg);
-        else if (arg == "--aov") o.aovs = AovSet::parse(a.value(arg));
-        else if (arg == "--spectral") o.spectral = SpectralBins::parse(arg, a.value(arg));
+        } else if (arg == "-o" || arg == "--output") r.output = a.value(arg);
+        else if (arg == "--preview") r.preview = a.value(arg);
+        else if (arg == "--half") r.half = true;
+        else if (arg == "--colorspace") r.colorspace = a.value(arg);
+        else if (arg == "--ocio-config") r.ocioConfig = a.value(arg);
+        else if (arg == "--aov") r.aovs = AovSet::parse(a.value(arg));
+        else if (arg == "--spectral") r.spectral = SpectralBins::parse(arg, a.value(arg));
         else if (arg == "--exposure") {
             std::string v = a.value(arg);
-            if (v == "auto") o.exposure.reset();
-            else o.exposure = parseDouble(arg, v);
-        } else if (arg == "--view") o.view = a.value(arg);
-        else if (arg == "--width") o.width = parseInt(arg, a.value(arg), 1, 16384);
-        else if (arg == "--height") o.height = parseInt(arg, a.value(arg), 1, 16384);
-        else if (arg == "--spp") o.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
-        else if (arg == "--wavelengths")
-            o.settings.wavelengths = parseInt(arg, a.value(arg), 1, kMaxWavelengths);
+            if (v == "auto") r.exposure.reset();
+            else r.exposure = parseDouble(arg, v);
+        } else if (arg == "--view") r.view = a.value(arg);
+        else if (arg == "--width") r.width = parseInt(arg, a.value(arg), 1, 16384);
+        else if (arg == "--height") r.height = parseInt(arg, a.value(arg), 1, 16384);
+        else if (arg == "--spp") r.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
+        else if (arg == "--samples") samples = parseRange(arg, a.value(arg), "sample indices");
+        else if (arg == "--crop") r.crop = PixelBounds::parse(arg, a.value(arg));
+        else if (arg == "--resume") r.resume = a.value(arg);
+        else if (arg == "--checkpoint") {
+            r.checkpointSeconds = parseDouble(arg, a.value(arg));
+            if (!(r.checkpointSeconds > 0)) throw InputError(arg + ": must be > 0 seconds");
+        } else if (arg == "--wavelengths")
+            r.settings.wavelengths = parseInt(arg, a.value(arg), 1, kMaxWavelengths);
         else if (arg == "--max-depth")
-            o.settings.integrator.maxDepth = parseInt(arg, a.value(arg), 1, 1000);
-        else if (arg == "--seed") o.settings.seed = parseSeed(arg, a.value(arg));
+            r.settings.integrator.maxDepth = parseInt(arg, a.value(arg), 1, 1000);
+        else if (arg == "--seed") r.settings.seed = parseSeed(arg, a.value(arg));
         else if (arg == "--threads") o.threads = parseInt(arg, a.value(arg), 1, 1024);
-        else if (arg == "--camera") o.camera = a.value(arg);
-        else if (arg == "--time") o.time = parseDouble(arg, a.value(arg));
-        else if (arg == "--frames") o.frames = parseInt(arg, a.value(arg), 1, 100000);
+        else if (arg == "--camera") r.camera = a.value(arg);
+        else if (arg == "--time") r.time = parseDouble(arg, a.value(arg));
+        else if (arg == "--frames") r.frames = parseInt(arg, a.value(arg), 1, 100000);
+        else if (arg == "--frame-range") frameRange = parseRange(arg, a.value(arg), "frames");
         else if (arg == "--model") model = ModelSettings::named(a.value(arg));
         else if (arg == "--geometry") geometry = parseGeometryModel(arg, a.value(arg));
         else if (arg == "--doppler") doppler = parseDopplerModel(arg, a.value(arg));
@@ -183,28 +204,28 @@ RenderOptions parse(const std::vector<std::string>& argv) {
             epsilon = parseDouble(arg, a.value(arg));
             if (!(*epsilon >= 0)) throw InputError(arg + ": '" + std::to_string(*epsilon) + "': must be >= 0");
         } else if (arg == "--max-slices") maxSlices = parseInt(arg, a.value(arg), 1, 1 << 20);
-        else if (arg == "--frame-dt") o.frameDt = parseDouble(arg, a.value(arg));
+        else if (arg == "--frame-dt") r.frameDt = parseDouble(arg, a.value(arg));
         else if (arg == "--tolerance") {
-            o.tolerance = parseDouble(arg, a.value(arg));
-            if (!(o.tolerance >= 0 && o.tolerance < 1))
-                throw InputError(arg + ": '" + std::to_string(o.tolerance) + "': must be in [0, 1)");
+            r.tolerance = parseDouble(arg, a.value(arg));
+            if (!(r.tolerance >= 0 && r.tolerance < 1))
+                throw InputError(arg + ": '" + std::to_string(r.tolerance) + "': must be in [0, 1)");
         }
-        else if (arg == "--velocity") o.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
+        else if (arg == "--velocity") r.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
         else if (arg == "-q" || arg == "--quiet") o.quiet = true;
         else if (arg == "--progress") progress = parseProgressStyle(arg, a.value(arg), isatty(STDERR_FILENO));
-        else if (arg == "--allow-external-files") o.load.allowExternalFiles = true;
+        else if (arg == "--allow-external-files") r.load.allowExternalFiles = true;
         else if (arg == "--time-limit") {
-            o.settings.timeLimit = parseDouble(arg, a.value(arg));
-            if (!(o.settings.timeLimit > 0))
-                throw InputError(arg + ": '" + std::to_string(o.settings.timeLimit) + "': must be > 0 seconds");
+            r.settings.timeLimit = parseDouble(arg, a.value(arg));
+            if (!(r.settings.timeLimit > 0))
+                throw InputError(arg + ": '" + std::to_string(r.settings.timeLimit) + "': must be > 0 seconds");
         } else if (arg == "--max-memory")
-            o.maxMemory = size_t(parseInt(arg, a.value(arg), 1, 1 << 24)) << 20;
+            r.maxMemory = size_t(parseInt(arg, a.value(arg), 1, 1 << 24)) << 20;
         else if (!arg.empty() && arg[0] == '-')
             throw InputError(arg + ": unknown option (see 'terrell help render')");
-        else if (o.scene.empty()) o.scene = arg;
+        else if (r.scene.empty()) r.scene = arg;
         else throw InputError("'" + arg + "': only one scene per render");
     }
-    if (o.scene.empty()) throw InputError("render: no scene given (see 'terrell help render')");
+    if (r.scene.empty()) throw InputError("render: no scene given (see 'terrell help render')");
     if (geometry) model.geometry = *geometry;
     if (doppler) model.doppler = *doppler;
     if (sliceDt) model.sliceDt = *sliceDt;
@@ -213,20 +234,29 @@ RenderOptions parse(const std::vector<std::string>& argv) {
     if ((sliceDt || epsilon || maxSlices) && model.geometry != GeometryModel::Snapshot)
         throw InputError(std::string(sliceDt ? "--slice-dt" : epsilon ? "--epsilon" : "--max-slices") +
                          ": only meaningful with --geometry snapshot (or --model sfarti2009)");
-    o.model = model;
+    r.model = model;
     o.progress = o.quiet ? ProgressStyle::None : progress;
-    if (o.frames > 1 && o.frameDt == 0)
-        throw InputError("--frames " + std::to_string(o.frames) +
+    if (samples) {
+        r.settings.firstSample = samples->first;
+        r.settings.sampleCount = samples->second - samples->first;
+    }
+    if (frameRange) {
+        r.frameBegin = frameRange->first;
+        r.frameEnd = frameRange->second;
+    }
+    if (r.frames > 1 && r.frameDt == 0)
+        throw InputError("--frames " + std::to_string(r.frames) +
                          ": needs --frame-dt (the camera time between frames); without it every "
                          "frame is the same image");
-    if (o.frames == 1 && o.frameDt != 0)
+    if (r.frames == 1 && r.frameDt != 0)
         throw InputError("--frame-dt: only meaningful with --frames N (N > 1)");
-    if (o.output.empty())
-        o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
+    r.validate();
+    if (r.output.empty())
+        r.output = std::filesystem::path(r.scene).stem().string() + ".exr";
     auto ext = [](const std::string& p) { return std::filesystem::path(p).extension().string(); };
-    if (ext(o.output) != ".exr") throw InputError("--output: '" + o.output + "': must end in .exr");
-    if (!o.preview.empty() && ext(o.preview) != ".png")
-        throw InputError("--preview: '" + o.preview + "': must end in .png");
+    if (ext(r.output) != ".exr") throw InputError("--output: '" + r.output + "': must end in .exr");
+    if (!r.preview.empty() && ext(r.preview) != ".png")
+        throw InputError("--preview: '" + r.preview + "': must end in .png");
     return o;
 }
 
@@ -236,111 +266,39 @@ std::string cell(double v) {
     return buf;
 }
 
-std::string formatVec(const Vec3& v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v.x << "," << v.y << "," << v.z;
-    return s.str();
-}
-
-std::string frameName(const std::string& path, int frame, int frames) {
-    if (path.empty() || frames <= 1) return path;
-    std::filesystem::path p(path);
-    char index[16];
-    std::snprintf(index, sizeof index, ".%04d", frame);
-    return (p.parent_path() / (p.stem().string() + index + p.extension().string())).string();
-}
-
-// What stays the same for every frame of a render command.
-struct RenderContext {
-    const RenderOptions& o;
-    const Scene& scene;
-    const Model& model;
-    const CameraDesc& camera;
-    std::string ocioConfig;
-    MotionAtRest atRest;
-    double buildSeconds = 0;
-};
-
-ImageOutput outputFor(const RenderContext& c, int frame, const RenderStats& stats, double time,
-                      const std::vector<SpectrumLookupStats>& lookups) {
-    const RenderOptions& o = c.o;
-    const Scene& scene = c.scene;
-    const Model& model = c.model;
-    ImageOutput out;
-    out.exrPath = frameName(o.output, frame, o.frames);
-    out.pngPath = frameName(o.preview, frame, o.frames);
-    out.colorspace = o.colorspace;
-    out.halfFloat = o.half;
-    out.strings["terrell:scene"] = o.scene;
-    out.strings["terrell:sceneHash"] = scene.desc().contentHash;
-    out.strings["terrell:model"] = model.settings.modelName();
-    out.strings["terrell:geometry"] = model.visibility->name();
-    out.strings["terrell:doppler"] = model.doppler->name();
-    if (const SnapshotParameters* snap = model.visibility->snapshots()) {
-        out.doubles["terrell:sliceDt"] = snap->sliceDt;
-        out.doubles["terrell:epsilon"] = snap->epsilon;
-        out.ints["terrell:slices"] = snap->slices;
-        double pixels = double(o.width) * o.height;
-        out.doubles["terrell:lostPixelShare"] = stats.lostPixels / pixels;
-        out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
-    }
-    out.strings["terrell:camera"] = c.camera.name;
-    out.strings["terrell:aovs"] = o.aovs.names();
-    out.strings["terrell:ocioConfig"] = c.ocioConfig;
-    out.doubles["terrell:tolerance"] = o.tolerance;
-    // The EXR is absolute (physics.md 8): Y = 1 is this many cd/m².
-    out.doubles["terrell:luminancePerY"] = luminancePerY();
-    out.ints["terrell:groupsAtRest"] = int(c.atRest.velocities.size());
-    out.strings["terrell:seed"] = std::to_string(o.settings.seed);
-    out.ints["terrell:spp"] = stats.sppCompleted;
-    out.ints["terrell:wavelengths"] = o.settings.wavelengths;
-    out.ints["terrell:maxDepth"] = o.settings.integrator.maxDepth;
-    out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
-    out.ints["terrell:frame"] = frame;
-    out.ints["terrell:sppRequested"] = o.settings.spp;
-    out.ints["terrell:interrupted"] = stats.cancelled ? 1 : 0;
-    out.ints["terrell:timeLimited"] = stats.timedOut ? 1 : 0;
-    out.doubles["terrell:renderSeconds"] = stats.seconds;
-    out.doubles["terrell:cameraTime"] = time;
-    out.ints["terrell:velocityGroups"] = int(scene.groups().size());
-    for (size_t g = 0; g < scene.groups().size(); ++g) {
-        const Boost& b = scene.groups()[g].boost();
-        out.strings["terrell:group" + std::to_string(g) + ":beta"] = formatVec(b.beta());
-        out.doubles["terrell:group" + std::to_string(g) + ":gamma"] = b.gamma();
-    }
-    for (const auto& s : lookups)
-        if (s.lookups)
-            out.strings["terrell:outsideData:" + s.name] =
-                std::to_string(s.outside) + "/" + std::to_string(s.lookups);
-    return out;
-}
-
 // A short block: what was rendered, its cost, the files; the model; then the warnings, each
 // kind on one line (stderr, like the progress bar).
-void printSummary(const RenderContext& c, const RenderStats& stats,
-                  const std::vector<std::string>& written,
+void printSummary(const RenderJob& job, const RenderStats& stats, const std::vector<std::string>& written,
                   const std::vector<SpectrumLookupStats>& lookups, double previewExposure) {
-    const RenderOptions& o = c.o;
-    const Scene& scene = c.scene;
-    const Model& model = c.model;
+    const RenderRequest& r = job.request();
+    const Scene& scene = job.scene();
+    const Model& model = job.model();
+    const int frames = job.frameEnd() - job.frameBegin();
+    const int first = r.settings.firstSample;
+    const int end = r.settings.sampleCount > 0 ? first + r.settings.sampleCount : r.settings.spp;
     const double seconds = std::max(stats.seconds, 1e-9);
     std::string files;
     for (size_t i = 0; i < written.size() && i < 4; ++i) files += (i ? ", " : "") + written[i];
     if (written.size() > 4) files += ", ... (" + std::to_string(written.size()) + " files)";
-    std::fprintf(stderr, "terrell: rendered %s\n", o.scene.c_str());
-    std::fprintf(stderr, "  image   %d x %d%s, %d spp, %d wavelengths, max depth %d, camera '%s'\n",
-                 o.width, o.height,
-                 o.frames > 1 ? (" x " + std::to_string(o.frames) + " frames").c_str() : "",
-                 stats.sppCompleted, o.settings.wavelengths, o.settings.integrator.maxDepth,
-                 c.camera.name.c_str());
+    std::fprintf(stderr, "terrell: rendered %s\n", r.scene.c_str());
+    std::string frameText = frames > 1 ? " x " + std::to_string(frames) + " frames" : "";
+    if (frames < r.frames)
+        frameText += " (frames " + std::to_string(job.frameBegin()) + ".." + std::to_string(job.frameEnd() - 1) +
+                     " of " + std::to_string(r.frames) + ")";
+    std::fprintf(stderr, "  image   %d x %d%s, %d spp, %d wavelengths, max depth %d, camera '%s'\n", r.width,
+                 r.height, frameText.c_str(), stats.sppCompleted, r.settings.wavelengths,
+                 r.settings.integrator.maxDepth, job.camera().name.c_str());
+    if (job.isPart())
+        std::fprintf(stderr, "  part    samples %d:%d of %d%s%s (terrell merge combines the parts)\n", first, end,
+                     r.settings.spp, r.crop.empty() ? "" : ", pixels ", r.crop.empty() ? "" : r.crop.text().c_str());
+    if (!r.resume.empty()) std::fprintf(stderr, "  resumed %s\n", r.resume.c_str());
     std::fprintf(stderr, "  scene   %zu triangles, %zu velocity group%s, %zu lights, built in %.2f s\n",
                  scene.triangleCount(), scene.groups().size(), scene.groups().size() == 1 ? "" : "s",
-                 scene.lights().size(), c.buildSeconds);
+                 scene.lights().size(), job.buildSeconds());
     std::fprintf(stderr, "  model   %s (geometry %s, Doppler %s)\n", model.settings.modelName().c_str(),
                  model.visibility->name(), model.doppler->name());
     if (const SnapshotParameters* q = model.visibility->snapshots()) {
-        double pixels = double(o.width) * o.height * o.frames;
+        double pixels = double(r.crop.empty() ? r.width * r.height : r.crop.width() * r.crop.height()) * frames;
         std::fprintf(stderr,
                      "          %d snapshots, delta %.4g, epsilon %.4g: %.2f%% of pixels lost their hit, "
                      "%.2f%% were hit on more than one snapshot\n",
@@ -349,27 +307,29 @@ void printSummary(const RenderContext& c, const RenderStats& stats,
     }
     std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M BVH queries/s\n", stats.seconds,
                  stats.cameraSamples / seconds / 1e6, stats.rays / seconds / 1e6);
-    std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), o.colorspace.c_str(), o.half ? ", half" : "");
-    if (!o.preview.empty())
+    std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), r.colorspace.c_str(), r.half ? ", half" : "");
+    if (!r.preview.empty())
         std::fprintf(stderr, "  preview exposure %+.2f EV%s, view '%s'\n", previewExposure,
-                     o.exposure ? "" : " (auto: log-average luminance to 0.18)", o.view.c_str());
+                     r.exposure ? "" : " (auto: log-average luminance to 0.18)", r.view.c_str());
 
     std::vector<std::string> warnings;
     char buf[512];
     if (stats.cancelled || stats.timedOut) {
-        std::snprintf(buf, sizeof buf, "%s after %d of %d spp: the image has the samples it got",
-                      stats.cancelled ? "interrupted" : ("stopped by --time-limit " + cell(o.settings.timeLimit) + " s").c_str(),
-                      stats.sppCompleted, o.settings.spp);
+        std::snprintf(buf, sizeof buf,
+                      "%s after %d of %d spp: the image has the samples it got (continue it with --resume %s)",
+                      stats.cancelled ? "interrupted" : ("stopped by --time-limit " + cell(r.settings.timeLimit) + " s").c_str(),
+                      stats.sppCompleted, end - first, written.empty() ? "FILE" : written.front().c_str());
         warnings.push_back(buf);
     }
-    if (!c.atRest.velocities.empty()) {
+    const MotionAtRest& atRest = job.atRest();
+    if (!atRest.velocities.empty()) {
         std::string nodes;
-        for (const auto& n : c.atRest.nodes) nodes += (nodes.empty() ? "'" : ", '") + n + "'";
+        for (const auto& n : atRest.nodes) nodes += (nodes.empty() ? "'" : ", '") + n + "'";
         std::snprintf(buf, sizeof buf,
                       "%zu velocity group%s rendered at rest, %s motion changing the image by less "
                       "than --tolerance %g: %s",
-                      c.atRest.velocities.size(), c.atRest.velocities.size() == 1 ? "" : "s",
-                      c.atRest.velocities.size() == 1 ? "its" : "their", o.tolerance, nodes.c_str());
+                      atRest.velocities.size(), atRest.velocities.size() == 1 ? "" : "s",
+                      atRest.velocities.size() == 1 ? "its" : "their", r.tolerance, nodes.c_str());
         warnings.push_back(buf);
     }
     if (stats.nonFiniteSamples) {
@@ -407,6 +367,7 @@ void printSummary(const RenderContext& c, const RenderStats& stats,
 
 int renderCommand(const std::vector<std::string>& argv) {
     RenderOptions o = parse(argv);
+    RenderRequest& r = o.request;
     std::unique_ptr<tbb::global_control> threads;
     if (o.threads > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -422,49 +383,30 @@ int renderCommand(const std::vector<std::string>& argv) {
             throw InputError(option + ": " + e.what());
         }
     };
-    named("--output", [&] { checkWritable(frameName(o.output, 0, o.frames)); return 0; });
-    if (!o.preview.empty())
-        named("--preview", [&] { checkWritable(frameName(o.preview, 0, o.frames)); return 0; });
+    const int firstFrame = r.frameBegin;
+    named("--output", [&] { checkWritable(frameName(r.output, firstFrame, r.frames)); return 0; });
+    if (!r.preview.empty())
+        named("--preview", [&] { checkWritable(frameName(r.preview, firstFrame, r.frames)); return 0; });
     const char* ocioEnv = std::getenv("OCIO");
-    ColorPipeline colour = named(!o.ocioConfig.empty() ? "--ocio-config"
+    ColorPipeline colour = named(!r.ocioConfig.empty() ? "--ocio-config"
                                  : ocioEnv && *ocioEnv ? "$OCIO"
                                                        : "OpenColorIO config",
-                                 [&] { return ColorPipeline(o.ocioConfig); });
-    o.colorspace = colour.sceneLinearColorspace(o.colorspace);
-    o.view = o.view.empty() ? colour.defaultView() : colour.view(o.view);
+                                 [&] { return ColorPipeline(r.ocioConfig); });
     preloadRgb2SpecTable();
-    SceneDesc desc = loadGltf(o.scene, o.load);
-    if (!o.quiet)
+    SceneDesc desc = loadGltf(r.scene, r.load);
+    if (!o.quiet) {
         for (const auto& w : desc.warnings) std::fprintf(stderr, "terrell: warning: %s\n", w.c_str());
-    CameraDesc camDesc = chooseCamera(desc, o.camera, o.quiet);
-    resolveApparentAnchors(desc, camDesc.position, o.time);
-    resolveResolution(camDesc, &o.width, &o.height);
-
-    // Groups whose motion cannot show are rendered at rest (core/motion_tolerance.h).
-    const Camera firstCamera(camDesc, o.width, o.height, o.time);
-    const ViewRange view = viewOf(firstCamera, o.time, o.time + (o.frames - 1) * o.frameDt);
-    const MotionAtRest atRest = applyMotionTolerance(desc, view, o.tolerance);
-
-    auto t0 = std::chrono::steady_clock::now();
-    // The only InputError a scene or BVH build throws is the memory limit's.
-    const std::string memoryOption = o.scene + ": --max-memory " + std::to_string(o.maxMemory >> 20);
-    std::unique_ptr<Scene> built = named(memoryOption, [&] {
-        return std::make_unique<Scene>(std::move(desc), o.maxMemory);
-    });
-    const Scene& scene = *built;
-    // One model for every frame: its BVHs are built once, for the camera times of all frames.
-    std::unique_ptr<Model> modelPtr =
-        named(memoryOption, [&] { return std::make_unique<Model>(scene, o.model, view); });
-    const Model& model = *modelPtr;
-    double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const RenderContext context{o, scene, model, camDesc, colour.configPath(), atRest, buildSeconds};
+        chooseCamera(desc, r.camera, false);  // the note when the scene has no camera
+    }
+    const RenderJob job(r, std::move(desc), colour);
+    const Scene& scene = job.scene();
     if (scene.lights().empty() && !o.quiet)
         std::fprintf(stderr,
                      "terrell: warning: nothing in %s emits light (no KHR_lights_punctual light, no "
                      "emissive material, no environment): the image will be black; a light belongs "
                      "on a node as extensions.KHR_lights_punctual.light\n",
-                     o.scene.c_str());
-    if (const SnapshotParameters* q = model.visibility->snapshots(); q && q->capped && !o.quiet)
+                     r.scene.c_str());
+    if (const SnapshotParameters* q = job.model().visibility->snapshots(); q && q->capped && !o.quiet)
         std::fprintf(stderr,
                      "terrell: warning: snapshot fusion at delta %.4g needs more than %d snapshots "
                      "to reach %.4g from the camera; capped (--max-slices): light paths longer than "
@@ -477,36 +419,27 @@ int renderCommand(const std::vector<std::string>& argv) {
     std::vector<std::string> written;
     std::map<std::string, SpectrumLookupStats> lookupTotals;  // over all frames, for the summary
     double previewExposure = 0;
-    for (int k = 0; k < o.frames; ++k) {
-        double time = o.time + k * o.frameDt;
-        Camera camera(camDesc, o.width, o.height, time);
-        Film film(o.width, o.height, o.aovs, o.spectral);
-        RenderStats stats;
-        resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
+    const int frames = job.frameEnd() - job.frameBegin();
+    for (int k = job.frameBegin(); k < job.frameEnd(); ++k) {
+        std::optional<RenderJob::Frame> frame;
         {
-            std::string label = o.frames > 1 ? "frame " + std::to_string(k + 1) + "/" +
-                                                   std::to_string(o.frames)
-                                             : "render";
+            std::string label = frames > 1 ? "frame " + std::to_string(k + 1 - job.frameBegin()) + "/" +
+                                                 std::to_string(frames)
+                                           : "render";
             ProgressBar bar(label, o.progress);
-            stats = render(scene, model, camera, o.settings, film, [&](double f) { bar.update(f); },
-                           &interrupted);
+            frame.emplace(job.render(k, [&](double f) { bar.update(f); }, &interrupted));
         }
-        std::vector<SpectrumLookupStats> lookups = allSpectrumLookupStats();
-        for (const auto& s : lookups) {
+        const RenderStats& stats = frame->stats;
+        for (const auto& s : frame->lookups) {
             SpectrumLookupStats& t = lookupTotals[s.name];
             t.name = s.name;
             t.lookups += s.lookups;
             t.outside += s.outside;
         }
         // One exposure for a whole motion picture: the first frame's, so frames do not flicker.
-        if (k == 0) previewExposure = o.exposure ? *o.exposure : autoExposure(film.xyz());
-        ImageOutput out = outputFor(context, k, stats, time, lookups);
-        out.previewExposure = previewExposure;
-        out.previewView = o.view;
-        out.doubles["terrell:previewExposure"] = previewExposure;
-        out.ints["terrell:previewExposureAuto"] = o.exposure ? 0 : 1;
-        out.strings["terrell:previewView"] = o.view;
-        writeImages(film, colour, out);
+        if (k == job.frameBegin()) previewExposure = r.exposure ? *r.exposure : autoExposure(frame->film.xyz());
+        const ImageOutput out = job.output(*frame, previewExposure);
+        writeImages(frame->film, colour, out);
         written.push_back(out.exrPath);
         if (!out.pngPath.empty()) written.push_back(out.pngPath);
         total.seconds += stats.seconds;
@@ -524,7 +457,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     }
     std::vector<SpectrumLookupStats> lookups;
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
-    if (!o.quiet) printSummary(context, total, written, lookups, previewExposure);
+    if (!o.quiet) printSummary(job, total, written, lookups, previewExposure);
     if (total.cancelled) {
         if (o.quiet)
             std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "apps/cli/scene_setup.h"
+#include "apps/job/scene_setup.h"
 #include "core/data_path.h"
 #include "core/doppler_rule.h"
 #include "core/scene.h"

@@ -1,10 +1,11 @@
-// What render and bench share: choosing the camera and the image size for a loaded scene.
+// What render, bench, study and the Python module share: choosing the camera and the image
+// size for a loaded scene.
 #pragma once
 #include <string>
 
 #include "core/scene_desc.h"
 
-namespace terrell::cli {
+namespace terrell {
 
 // --camera NAME, else the scene's default camera, else the first camera, else a camera that
 // frames the scene's bounds from +z (said in a note on stderr unless quiet).
@@ -14,4 +15,4 @@ CameraDesc chooseCamera(const SceneDesc& scene, const std::string& name, bool qu
 // an orthographic camera's xmag/ymag, else 4:3; default 640 wide).
 void resolveResolution(const CameraDesc& camera, int* width, int* height);
 
-}  // namespace terrell::cli
+}  // namespace terrell

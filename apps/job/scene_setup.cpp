@@ -1,11 +1,11 @@
-#include "apps/cli/scene_setup.h"
+#include "apps/job/scene_setup.h"
 
 #include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
 
-namespace terrell::cli {
+namespace terrell {
 
 CameraDesc chooseCamera(const SceneDesc& scene, const std::string& name, bool quiet) {
     std::string wanted = name.empty() ? scene.defaultCamera : name;
@@ -48,4 +48,4 @@ void resolveResolution(const CameraDesc& camera, int* width, int* height) {
     if (*height <= 0) *height = std::max(1, int(std::lround(*width / aspect)));
 }
 
-}  // namespace terrell::cli
+}  // namespace terrell
