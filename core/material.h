@@ -23,7 +23,8 @@ struct ShadingGeometry {
 
 class Material {
 public:
-    // colourTextures: sRGB-decoded copies (for baseColor/emissive), dataTextures: as stored.
+    // colourTextures: sRGB-decoded copies (for baseColor/emissive), dataTextures: as stored;
+    // both are referenced, not copied (the scene owns them), and must outlive the material.
     Material(const MaterialDesc& desc, const std::vector<TextureDesc>& colourTextures,
              const std::vector<TextureDesc>& dataTextures);
 

@@ -20,7 +20,8 @@ TEST(Material, TexturedEmissionCountsLookupsOutsideItsData) {
     d.name = "glow";
     d.emissiveFactor[0] = d.emissiveFactor[1] = d.emissiveFactor[2] = 1.0;
     d.emissiveTexture.texture = 0;
-    Material m(d, {tex}, {tex});
+    const std::vector<TextureDesc> colour = {tex}, data = {tex};  // must outlive the material
+    Material m(d, colour, data);
     ASSERT_TRUE(m.isEmissive());
     for (double nm : {290.0, 500.0, 850.0}) {
         SampledWavelengths one = SampledWavelengths::sampleUniform(0.0, 1, nm, nm + 1);
