@@ -98,6 +98,10 @@ if(TERRELL_TESTS)
   set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
 endif()
 
+# --- Python module: import terrell (python/CMakeLists.txt) ---
+add_subdirectory(python)
+# --- end of the Python module ---
+
 if(TERRELL_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/bvh_pool.h"
 #include "core/scene.h"
 
 namespace terrell {
@@ -27,13 +28,14 @@ void setRay(RTCRay& r, const Vec3& o, const Vec3& d, double tnear, double tfar) 
 }
 }  // namespace
 
-GroupBvh::GroupBvh(RTCDevice device) {
-    scene_ = rtcNewScene(device);
+GroupBvh::GroupBvh(std::shared_ptr<EmbreeDevice> device) : device_(std::move(device)) {
+    scene_ = rtcNewScene(device_->handle);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 }
 
 GroupBvh::GroupBvh(GroupBvh&& o) noexcept
-    : scene_(o.scene_), meshIds_(std::move(o.meshIds_)), lo_(o.lo_), hi_(o.hi_) {
+    : device_(std::move(o.device_)), scene_(o.scene_), meshes_(std::move(o.meshes_)), lo_(o.lo_),
+      hi_(o.hi_) {
     o.scene_ = nullptr;
 }
 
@@ -41,9 +43,32 @@ GroupBvh::~GroupBvh() {
     if (scene_) rtcReleaseScene(scene_);
 }
 
-void GroupBvh::addMesh(RTCDevice device, const std::vector<float>& positions,
-                       const std::vector<uint32_t>& indices, int meshIndex) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+GroupBvh GroupBvh::shared(const std::vector<int>& meshIndices) const {
+    GroupBvh b(device_, scene_);
+    rtcRetainScene(scene_);
+    b.meshes_ = meshes_;
+    for (size_t k = 0; k < b.meshes_.size() && k < meshIndices.size(); ++k)
+        b.meshes_[k].index = meshIndices[k];
+    b.lo_ = lo_;
+    b.hi_ = hi_;
+    return b;
+}
+
+bool GroupBvh::holds(size_t k, const std::vector<float>& positions,
+                     const std::vector<uint32_t>& indices) const {
+    if (k >= meshes_.size() || meshes_[k].vertices * 3 != positions.size() ||
+        meshes_[k].triangles * 3 != indices.size())
+        return false;
+    RTCGeometry geom = rtcGetGeometry(scene_, unsigned(k));
+    const void* v = rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_VERTEX, 0);
+    const void* idx = rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_INDEX, 0);
+    return std::memcmp(v, positions.data(), positions.size() * sizeof(float)) == 0 &&
+           std::memcmp(idx, indices.data(), indices.size() * sizeof(uint32_t)) == 0;
+}
+
+void GroupBvh::addMesh(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                       int meshIndex) {
+    RTCGeometry geom = rtcNewGeometry(device_->handle, RTC_GEOMETRY_TYPE_TRIANGLE);
     size_t nv = positions.size() / 3, nt = indices.size() / 3;
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
@@ -63,8 +88,8 @@ void GroupBvh::addMesh(RTCDevice device, const std::vector<float>& positions,
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
-    if (id >= meshIds_.size()) meshIds_.resize(id + 1, -1);
-    meshIds_[id] = meshIndex;
+    if (id >= meshes_.size()) meshes_.resize(id + 1);
+    meshes_[id] = {meshIndex, nv, nt};
 }
 
 void GroupBvh::commit() { rtcCommitScene(scene_); }
@@ -79,7 +104,7 @@ bool GroupBvh::intersect(const Vec3& o, const Vec3& d, double tnear, double tfar
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    hit->mesh = meshIds_[rh.hit.geomID];
+    hit->mesh = meshes_[rh.hit.geomID].index;
     hit->prim = int(rh.hit.primID);
     hit->u = rh.hit.u;
     hit->v = rh.hit.v;
@@ -123,22 +148,32 @@ bool GroupBvh::lineRange(const Vec3& o, const Vec3& d, double pad, double* t0, d
 std::vector<GroupBvh> buildGroupBvhs(const Scene& scene, const PlaceVertex& place) {
     std::vector<GroupBvh> bvhs;
     bvhs.reserve(scene.groups().size());
+    BvhPool* pool = scene.bvhPool();
     for (const VelocityGroup& group : scene.groups()) {
-        bvhs.emplace_back(scene.device());
-        for (int mi : group.meshes()) {
-            const RestMesh& m = scene.meshes()[mi];
-            const std::vector<float>* positions = &m.positions;
-            std::vector<float> placed;
+        // The triangles the group's BVH is to hold, placed once, so that a pooled BVH holding
+        // the same ones can be recognised before anything is built.
+        std::vector<std::vector<float>> placed(place ? group.meshes().size() : 0);
+        std::vector<BvhPool::Triangles> meshes;
+        for (size_t k = 0; k < group.meshes().size(); ++k) {
+            const RestMesh& m = scene.meshes()[group.meshes()[k]];
             if (place) {
-                placed.resize(m.positions.size());
-                for (size_t k = 0; k + 2 < m.positions.size(); k += 3) {
-                    Vec3 p = place(m, {m.positions[k], m.positions[k + 1], m.positions[k + 2]});
-                    for (int c = 0; c < 3; ++c) placed[k + c] = float(p[c]);
+                placed[k].resize(m.positions.size());
+                for (size_t i = 0; i + 2 < m.positions.size(); i += 3) {
+                    Vec3 p = place(m, {m.positions[i], m.positions[i + 1], m.positions[i + 2]});
+                    for (int c = 0; c < 3; ++c) placed[k][i + c] = float(p[c]);
                 }
-                positions = &placed;
             }
+            meshes.push_back({place ? &placed[k] : &m.positions, &m.indices});
+        }
+        if (pool)
+            if (std::optional<GroupBvh> same = pool->find(meshes, group.meshes())) {
+                bvhs.push_back(std::move(*same));
+                continue;
+            }
+        bvhs.emplace_back(scene.sharedDevice());
+        for (size_t k = 0; k < meshes.size(); ++k) {
             try {
-                bvhs.back().addMesh(scene.device(), *positions, m.indices, mi);
+                bvhs.back().addMesh(*meshes[k].positions, *meshes[k].indices, group.meshes()[k]);
             } catch (const std::runtime_error&) {
                 scene.checkBuild();  // a refused allocation is the memory limit's to report
                 throw;
@@ -147,6 +182,7 @@ std::vector<GroupBvh> buildGroupBvhs(const Scene& scene, const PlaceVertex& plac
         }
         bvhs.back().commit();
         scene.checkBuild();
+        if (pool) pool->add(bvhs.back().shared(group.meshes()));
     }
     return bvhs;
 }

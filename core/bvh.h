@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/vecmath.h"
@@ -13,6 +14,7 @@
 namespace terrell {
 
 class Scene;
+struct EmbreeDevice;
 struct RestMesh;
 
 // A closest hit in a BVH's frame.
@@ -24,15 +26,21 @@ struct BvhHit {
 
 class GroupBvh {
 public:
-    explicit GroupBvh(RTCDevice device);
+    explicit GroupBvh(std::shared_ptr<EmbreeDevice> device);
     GroupBvh(GroupBvh&& o) noexcept;
     GroupBvh(const GroupBvh&) = delete;
     ~GroupBvh();
 
     // Adds a mesh with its positions as the BVH is to hold them; meshIndex is what hits report.
-    void addMesh(RTCDevice device, const std::vector<float>& positions,
-                 const std::vector<uint32_t>& indices, int meshIndex);
+    void addMesh(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                 int meshIndex);
     void commit();
+    // This BVH again, not copied, its k-th mesh added reported as meshIndices[k].
+    GroupBvh shared(const std::vector<int>& meshIndices) const;
+    size_t meshCount() const { return meshes_.size(); }
+    // Whether the k-th mesh added holds exactly these positions and triangles.
+    bool holds(size_t k, const std::vector<float>& positions,
+               const std::vector<uint32_t>& indices) const;
 
     bool intersect(const Vec3& o, const Vec3& d, double tnear, double tfar, BvhHit* hit) const;
     bool occluded(const Vec3& o, const Vec3& d, double tnear, double tfar) const;
@@ -47,13 +55,21 @@ public:
     bool lineRange(const Vec3& o, const Vec3& d, double pad, double* t0, double* t1) const;
 
 private:
+    GroupBvh(std::shared_ptr<EmbreeDevice> device, RTCScene scene)
+        : device_(std::move(device)), scene_(scene) {}
+    struct Mesh {
+        int index = -1;  // what hits report
+        size_t vertices = 0, triangles = 0;
+    };
+    std::shared_ptr<EmbreeDevice> device_;  // its callbacks run until the scene is released
     RTCScene scene_ = nullptr;
-    std::vector<int> meshIds_;
+    std::vector<Mesh> meshes_;  // by Embree geometry id
     Vec3 lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
 };
 
 // One BVH per velocity group of the scene, each mesh's rest-coordinate vertices mapped by
-// `place` (identity for the rest shapes). Throws what the scene's build monitor records
+// `place` (identity for the rest shapes); a BVH of the scene's pool holding exactly those
+// triangles is reused instead (core/bvh_pool.h). Throws what the scene's build monitor records
 // (the memory limit, Embree errors).
 using PlaceVertex = std::function<Vec3(const RestMesh&, const Vec3& rest)>;
 std::vector<GroupBvh> buildGroupBvhs(const Scene& scene, const PlaceVertex& place);

@@ -48,25 +48,31 @@ void Scene::BuildMonitor::check() const {
     if (!error.empty()) throw std::runtime_error("Embree: " + error);
 }
 
-Scene::Scene(SceneDesc desc, size_t memoryLimit)
-    : desc_(std::move(desc)), monitor_(std::make_unique<BuildMonitor>()) {
-    device_ = rtcNewDevice(nullptr);
-    if (!device_) throw std::runtime_error("Embree: cannot create a device");
-    rtcSetDeviceErrorFunction(device_, onEmbreeError, monitor_.get());
+EmbreeDevice::EmbreeDevice() {
+    handle = rtcNewDevice(nullptr);
+    if (!handle) throw std::runtime_error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(handle, onEmbreeError, &monitor);
+}
+
+EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(handle); }
+
+Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPool)
+    : desc_(std::move(desc)), device_(std::make_shared<EmbreeDevice>()), bvhPool_(std::move(bvhPool)) {
+    BuildMonitor* monitor = &device_->monitor;
     if (memoryLimit > 0) {
-        monitor_->limit = (long long)memoryLimit;
+        monitor->limit = (long long)memoryLimit;
         // Our own copy of the meshes counts against the limit as well as Embree's buffers.
         long long own = 0;
         for (const auto& m : desc_.meshes)
             own += (long long)(m.positions.size() + m.normals.size() + m.tangents.size() +
                                m.uvs.size()) * sizeof(float) +
                    (long long)m.indices.size() * sizeof(uint32_t);
-        monitor_->bytes = own;
-        if (own > monitor_->limit) {
-            monitor_->exceeded = true;
-            monitor_->check();
+        monitor->bytes = own;
+        if (own > monitor->limit) {
+            monitor->exceeded = true;
+            monitor->check();
         }
-        rtcSetDeviceMemoryMonitorFunction(device_, onEmbreeMemory, monitor_.get());
+        rtcSetDeviceMemoryMonitorFunction(device_->handle, onEmbreeMemory, monitor);
     }
 
     // Colour textures are decoded from sRGB once; which ones are colour is the materials' say.
@@ -184,11 +190,11 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit)
     }
 }
 
-Scene::~Scene() {
-    if (device_) rtcReleaseDevice(device_);
-}
+Scene::~Scene() = default;
 
-void Scene::checkBuild() const { monitor_->check(); }
+RTCDevice Scene::device() const { return device_->handle; }
+
+void Scene::checkBuild() const { device_->monitor.check(); }
 
 bool Scene::hasMotion() const {
     for (const auto& g : groups_)

@@ -19,11 +19,16 @@
 
 namespace terrell {
 
+class BvhPool;
+struct EmbreeDevice;
+
 class Scene {
 public:
     // memoryLimit (bytes, 0 = none) bounds the mesh data and Embree's allocations together,
     // the BVHs the render's strategies build later included; exceeding it throws InputError.
-    explicit Scene(SceneDesc desc, size_t memoryLimit = 0);
+    // With a pool, the strategies reuse the BVHs of earlier scenes that hold exactly the
+    // triangles they would build (core/bvh_pool.h); a reused BVH allocates nothing here.
+    explicit Scene(SceneDesc desc, size_t memoryLimit = 0, std::shared_ptr<BvhPool> bvhPool = nullptr);
     ~Scene();
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
@@ -54,8 +59,11 @@ public:
 
     // The Embree device BVHs are built on, and the check that turns what its callbacks recorded
     // during a build (memory limit, errors) into exceptions.
-    RTCDevice device() const { return device_; }
+    RTCDevice device() const;
+    // The device's owner: BVHs built on it hold it, so a pooled BVH may outlive this scene.
+    const std::shared_ptr<EmbreeDevice>& sharedDevice() const { return device_; }
     void checkBuild() const;
+    BvhPool* bvhPool() const { return bvhPool_.get(); }
 
     // What Embree's callbacks record while BVHs are built.
     struct BuildMonitor {
@@ -69,8 +77,8 @@ public:
 
 private:
     SceneDesc desc_;
-    std::unique_ptr<BuildMonitor> monitor_;  // outlives the device that calls into it
-    RTCDevice device_ = nullptr;
+    std::shared_ptr<EmbreeDevice> device_;
+    std::shared_ptr<BvhPool> bvhPool_;
     std::vector<RestMesh> meshes_;
     std::vector<VelocityGroup> groups_;
     std::vector<TextureDesc> colourTextures_;
@@ -82,6 +90,17 @@ private:
     Vec3 center_;
     double radius_ = 1;
     size_t triangleCount_ = 0;
+};
+
+// An Embree device with the monitor its callbacks write to, which lives as long as the device:
+// released with the scene and the last BVH built on it.
+struct EmbreeDevice {
+    EmbreeDevice();
+    ~EmbreeDevice();
+    EmbreeDevice(const EmbreeDevice&) = delete;
+    EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+    RTCDevice handle = nullptr;
+    Scene::BuildMonitor monitor;
 };
 
 }  // namespace terrell

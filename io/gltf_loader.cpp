@@ -113,7 +113,7 @@ void checkExtensions(const tinygltf::Model& model, const Diagnostics& d) {
                    quoted(model.extensionsUsed[i]) + ": extension not supported, ignored");
 }
 
-void load(const std::string& path, const LoadOptions& options, SceneDesc& out) {
+void load(const std::string& path, const LoadOptions& options, SceneDesc& out, SceneNodes& nodes) {
     const SceneFolder folder = SceneFolder::of(path, options.allowExternalFiles);
     const Diagnostics diag(path, &out.warnings);
     ContentHash content;
@@ -126,7 +126,7 @@ void load(const std::string& path, const LoadOptions& options, SceneDesc& out) {
     gltf::warnUnknownProperties(file, diag);
 
     ExtrasParser extras(diag, folder, &content);
-    gltf::LoadContext cx{model, options, diag, extras, out};
+    gltf::LoadContext cx{model, options, diag, extras, out, nodes};
     gltf::checkVelocityOverrides(cx);
     gltf::loadMaterials(cx);
     gltf::walkScene(cx);
@@ -136,9 +136,14 @@ void load(const std::string& path, const LoadOptions& options, SceneDesc& out) {
 }  // namespace
 
 SceneDesc loadGltf(const std::string& path, const LoadOptions& options) {
+    SceneNodes nodes;
+    return loadGltf(path, options, &nodes);
+}
+
+SceneDesc loadGltf(const std::string& path, const LoadOptions& options, SceneNodes* nodes) {
     SceneDesc scene;
     try {
-        load(path, options, scene);
+        load(path, options, scene, *nodes);
     } catch (const InputError&) {
         throw;
     } catch (const std::bad_alloc&) {

@@ -1,12 +1,10 @@
 // Command-line parsing shared by the subcommands: every bad value is one line that names the
-// option and the value, thrown as InputError.
+// option and the value, thrown as InputError (the value parsers are apps/job/option_values.h).
 #pragma once
-#include <cstdint>
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/vecmath.h"
+#include "apps/job/option_values.h"
 
 namespace terrell::cli {
 
@@ -24,10 +22,9 @@ private:
     size_t i_ = 0;
 };
 
-int parseInt(const std::string& option, const std::string& value, long lo, long hi);
-uint64_t parseSeed(const std::string& option, const std::string& value);
-double parseDouble(const std::string& option, const std::string& value);
-// "NAME=bx,by,bz" with finite components and |β| < 1.
-std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value);
+using terrell::parseDouble;
+using terrell::parseInt;
+using terrell::parseSeed;
+using terrell::parseVelocity;
 
 }  // namespace terrell::cli

@@ -15,13 +15,13 @@
 #include "apps/cli/options.h"
 #include "apps/cli/progress.h"
 #include "apps/job/render_job.h"
+#include "apps/job/render_options.h"
 #include "apps/job/scene_setup.h"
 #include "core/doppler_rule.h"
 #include "core/motion_tolerance.h"
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "core/visibility.h"
-#include "io/exposure.h"
 #include "io/exr_writer.h"
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
@@ -136,26 +136,9 @@ struct RenderOptions {
     ProgressStyle progress = ProgressStyle::None;
 };
 
-// "A:B" with 0 <= A < B; InputError naming the option otherwise.
-std::pair<int, int> parseRange(const std::string& option, const std::string& value, const char* what) {
-    int lo, hi;
-    char extra;
-    if (std::sscanf(value.c_str(), "%d:%d%c", &lo, &hi, &extra) != 2 || lo < 0 || hi <= lo)
-        throw InputError(option + ": '" + value + "': expected A:B, the " + what + " [A, B) with 0 <= A < B");
-    return {lo, hi};
-}
-
 RenderOptions parse(const std::vector<std::string>& argv) {
     RenderOptions o;
-    RenderRequest& r = o.request;
-    r.settings.spp = 64;
-    // --model sets both strategies; an explicit --geometry/--doppler overrides, in any order.
-    ModelSettings model;
-    std::optional<GeometryModel> geometry;
-    std::optional<DopplerModel> doppler;
-    std::optional<double> sliceDt, epsilon;
-    std::optional<int> maxSlices;
-    std::optional<std::pair<int, int>> samples, frameRange;
+    RenderRequestBuilder b;
     ProgressStyle progress = parseProgressStyle("--progress", "auto", isatty(STDERR_FILENO));
     Args a(argv);
     while (!a.done()) {
@@ -163,100 +146,21 @@ RenderOptions parse(const std::vector<std::string>& argv) {
         if (arg == "-h" || arg == "--help") {
             std::fputs(kRenderHelp, stdout);
             std::exit(0);
-        } else if (arg == "-o" || arg == "--output") r.output = a.value(arg);
-        else if (arg == "--preview") r.preview = a.value(arg);
-        else if (arg == "--half") r.half = true;
-        else if (arg == "--colorspace") r.colorspace = a.value(arg);
-        else if (arg == "--ocio-config") r.ocioConfig = a.value(arg);
-        else if (arg == "--aov") r.aovs = AovSet::parse(a.value(arg));
-        else if (arg == "--spectral") r.spectral = SpectralBins::parse(arg, a.value(arg));
-        else if (arg == "--exposure") {
-            std::string v = a.value(arg);
-            if (v == "auto") r.exposure.reset();
-            else r.exposure = parseDouble(arg, v);
-        } else if (arg == "--view") r.view = a.value(arg);
-        else if (arg == "--width") r.width = parseInt(arg, a.value(arg), 1, 16384);
-        else if (arg == "--height") r.height = parseInt(arg, a.value(arg), 1, 16384);
-        else if (arg == "--spp") r.settings.spp = parseInt(arg, a.value(arg), 1, 1 << 20);
-        else if (arg == "--samples") samples = parseRange(arg, a.value(arg), "sample indices");
-        else if (arg == "--crop") r.crop = PixelBounds::parse(arg, a.value(arg));
-        else if (arg == "--resume") r.resume = a.value(arg);
-        else if (arg == "--checkpoint") {
-            r.checkpointSeconds = parseDouble(arg, a.value(arg));
-            if (!(r.checkpointSeconds > 0)) throw InputError(arg + ": must be > 0 seconds");
-        } else if (arg == "--wavelengths")
-            r.settings.wavelengths = parseInt(arg, a.value(arg), 1, kMaxWavelengths);
-        else if (arg == "--max-depth")
-            r.settings.integrator.maxDepth = parseInt(arg, a.value(arg), 1, 1000);
-        else if (arg == "--seed") r.settings.seed = parseSeed(arg, a.value(arg));
-        else if (arg == "--threads") o.threads = parseInt(arg, a.value(arg), 1, 1024);
-        else if (arg == "--camera") r.camera = a.value(arg);
-        else if (arg == "--time") r.time = parseDouble(arg, a.value(arg));
-        else if (arg == "--frames") r.frames = parseInt(arg, a.value(arg), 1, 100000);
-        else if (arg == "--frame-range") frameRange = parseRange(arg, a.value(arg), "frames");
-        else if (arg == "--model") model = ModelSettings::named(a.value(arg));
-        else if (arg == "--geometry") geometry = parseGeometryModel(arg, a.value(arg));
-        else if (arg == "--doppler") doppler = parseDopplerModel(arg, a.value(arg));
-        else if (arg == "--slice-dt") {
-            sliceDt = parseDouble(arg, a.value(arg));
-            if (!(*sliceDt > 0)) throw InputError(arg + ": '" + std::to_string(*sliceDt) + "': must be > 0");
-        } else if (arg == "--epsilon") {
-            epsilon = parseDouble(arg, a.value(arg));
-            if (!(*epsilon >= 0)) throw InputError(arg + ": '" + std::to_string(*epsilon) + "': must be >= 0");
-        } else if (arg == "--max-slices") maxSlices = parseInt(arg, a.value(arg), 1, 1 << 20);
-        else if (arg == "--frame-dt") r.frameDt = parseDouble(arg, a.value(arg));
-        else if (arg == "--tolerance") {
-            r.tolerance = parseDouble(arg, a.value(arg));
-            if (!(r.tolerance >= 0 && r.tolerance < 1))
-                throw InputError(arg + ": '" + std::to_string(r.tolerance) + "': must be in [0, 1)");
-        }
-        else if (arg == "--velocity") r.load.velocityOverrides.insert(parseVelocity(arg, a.value(arg)));
-        else if (arg == "-q" || arg == "--quiet") o.quiet = true;
+        } else if (arg == "-q" || arg == "--quiet") o.quiet = true;
         else if (arg == "--progress") progress = parseProgressStyle(arg, a.value(arg), isatty(STDERR_FILENO));
-        else if (arg == "--allow-external-files") r.load.allowExternalFiles = true;
-        else if (arg == "--time-limit") {
-            r.settings.timeLimit = parseDouble(arg, a.value(arg));
-            if (!(r.settings.timeLimit > 0))
-                throw InputError(arg + ": '" + std::to_string(r.settings.timeLimit) + "': must be > 0 seconds");
-        } else if (arg == "--max-memory")
-            r.maxMemory = size_t(parseInt(arg, a.value(arg), 1, 1 << 24)) << 20;
+        else if (RenderRequestBuilder::isFlag(arg)) b.flag(arg);
+        else if (RenderRequestBuilder::takesValue(arg)) b.set(arg, a.value(arg));
         else if (!arg.empty() && arg[0] == '-')
             throw InputError(arg + ": unknown option (see 'terrell help render')");
-        else if (r.scene.empty()) r.scene = arg;
+        else if (b.scene().empty()) b.setScene(arg);
         else throw InputError("'" + arg + "': only one scene per render");
     }
-    if (r.scene.empty()) throw InputError("render: no scene given (see 'terrell help render')");
-    if (geometry) model.geometry = *geometry;
-    if (doppler) model.doppler = *doppler;
-    if (sliceDt) model.sliceDt = *sliceDt;
-    if (epsilon) model.epsilon = *epsilon;
-    if (maxSlices) model.maxSlices = *maxSlices;
-    if ((sliceDt || epsilon || maxSlices) && model.geometry != GeometryModel::Snapshot)
-        throw InputError(std::string(sliceDt ? "--slice-dt" : epsilon ? "--epsilon" : "--max-slices") +
-                         ": only meaningful with --geometry snapshot (or --model sfarti2009)");
-    r.model = model;
+    if (b.scene().empty()) throw InputError("render: no scene given (see 'terrell help render')");
+    o.request = b.finish();
+    o.threads = b.threads();
     o.progress = o.quiet ? ProgressStyle::None : progress;
-    if (samples) {
-        r.settings.firstSample = samples->first;
-        r.settings.sampleCount = samples->second - samples->first;
-    }
-    if (frameRange) {
-        r.frameBegin = frameRange->first;
-        r.frameEnd = frameRange->second;
-    }
-    if (r.frames > 1 && r.frameDt == 0)
-        throw InputError("--frames " + std::to_string(r.frames) +
-                         ": needs --frame-dt (the camera time between frames); without it every "
-                         "frame is the same image");
-    if (r.frames == 1 && r.frameDt != 0)
-        throw InputError("--frame-dt: only meaningful with --frames N (N > 1)");
-    r.validate();
-    if (r.output.empty())
-        r.output = std::filesystem::path(r.scene).stem().string() + ".exr";
-    auto ext = [](const std::string& p) { return std::filesystem::path(p).extension().string(); };
-    if (ext(r.output) != ".exr") throw InputError("--output: '" + r.output + "': must end in .exr");
-    if (!r.preview.empty() && ext(r.preview) != ".png")
-        throw InputError("--preview: '" + r.preview + "': must end in .png");
+    RenderRequest& r = o.request;
+    if (r.output.empty()) r.output = std::filesystem::path(r.scene).stem().string() + ".exr";
     return o;
 }
 
@@ -387,11 +291,8 @@ int renderCommand(const std::vector<std::string>& argv) {
     named("--output", [&] { checkWritable(frameName(r.output, firstFrame, r.frames)); return 0; });
     if (!r.preview.empty())
         named("--preview", [&] { checkWritable(frameName(r.preview, firstFrame, r.frames)); return 0; });
-    const char* ocioEnv = std::getenv("OCIO");
-    ColorPipeline colour = named(!r.ocioConfig.empty() ? "--ocio-config"
-                                 : ocioEnv && *ocioEnv ? "$OCIO"
-                                                       : "OpenColorIO config",
-                                 [&] { return ColorPipeline(r.ocioConfig); });
+    const std::unique_ptr<ColorPipeline> pipeline = openColorPipeline(r.ocioConfig);
+    const ColorPipeline& colour = *pipeline;
     preloadRgb2SpecTable();
     SceneDesc desc = loadGltf(r.scene, r.load);
     if (!o.quiet) {
@@ -437,7 +338,7 @@ int renderCommand(const std::vector<std::string>& argv) {
             t.outside += s.outside;
         }
         // One exposure for a whole motion picture: the first frame's, so frames do not flicker.
-        if (k == job.frameBegin()) previewExposure = r.exposure ? *r.exposure : autoExposure(frame->film.xyz());
+        if (k == job.frameBegin()) previewExposure = job.previewExposure(*frame);
         const ImageOutput out = job.output(*frame, previewExposure);
         writeImages(frame->film, colour, out);
         written.push_back(out.exrPath);

@@ -8,6 +8,7 @@
 #include "apps/job/scene_setup.h"
 #include "core/error.h"
 #include "core/visibility.h"
+#include "io/exposure.h"
 #include "io/exr_reader.h"
 #include "io/film_state.h"
 #include "spectral/photometry.h"
@@ -64,7 +65,8 @@ void RenderRequest::validate() const {
     if (checkpointSeconds < 0) throw InputError("--checkpoint: must be > 0 seconds");
 }
 
-RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline& colour)
+RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline& colour,
+                     std::shared_ptr<BvhPool> bvhPool)
     : r_(std::move(request)), colour_(colour) {
     r_.validate();
     if (r_.frameEnd == 0) r_.frameEnd = r_.frames;
@@ -90,10 +92,16 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
     auto t0 = std::chrono::steady_clock::now();
     // The only InputError a scene or BVH build throws is the memory limit's.
     const std::string memoryOption = r_.scene + ": --max-memory " + std::to_string(r_.maxMemory >> 20);
-    scene_ = named(memoryOption, [&] { return std::make_unique<Scene>(std::move(desc), r_.maxMemory); });
+    const int built = bvhPool ? bvhPool->built() : 0, reused = bvhPool ? bvhPool->reused() : 0;
+    scene_ = named(memoryOption, [&] { return std::make_unique<Scene>(std::move(desc), r_.maxMemory, bvhPool); });
     // One model for every frame: its BVHs are built once, for the camera times of all frames.
     model_ = named(memoryOption, [&] { return std::make_unique<Model>(*scene_, r_.model, view); });
     buildSeconds_ = seconds(t0);
+    if (bvhPool) {
+        bvhsBuilt_ = bvhPool->built() - built;
+        bvhsReused_ = bvhPool->reused() - reused;
+        bvhPool->prune();
+    }
     // Read and checked now, so that a wrong part fails before anything renders.
     if (!r_.resume.empty()) resumed_.emplace(resumedFilm(r_.frameBegin));
 }
@@ -219,6 +227,10 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
     out.ints["terrell:previewExposureAuto"] = r_.exposure ? 0 : 1;
     out.strings["terrell:previewView"] = r_.view;
     return out;
+}
+
+double RenderJob::previewExposure(const Frame& frame) const {
+    return r_.exposure ? *r_.exposure : autoExposure(frame.film.xyz());
 }
 
 void RenderJob::write(const Frame& frame, double previewExposure) const {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bvh_pool.h"
 #include "core/film.h"
 #include "core/model.h"
 #include "core/motion_tolerance.h"
@@ -53,8 +54,10 @@ struct RenderRequest {
 class RenderJob {
 public:
     // Readies `desc` (loaded with request.load) for `request`; throws InputError for a bad
-    // camera name, crop or memory limit.
-    RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline& colour);
+    // camera name, crop or memory limit. With a pool, BVHs of earlier jobs that hold exactly the
+    // triangles this one needs are reused (core/bvh_pool.h), and the pool keeps this job's.
+    RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline& colour,
+              std::shared_ptr<BvhPool> bvhPool = nullptr);
     ~RenderJob();
 
     // The request with the image size resolved and the colour space and view made canonical.
@@ -64,6 +67,9 @@ public:
     const CameraDesc& camera() const { return camera_; }
     const MotionAtRest& atRest() const { return atRest_; }
     double buildSeconds() const { return buildSeconds_; }
+    // The BVHs this job's model built and took from the pool (both 0 without a pool).
+    int bvhsBuilt() const { return bvhsBuilt_; }
+    int bvhsReused() const { return bvhsReused_; }
     // A sample range or tile of the whole render: its EXR carries its film state.
     bool isPart() const;
     int frameBegin() const { return r_.frameBegin; }
@@ -80,6 +86,9 @@ public:
     Frame render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const;
     // The files and metadata of a rendered frame; the film state for parts and renders cut short.
     ImageOutput output(const Frame& frame, double previewExposure) const;
+    // The preview's exposure: the request's, else the automatic one of this frame (a motion
+    // picture takes its first frame's, so that frames do not flicker).
+    double previewExposure(const Frame& frame) const;
     void write(const Frame& frame, double previewExposure) const;
 
 private:
@@ -93,6 +102,7 @@ private:
     std::unique_ptr<Scene> scene_;
     std::unique_ptr<Model> model_;
     double buildSeconds_ = 0;
+    int bvhsBuilt_ = 0, bvhsReused_ = 0;
     std::optional<Film> resumed_;  // the --resume part's film
 };
 

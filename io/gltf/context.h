@@ -11,6 +11,7 @@
 #include "core/scene_desc.h"
 #include "io/extras.h"
 #include "io/messages.h"
+#include "io/scene_nodes.h"
 
 namespace terrell::gltf {
 
@@ -20,6 +21,7 @@ struct LoadContext {
     const Diagnostics& diag;  // "FILE: JSON.path: value: reason"; warnings to out.warnings
     ExtrasParser& extras;     // spectra, numbers and velocities (extras and extensions)
     SceneDesc& out;
+    SceneNodes& nodes;        // the node tree, for velocities changed after loading
 };
 
 }  // namespace terrell::gltf

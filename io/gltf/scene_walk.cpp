@@ -49,7 +49,6 @@ private:
         fail(path, toJson(v) + ": must be \"t0\" (the pivot at t = 0) or \"apparent\" (where the "
                                "camera sees it)");
     }
-    static constexpr int kAnchorUnset = -1;
     AccessorData readAccessor(int index, const std::string& user, bool indices) const {
         return gltf::readAccessor(model_, cx_.diag, index, user, indices, totalVertices_);
     }
@@ -110,8 +109,8 @@ Mat4 SceneWalker::localMatrix(size_t i) const {
     return m;
 }
 
-// The node's own velocity (override or extras.velocity); false when it inherits. Its own
-// extras.anchor, if any, into *anchor (kAnchorUnset otherwise).
+// The node's own extras.velocity; false when it sets none. Its own extras.anchor, if any, into
+// *anchor (kAnchorUnset otherwise).
 bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
     const auto& n = model_.nodes[i];
     const std::string np = nodePath(i);
@@ -132,11 +131,6 @@ bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
                 warn(np + ".extras." + kv.first, "unknown key, ignored");
             }
         }
-    }
-    auto o = cx_.options.velocityOverrides.find(n.name);
-    if (!n.name.empty() && o != cx_.options.velocityOverrides.end()) {
-        *beta = o->second;
-        own = true;
     }
     return own;
 }
@@ -185,14 +179,14 @@ void SceneWalker::walkScene() {
     // scene's default does, resolved after the walk), and its children inherit it.
     struct Item {
         int node;
-        Mat4 parent;
-        Vec3 velocity;
-        Vec3 pivot;
-        int anchor;
+        int parent;
+        Mat4 parentMatrix;
+        NodeMotion motion;
     };
     std::vector<Item> stack;
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
-        stack.push_back({*it, Mat4(), Vec3(), Vec3(), kAnchorUnset});
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, -1, Mat4(), {}});
+    cx_.nodes.names.clear();
+    for (const auto& n : model_.nodes) cx_.nodes.names.push_back(n.name);
     std::vector<char> visited(nn, 0);
     while (!stack.empty()) {
         Item item = stack.back();
@@ -202,17 +196,25 @@ void SceneWalker::walkScene() {
             fail(nodePath(i), "node reached twice (a cycle, or more than one parent)");
         visited[i] = 1;
         const auto& n = model_.nodes[i];
-        const Mat4 world = item.parent * localMatrix(i);
-        Vec3 beta = item.velocity;
-        Vec3 pivot = item.pivot;
-        int anchor = item.anchor, own;
-        if (nodeVelocity(i, &beta, &own) || lengthSquared(beta) == 0) {
-            pivot = world.translation();
-            anchor = own;
-        } else if (own != kAnchorUnset) {
+        const Mat4 world = item.parentMatrix * localMatrix(i);
+        SceneNode node;
+        node.name = n.name;
+        node.parent = item.parent;
+        node.translation = world.translation();
+        node.setsVelocity = nodeVelocity(i, &node.velocity, &node.anchor);
+        const Vec3* own = node.setsVelocity ? &node.velocity : nullptr;
+        auto o = cx_.options.velocityOverrides.find(n.name);
+        if (!n.name.empty() && o != cx_.options.velocityOverrides.end()) own = &o->second;
+        bool anchorIgnored;
+        const NodeMotion motion = nodeMotion(item.motion, own, node.anchor, node.translation, &anchorIgnored);
+        if (anchorIgnored)
             warn(nodePath(i) + ".extras.anchor",
                  "ignored: the anchor belongs to the node that sets the velocity (its body's pivot)");
-        }
+        cx_.nodes.order.push_back(int(i));
+        cx_.nodes.nodes[int(i)] = node;
+        const Vec3& beta = motion.velocity;
+        const Vec3& pivot = motion.pivot;
+        const int anchor = motion.anchor;
 
         if (n.mesh >= 0) addMesh(int(i), world, beta, pivot, anchor);
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
@@ -230,10 +232,11 @@ void SceneWalker::walkScene() {
                 warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
         if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
         for (auto c = n.children.rbegin(); c != n.children.rend(); ++c)
-            stack.push_back({*c, world, beta, pivot, anchor});
+            stack.push_back({*c, int(i), world, motion});
     }
 
     if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
+    cx_.nodes.sceneAnchor = sceneAnchor_;
     for (size_t k = 0; k < cx_.out.meshes.size(); ++k)
         cx_.out.meshes[k].anchor = meshAnchors_[k] == kAnchorUnset ? sceneAnchor_ : Anchor(meshAnchors_[k]);
 }
@@ -421,11 +424,8 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     const auto& l = model_.lights[size_t(lightIndex)];
     const std::string lp = "extensions.KHR_lights_punctual." +
                            indexed("lights", size_t(lightIndex), l.name);
-    if (lengthSquared(velocity) > 0)
-        fail(path, "light " + std::to_string(lightIndex) + (l.name.empty() ? "" : "(" + l.name + ")") +
-                       " under a node moving with " + vecJson(velocity) +
-                       ": punctual lights are at rest in the world frame; use an emissive mesh "
-                       "instead (it may move)");
+    const std::string label = std::to_string(lightIndex) + (l.name.empty() ? "" : "(" + l.name + ")");
+    if (lengthSquared(velocity) > 0) fail(path, movingLightMessage(label, velocity));
     LightDesc d;
     d.node = nodeIndex;
     const auto& node = model_.nodes[size_t(nodeIndex)];
@@ -501,6 +501,8 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
         d.spectrum.setName(lp);
     }
     cx_.out.lights.push_back(std::move(d));
+    cx_.nodes.lightPaths.push_back(path);
+    cx_.nodes.lightLabels.push_back(label);
 }
 
 void SceneWalker::addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity) {
@@ -590,23 +592,10 @@ void SceneWalker::loadSceneExtras(int sceneIndex) {
 }  // namespace
 
 void checkVelocityOverrides(const LoadContext& cx) {
-    for (const auto& o : cx.options.velocityOverrides) {
-        const std::string op = "--velocity " + o.first;
-        const Vec3& b = o.second;
-        if (!isFinite(b)) cx.diag.fail(op, vecJson(b) + ": components must be finite");
-        if (!(dot(b, b) < 1.0)) cx.diag.fail(op, vecJson(b) + ": |beta| must be < 1");
-        bool found = false;
-        for (const auto& n : cx.model.nodes) found = found || (!o.first.empty() && n.name == o.first);
-        if (!found) {
-            std::string names;
-            int listed = 0;
-            for (const auto& n : cx.model.nodes)
-                if (!n.name.empty() && listed++ < 24) names += (names.empty() ? "" : ", ") + quoted(n.name);
-            if (listed > 24) names += ", ...";
-            cx.diag.fail(op, quoted(o.first) + ": no node of that name (nodes: " +
-                                 (names.empty() ? std::string("none named") : names) + ")");
-        }
-    }
+    std::vector<std::string> names;
+    for (const auto& n : cx.model.nodes) names.push_back(n.name);
+    for (const auto& o : cx.options.velocityOverrides)
+        checkVelocityOverride(cx.diag, o.first, o.second, names);
 }
 
 void walkScene(LoadContext& cx) { SceneWalker(cx).walkScene(); }

@@ -1,0 +1,69 @@
+#include "io/scene_nodes.h"
+
+#include "io/messages.h"
+
+namespace terrell {
+
+NodeMotion nodeMotion(const NodeMotion& parent, const Vec3* ownVelocity, int ownAnchor,
+                      const Vec3& translation, bool* anchorIgnored) {
+    *anchorIgnored = false;
+    NodeMotion m = parent;
+    if (ownVelocity) m.velocity = *ownVelocity;
+    if (ownVelocity || lengthSquared(m.velocity) == 0) {
+        m.pivot = translation;
+        m.anchor = ownAnchor;
+    } else if (ownAnchor != kAnchorUnset) {
+        *anchorIgnored = true;
+    }
+    return m;
+}
+
+std::string movingLightMessage(const std::string& lightLabel, const Vec3& velocity) {
+    return "light " + lightLabel + " under a node moving with " + vecJson(velocity) +
+           ": punctual lights are at rest in the world frame; use an emissive mesh instead (it "
+           "may move)";
+}
+
+void checkVelocityOverride(const Diagnostics& diag, const std::string& name, const Vec3& b,
+                           const std::vector<std::string>& names) {
+    const std::string op = "--velocity " + name;
+    if (!isFinite(b)) diag.fail(op, vecJson(b) + ": components must be finite");
+    if (!(dot(b, b) < 1.0)) diag.fail(op, vecJson(b) + ": |beta| must be < 1");
+    for (const auto& n : names)
+        if (!name.empty() && n == name) return;
+    std::string list;
+    int listed = 0;
+    for (const auto& n : names)
+        if (!n.empty() && listed++ < 24) list += (list.empty() ? "" : ", ") + quoted(n);
+    if (listed > 24) list += ", ...";
+    diag.fail(op, quoted(name) + ": no node of that name (nodes: " +
+                      (list.empty() ? std::string("none named") : list) + ")");
+}
+
+void applyVelocities(SceneDesc& desc, const SceneNodes& nodes,
+                     const std::map<std::string, Vec3>& overrides) {
+    std::map<int, NodeMotion> motion;
+    for (int i : nodes.order) {
+        const SceneNode& n = nodes.nodes.at(i);
+        const Vec3* own = n.setsVelocity ? &n.velocity : nullptr;
+        auto o = overrides.find(n.name);
+        if (!n.name.empty() && o != overrides.end()) own = &o->second;
+        bool anchorIgnored;
+        motion[i] = nodeMotion(n.parent >= 0 ? motion.at(n.parent) : NodeMotion{}, own, n.anchor,
+                               n.translation, &anchorIgnored);
+    }
+    const Diagnostics diag(desc.path, &desc.warnings);
+    for (size_t k = 0; k < desc.lights.size(); ++k) {
+        const Vec3& beta = motion.at(desc.lights[k].node).velocity;
+        if (lengthSquared(beta) > 0)
+            diag.fail(nodes.lightPaths.at(k), movingLightMessage(nodes.lightLabels.at(k), beta));
+    }
+    for (MeshDesc& m : desc.meshes) {
+        const NodeMotion& nm = motion.at(m.node);
+        m.velocity = nm.velocity;
+        m.pivot = nm.pivot;
+        m.anchor = nm.anchor == kAnchorUnset ? nodes.sceneAnchor : Anchor(nm.anchor);
+    }
+}
+
+}  // namespace terrell
