@@ -5,9 +5,11 @@ FUZZ_BUILD  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS  ?= $(shell nproc)
 DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
-         libopencolorio-dev libtinygltf-dev nlohmann-json3-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev
-# What the test suite needs beyond building: the study charts' matplotlib (Debian's python3).
-TEST_DEBS := python3-matplotlib python3-numpy
+         libopencolorio-dev libtinygltf-dev nlohmann-json3-dev libtbb-dev libpng-dev liblcms2-dev libgtest-dev \
+         pybind11-dev python3-dev
+# What the test suite needs beyond building: the study charts' matplotlib and the Python
+# module's numpy and pytest (Debian's python3).
+TEST_DEBS := python3-matplotlib python3-numpy python3-pytest
 FUZZ_DEBS := clang libclang-rt-14-dev
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell

@@ -55,7 +55,8 @@ PYBIND11_MODULE(terrell, m) {
             "Reads and parses the scene once (InputError with the CLI's message when it cannot).")
         .def_property_readonly("path", &python::Scene::path)
         .def_property_readonly("nodes", &python::Scene::nodes,
-            "Every named node of the file, in its order: the names set_velocity accepts.")
+            "The name of every node by glTF index ('' unnamed): the names set_velocity accepts, "
+            "the indices of the object AOV.")
         .def_property_readonly("velocities", [](const python::Scene& s) {
                 py::dict d;
                 for (const auto& [name, v] : s.velocities()) d[py::str(name)] = tupleOf(v);

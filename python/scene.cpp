@@ -13,13 +13,6 @@ Scene::Scene(const std::string& path, bool allowExternalFiles) {
     desc_ = loadGltf(path, load_, &nodes_);
 }
 
-std::vector<std::string> Scene::nodes() const {
-    std::vector<std::string> named;
-    for (const auto& n : nodes_.names)
-        if (!n.empty()) named.push_back(n);
-    return named;
-}
-
 std::map<std::string, Vec3> Scene::velocities() const {
     std::map<std::string, Vec3> v;
     for (const MeshDesc& m : desc_.meshes) v[m.nodeName] = m.velocity;

@@ -21,8 +21,9 @@ public:
 
     const std::string& path() const { return desc_.path; }
     const LoadOptions& loadOptions() const { return load_; }
-    // Every node of the file that has a name, in the file's order: what set_velocity accepts.
-    std::vector<std::string> nodes() const;
+    // The name of every node of the file by glTF index ("" for an unnamed one): the names
+    // set_velocity accepts, the indices the object AOV holds.
+    const std::vector<std::string>& nodes() const { return nodes_.names; }
     // The velocity of each node that holds a mesh, as the next render sees it.
     std::map<std::string, Vec3> velocities() const;
     std::vector<std::string> cameras() const;

@@ -95,3 +95,15 @@ def test_scene_lists_its_nodes_and_cameras(cube):
     assert set(cube.velocities) == {"Floor", "Backdrop", "MovingCube", "StaticCube"}
     assert cube.cameras == ["Camera"]
     assert cube.path == CUBE
+
+
+def test_set_velocity_renders_what_the_clis_velocity_renders(tmp_path):
+    scene = terrell.Scene.load(CUBE)
+    scene.set_velocity("MovingCube", (0.25, 0, -0.5))
+    img = terrell.render(scene, **TINY)
+    status, err = run_cli("render", CUBE, "--width", 32, "--height", 18, "--spp", 4,
+                          "--velocity", "MovingCube=0.25,0,-0.5", "-q", "-o", tmp_path / "cli.exr")
+    assert status == 0, err
+    channels, metadata = terrell.read_exr(str(tmp_path / "cli.exr"))
+    assert np.array_equal(img.rgb, np.stack([channels[c] for c in "RGB"], axis=-1))
+    assert img.metadata["terrell:group1:beta"] == metadata["terrell:group1:beta"] == "0.25,0,-0.5"
