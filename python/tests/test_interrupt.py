@@ -8,6 +8,8 @@ import sys
 import textwrap
 import time
 
+import pytest
+
 from conftest import CUBE
 
 CHILD = textwrap.dedent("""
@@ -19,9 +21,15 @@ CHILD = textwrap.dedent("""
         if not first:
             first.append(f)
             print("rendering", flush=True)
+    # Without a callback no Python code runs during the render: only the waiting thread's own
+    # check of the signal handlers can see Ctrl-C.
+    with_progress = sys.argv[2] == "progress"
+    if not with_progress:
+        print("rendering", flush=True)
     start = time.monotonic()
     try:
-        terrell.render(scene, width=64, height=36, spp=1 << 16, progress=progress)
+        terrell.render(scene, width=64, height=36, spp=1 << 16,
+                       progress=progress if with_progress else None)
         print(json.dumps({"finished": True}))
     except KeyboardInterrupt as e:
         img = e.image
@@ -32,15 +40,16 @@ CHILD = textwrap.dedent("""
 """)
 
 
-def test_ctrl_c_raises_interrupted_with_the_partial_image():
-    child = subprocess.Popen([sys.executable, "-c", CHILD, CUBE], stdout=subprocess.PIPE,
+@pytest.mark.parametrize("callback", ["progress", "none"])
+def test_ctrl_c_raises_interrupted_with_the_partial_image(callback):
+    child = subprocess.Popen([sys.executable, "-c", CHILD, CUBE, callback], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=os.environ)
     try:
         assert child.stdout.readline().strip() == "rendering", child.stderr.read()
-        time.sleep(0.3)
+        time.sleep(1.0)
         sent = time.monotonic()
         child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=60)
+        out, err = child.communicate(timeout=30)
         stopped = time.monotonic() - sent
     finally:
         child.kill()
