@@ -90,6 +90,15 @@ if(TERRELL_TESTS)
   set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
 endif()
 
+# --- Blender add-on (blender/render_terrell), driven headless in Debian's Blender -------------
+# Labelled integration: it tests Blender's exporter and our Python, no C++ the sanitizers see.
+if(TERRELL_TESTS)
+  add_test(NAME Blender.AddonRendersAMovingBody
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/blender/run.sh $<TARGET_FILE:terrell>)
+  set_tests_properties(Blender.AddonRendersAMovingBody PROPERTIES LABELS integration TIMEOUT 600)
+endif()
+# --- end of the Blender add-on's test ----------------------------------------------------------
+
 if(TERRELL_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

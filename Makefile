@@ -9,21 +9,25 @@ DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
 # What the test suite needs beyond building: the study charts' matplotlib (Debian's python3).
 TEST_DEBS := python3-matplotlib python3-numpy
 FUZZ_DEBS := clang libclang-rt-14-dev
+# The Blender add-on's test (tests/blender/). Without its recommends, which are a desktop's worth;
+# numpy is listed because Blender's glTF exporter imports it and Debian's blender does not depend on it.
+BLENDER_DEBS := blender python3-numpy
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
 .PHONY: setup setup-test setup-fuzz configure build render check test test-sanitize fuzz bench bless studies clean
 
 # Installs missing Debian packages when run as root; otherwise prints the exact line and stops.
+# $(2): extra apt-get options.
 define install_debs
 	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
 	    echo "Installing:" $$missing; \
-	    apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
+	    apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q $(2) $$missing; \
 	  else \
 	    echo "Missing Debian packages. Run as root:"; \
-	    echo "  apt-get install -y $$missing"; exit 1; \
+	    echo "  apt-get install -y $(2) $$missing"; exit 1; \
 	  fi; \
 	fi
 endef
@@ -33,6 +37,7 @@ setup:
 
 setup-test: setup
 	$(call install_debs,$(TEST_DEBS))
+	$(call install_debs,$(BLENDER_DEBS),--no-install-recommends)
 
 # The fuzzer needs clang and its sanitizer/fuzzer runtimes; only `make test` and `make fuzz` do.
 setup-fuzz: setup

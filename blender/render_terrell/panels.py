@@ -1,0 +1,81 @@
+import bpy
+
+from . import properties
+from .render import TERRELL_OT_render
+
+# Object types the exporter writes as meshes, and empties, which can carry moving children.
+MOVABLE = {'MESH', 'CURVE', 'SURFACE', 'META', 'FONT', 'EMPTY'}
+
+
+class OBJECT_PT_terrell_motion(bpy.types.Panel):
+    bl_label = "Relativistic motion"
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = "object"
+
+    @classmethod
+    def poll(cls, context):
+        return context.object is not None
+
+    def draw(self, context):
+        layout = self.layout
+        obj = context.object
+        if obj.type not in MOVABLE:
+            # terrell's cameras define the world frame and its punctual lights are at rest in it.
+            layout.label(text=f"A {obj.type.lower()} is at rest in terrell's world frame",
+                         icon='INFO')
+            return
+        motion = obj.terrell_motion
+        layout.use_property_split = True
+        layout.prop(motion, "velocity", text="Velocity (c)")
+        b = properties.speed(motion.velocity)
+        row = layout.row()
+        if b >= 1.0:
+            row.alert = True
+            row.label(text=f"|β| = {b:.4g}: must be below 1", icon='ERROR')
+        elif b > 0.0:
+            row.label(text=f"|β| = {b:.4g}, γ = {properties.lorentz_gamma(motion.velocity):.4g}")
+        else:
+            row.label(text="At rest" + (" (or moving with its parent)" if obj.parent else ""))
+        sub = layout.column()
+        sub.active = b > 0.0
+        sub.prop(motion, "anchor")
+
+
+class SCENE_PT_terrell(bpy.types.Panel):
+    bl_label = "terrell"
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = "scene"
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.terrell_settings
+        layout.operator(TERRELL_OT_render.bl_idname, icon='RENDER_STILL')
+        path, why = properties.find_binary(context)
+        if not path:
+            layout.label(text=why, icon='ERROR')
+
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        col = layout.column()
+        col.prop(settings, "camera_time")
+        col.prop(settings, "model")
+        col = layout.column(align=True)
+        col.prop(settings, "spp")
+        col.prop(settings, "wavelengths")
+        col.prop(settings, "max_depth")
+        r = context.scene.render
+        col = layout.column()
+        col.label(text=f"Resolution {r.resolution_x * r.resolution_percentage // 100} × "
+                       f"{r.resolution_y * r.resolution_percentage // 100} (Output Properties)")
+        col.prop(settings, "view")
+        col.prop(settings, "auto_exposure")
+        sub = col.column()
+        sub.active = not settings.auto_exposure
+        sub.prop(settings, "exposure")
+        col.prop(settings, "world_sky")
+        col = layout.column(heading="Passes")
+        col.prop(settings, "aovs")
+        layout.prop(settings, "show")
+        layout.prop(settings, "output")
