@@ -103,10 +103,9 @@ def _find_camera(nodes, name):
 
 
 class glTF2ExportUserExtension:
-    # The exporter makes one instance per export.
     def __init__(self):
-        # The exporter hands some materials to the material hook more than once (a cached
-        # material is returned again for another UV map): convert each only once.
+        # One instance per export, which hands some materials to the material hook more than
+        # once (a cached material is returned again for another UV map): convert each once.
         self._emission_converted = set()
 
     def gather_node_hook(self, gltf2_node, blender_object, export_settings):

@@ -67,8 +67,8 @@ class SCENE_PT_terrell(bpy.types.Panel):
         col.prop(settings, "max_depth")
         r = context.scene.render
         col = layout.column()
-        col.label(text=f"Resolution {r.resolution_x * r.resolution_percentage // 100} × "
-                       f"{r.resolution_y * r.resolution_percentage // 100} (Output Properties)")
+        col.label(text=f"{r.resolution_x * r.resolution_percentage // 100} × "
+                       f"{r.resolution_y * r.resolution_percentage // 100} px (Output Properties)")
         col.prop(settings, "view")
         col.prop(settings, "auto_exposure")
         sub = col.column()

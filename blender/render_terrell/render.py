@@ -134,6 +134,10 @@ def _show(context, image):
             for area in w.screen.areas:
                 if area.type == 'IMAGE_EDITOR':
                     area.spaces.active.image = image
+                    # The editor was framed for the empty Render Result.
+                    region = next(r for r in area.regions if r.type == 'WINDOW')
+                    with bpy.context.temp_override(window=w, area=area, region=region):
+                        bpy.ops.image.view_all(fit_view=True)
         return None
 
     bpy.app.timers.register(open_image_editor, first_interval=0.01)

@@ -229,6 +229,30 @@ class AddonTest(unittest.TestCase):
         env = exported_scene()["scenes"][0]["extras"]["terrell"]["environment"]
         self.assertAlmostEqual(env["scale"] * per_y, 683.0 * sky["Strength"].default_value, delta=0.1)
 
+    def test_an_emissive_mesh_has_blenders_emission_strength_at_683_cd_per_m2_per_unit(self):
+        # Blender's exporter writes emission strength as it is; the add-on makes it cd/m² as it
+        # makes the World's: a panel of strength 5 seen head-on, no lights, no sky.
+        scene = empty_scene()
+        scene.terrell_settings.world_sky = False
+        glow = bpy.data.materials.new("Glow")
+        glow.use_nodes = True
+        bsdf = glow.node_tree.nodes["Principled BSDF"].inputs
+        color, strength = (1.0, 0.5, 0.25), 5.0
+        bsdf["Emission"].default_value = (*color, 1.0)
+        bsdf["Emission Strength"].default_value = strength
+        bsdf["Base Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+        add_mesh(bpy.ops.mesh.primitive_plane_add, "Panel", glow, size=20.0)
+        add_camera((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
+        self.assertEqual(render(), {'FINISHED'})
+
+        self.assertNotIn("environment", exported_scene()["scenes"][0]["extras"]["terrell"])
+        attributes, width, height, channels = exr.read(scene.terrell_settings.output)
+        k = (height // 2) * width + width // 2
+        luminance = attributes["terrell:luminancePerY"] * (
+            0.2126 * channels["R"][k] + 0.7152 * channels["G"][k] + 0.0722 * channels["B"][k])
+        expected = 683.0 * strength * (0.2126 * color[0] + 0.7152 * color[1] + 0.0722 * color[2])
+        self.assertAlmostEqual(luminance / expected, 1.0, delta=0.02)
+
     def test_a_velocity_of_c_or_more_is_refused_with_an_error_report(self):
         scene, cube, _ = cube_scene()
         cube.terrell_motion.velocity = (0.8, 0.7, 0.0)  # |β| = 1.063
