@@ -93,7 +93,8 @@ class TerrellSettings(bpy.types.PropertyGroup):
                             default=0.0, soft_min=-10.0, soft_max=20.0, step=10, precision=2)
     aovs: EnumProperty(
         name="Passes",
-        description="Extra channels in the EXR",
+        description="Extra channels in the EXR. Blender then reads it as a multilayer image "
+                    "(the Image Editor's pass menu) and drops object.id, which it cannot name",
         items=AOVS,
         options={'ENUM_FLAG'}, default=set())
     world_sky: BoolProperty(
