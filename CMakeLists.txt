@@ -107,6 +107,19 @@ if(TERRELL_TESTS)
 endif()
 # --- end of the Blender add-on's test ----------------------------------------------------------
 
+# A one-node Slurm cluster started and stopped by the test (tests/slurm/run.sh) for `terrell farm`.
+if(TERRELL_TESTS)
+  foreach(case "merge;FarmMergesToTheSingleProcessRender" "requeue;RequeuedTaskResumesItsPart")
+    list(GET case 0 scenario)
+    list(GET case 1 what)
+    set(name Slurm.${what})
+    add_test(NAME ${name}
+      COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run.sh $<TARGET_FILE:terrell> ${CMAKE_SOURCE_DIR} ${scenario})
+    # One cluster at a time: both would share the machine's two cores and slurmd's node name.
+    set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 400 RESOURCE_LOCK slurm)
+  endforeach()
+endif()
+
 if(TERRELL_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -9,9 +9,11 @@ DEBS  := cmake g++ make pkg-config libembree-dev libopenexr-dev libimath-dev \
 # What the test suite needs beyond building: the study charts' matplotlib (Debian's python3).
 TEST_DEBS := python3-matplotlib python3-numpy
 FUZZ_DEBS := clang libclang-rt-14-dev
-# The Blender add-on's test (tests/blender/). Without its recommends, which are a desktop's worth;
-# numpy is listed because Blender's glTF exporter imports it and Debian's blender does not depend on it.
-BLENDER_DEBS := blender python3-numpy
+# The programs the integration tests drive, without their recommends (a desktop's worth for
+# Blender): Blender for the add-on (tests/blender/; numpy because Blender's glTF exporter imports
+# it and Debian's blender does not depend on it), Slurm and munge for a one-node cluster
+# (tests/slurm/).
+INTEGRATION_DEBS := blender python3-numpy slurm-wlm munge
 SCENE ?= data/scenes/terrell-cube.gltf
 TERRELL := $(BUILD)/terrell
 
@@ -37,7 +39,7 @@ setup:
 
 setup-test: setup
 	$(call install_debs,$(TEST_DEBS))
-	$(call install_debs,$(BLENDER_DEBS),--no-install-recommends)
+	$(call install_debs,$(INTEGRATION_DEBS),--no-install-recommends)
 
 # The fuzzer needs clang and its sanitizer/fuzzer runtimes; only `make test` and `make fuzz` do.
 setup-fuzz: setup

@@ -18,6 +18,7 @@ const char* const kUsage =
     "commands:\n"
     "  render SCENE.gltf|.glb   render a glTF scene to EXR (and a PNG preview)\n"
     "  merge OUT.exr PARTS...   combine the parts of a split render (sample ranges, tiles)\n"
+    "  farm slurm SCENE ...     split a render across a Slurm cluster; farm status, farm retry\n"
     "  compare A.exr B.exr      compare an image with a reference (metrics, --max bounds)\n"
     "  study KIND SCENE         speed-accuracy, stability or sweep studies with CSV and charts\n"
     "  bench  SCENE.gltf|.glb   measure throughput against bare Embree traversal\n"
@@ -34,6 +35,7 @@ struct Command {
 const Command kCommands[] = {
     {"render", terrell::cli::renderCommand, &terrell::cli::kRenderHelp},
     {"merge", terrell::cli::mergeCommand, &terrell::cli::kMergeHelp},
+    {"farm", terrell::cli::farmCommand, &terrell::cli::kFarmHelp},
     {"compare", terrell::cli::compareCommand, &terrell::cli::kCompareHelp},
     {"study", terrell::cli::studyCommand, &terrell::cli::kStudyHelp},
     {"bench", terrell::cli::benchCommand, &terrell::cli::kBenchHelp},

@@ -30,55 +30,12 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "io/one_line.h"
 
 namespace terrell {
 
 namespace {
-
-struct SplitPath {
-    std::string dir;   // "." when the path has no folder part
-    std::string name;  // file name
-};
-
-SplitPath splitPath(const std::string& path) {
-    const size_t slash = path.find_last_of('/');
-    if (slash == std::string::npos) return {".", path};
-    return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
-}
-
-// Empty when `path` can be the target of an atomic write, else the reason it cannot.
-std::string targetProblem(const std::string& path) {
-    if (path.empty()) return "empty file name";
-    const SplitPath sp = splitPath(path);
-    if (sp.name.empty() || sp.name == "." || sp.name == "..") return "not a file name";
-    struct stat st {};
-    if (::stat(sp.dir.c_str(), &st) != 0)
-        return "folder " + sp.dir + " " +
-               (errno == ENOENT ? std::string("does not exist") : std::strerror(errno));
-    if (!S_ISDIR(st.st_mode)) return sp.dir + " is not a folder";
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return "is a folder";
-    return "";
-}
-
-// "<dir>/.<name>.tmp-<pid>-<random>": same folder (so rename is atomic), hidden, unique.
-std::string tempPathFor(const std::string& path) {
-    const SplitPath sp = splitPath(path);
-    std::random_device rd;
-    const unsigned long long r = (static_cast<unsigned long long>(rd()) << 32) ^ rd();
-    std::ostringstream s;
-    s << (sp.dir == "/" ? "" : sp.dir) << "/." << sp.name << ".tmp-" << ::getpid() << "-"
-      << std::hex << r;
-    return s.str();
-}
-
-// Renames tmp onto path; on failure removes tmp and returns the reason.
-std::string commit(const std::string& tmp, const std::string& path) {
-    if (std::rename(tmp.c_str(), path.c_str()) == 0) return "";
-    const std::string reason = std::string("cannot rename into place: ") + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return reason;
-}
 
 bool isColourChannel(const std::string& name) { return name == "R" || name == "G" || name == "B"; }
 
@@ -179,7 +136,7 @@ char* originShifted(T* pixels, const ExrImage& image) {
 void checkWritable(const std::string& path) {
     const std::string problem = targetProblem(path);
     if (!problem.empty()) throw InputError(path + ": cannot write output: " + problem);
-    const std::string tmp = tempPathFor(path);
+    const std::string tmp = temporaryPathFor(path);
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) {
         const int e = errno;
@@ -221,7 +178,7 @@ void writeExr(const std::string& path, const ExrImage& image) {
     std::vector<std::vector<half>> halves;
     halves.reserve(image.channels.size());
 
-    const std::string tmp = tempPathFor(path);
+    const std::string tmp = temporaryPathFor(path);
     try {
         const Imath::Box2i data(Imath::V2i(image.x0, image.y0),
                                 Imath::V2i(image.x0 + image.width - 1, image.y0 + image.height - 1));
@@ -272,7 +229,7 @@ void writeExr(const std::string& path, const ExrImage& image) {
         std::remove(tmp.c_str());
         exrFail(path, "unknown error");
     }
-    const std::string reason = commit(tmp, path);
+    const std::string reason = renameIntoPlace(tmp, path);
     if (!reason.empty()) exrFail(path, reason);
 }
 
@@ -304,7 +261,7 @@ void writePng(const std::string& path, int width, int height, const std::vector<
     for (int y = 0; y < height; ++y)
         rows[static_cast<size_t>(y)] = bytes.data() + static_cast<size_t>(y) * width * 3;
 
-    const std::string tmp = tempPathFor(path);
+    const std::string tmp = temporaryPathFor(path);
     FILE* fp = std::fopen(tmp.c_str(), "wb");
     if (!fp) pngFail(path, "cannot create " + tmp + ": " + std::strerror(errno));
     PngErrorState err{};
@@ -315,7 +272,7 @@ void writePng(const std::string& path, int width, int height, const std::vector<
         std::remove(tmp.c_str());
         pngFail(path, ok ? std::string("cannot close file: ") + std::strerror(e) : err.message);
     }
-    const std::string reason = commit(tmp, path);
+    const std::string reason = renameIntoPlace(tmp, path);
     if (!reason.empty()) pngFail(path, reason);
 }
 

@@ -2,6 +2,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/job/render_job.h"
+
 namespace terrell::cli {
 
 // Each returns the process exit code; user errors are thrown as InputError, except by
@@ -11,11 +13,16 @@ int benchCommand(const std::vector<std::string>& args);
 int compareCommand(const std::vector<std::string>& args);
 int studyCommand(const std::vector<std::string>& args);
 int mergeCommand(const std::vector<std::string>& args);
+int farmCommand(const std::vector<std::string>& args);
+
+// `terrell render`'s arguments as a request, checked as the render checks them (InputError).
+RenderRequest renderRequestFrom(const std::vector<std::string>& args);
 
 extern const char* const kRenderHelp;
 extern const char* const kBenchHelp;
 extern const char* const kCompareHelp;
 extern const char* const kStudyHelp;
 extern const char* const kMergeHelp;
+extern const char* const kFarmHelp;
 
 }  // namespace terrell::cli

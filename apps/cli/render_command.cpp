@@ -365,6 +365,8 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
 
 }  // namespace
 
+RenderRequest renderRequestFrom(const std::vector<std::string>& argv) { return parse(argv).request; }
+
 int renderCommand(const std::vector<std::string>& argv) {
     RenderOptions o = parse(argv);
     RenderRequest& r = o.request;
