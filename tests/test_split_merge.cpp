@@ -307,3 +307,27 @@ TEST(SplitMerge, FrameRangeRendersThoseFramesOfTheSequence) {
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_NE(r.err.find("--frame-range"), std::string::npos) << r.err;
 }
+
+// --dry-run prints the two scripts and the plan and writes nothing; options the farm sets per
+// task are refused; a folder without a manifest is one line naming it.
+TEST(Farm, DryRunPrintsBothScriptsAndWritesNothing) {
+    fs::create_directories(kOut);
+    const std::string output = out("farm/cube.exr");
+    fs::remove_all(out("farm"));
+    RunResult r = runCli({"farm", "slurm", kScenes + "/terrell-cube.gltf", "--spp", "16", "-o", output, "--tasks", "4",
+                          "--partition", "short", "--dry-run"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* want : {"#SBATCH --array=0-3", "#SBATCH --requeue", "#SBATCH --partition=short",
+                             "farm task", "farm finish", "--dependency=afterok", "samples 12:16"})
+        EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out("farm")));
+    r = runCli({"farm", "slurm", kScenes + "/terrell-cube.gltf", "--samples", "0:4", "-o", output, "--tasks", "2"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("--samples: set by the farm"), std::string::npos) << r.err;
+    r = runCli({"farm", "slurm", kScenes + "/terrell-cube.gltf", "--spp", "2", "-o", output, "--tasks", "3"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("more tasks than samples"), std::string::npos) << r.err;
+    r = runCli({"farm", "status", out("nowhere.exr")});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("nowhere.parts/manifest.json"), std::string::npos) << r.err;
+}
