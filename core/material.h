@@ -51,6 +51,7 @@ private:
     const TextureDesc* normalTex_ = nullptr;
     Spectrum albedoSpectrum_;    // untextured albedo (spectral or upsampled baseColorFactor)
     Spectrum emissionSpectrum_;  // untextured emission
+    Spectrum specularF0_;        // KHR_materials_specular's dielectric F0
     bool emissive_ = false;
     bool dispersive_ = false;
     double emittedLuminance_ = 0;

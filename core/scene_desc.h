@@ -24,6 +24,13 @@ struct TextureDesc {
 struct TextureRef {
     int texture = -1;  // index into SceneDesc::textures, -1 = none
     int texCoord = 0;  // only TEXCOORD_0 is loaded; others are a warning
+    // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv, the extension's matrix,
+    // row-major 2 × 3 (identity without the extension).
+    double uvMatrix[6] = {1, 0, 0, 0, 1, 0};
+    Vec2 transformed(const Vec2& uv) const {
+        return {uvMatrix[0] * uv.x + uvMatrix[1] * uv.y + uvMatrix[2],
+                uvMatrix[3] * uv.x + uvMatrix[4] * uv.y + uvMatrix[5]};
+    }
 };
 
 enum class BsdfKind { Gltf, Lambert, Mirror, Glass };
@@ -51,6 +58,11 @@ struct MaterialDesc {
 
     Spectrum ior = Spectrum::constant(1.5);  // glass (default BK7) or KHR_materials_ior
     double transmission = 0.0;            // KHR_materials_transmission factor
+    // KHR_materials_specular: specularFactor and specularColorFactor (linear Rec.709, may
+    // exceed 1); hasSpecular false: the extension's defaults, F0 from the IOR alone.
+    bool hasSpecular = false;
+    double specular = 1.0;
+    double specularColor[3] = {1, 1, 1};
     TextureRef normalTexture;
     double normalScale = 1.0;
     bool doubleSided = false;

@@ -48,5 +48,8 @@ inline std::array<double, 4> sampleTexture(const TextureDesc& t, double u, doubl
     fetch(x0 + 1, y0 + 1, out, fx * fy);
     return out;
 }
+inline std::array<double, 4> sampleTexture(const TextureDesc& t, const Vec2& uv) {
+    return sampleTexture(t, uv.x, uv.y);
+}
 
 }  // namespace terrell

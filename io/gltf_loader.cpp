@@ -102,7 +102,8 @@ void parseContainer(const std::string& path, const gltf::SceneFile& file,
 void checkExtensions(const tinygltf::Model& model, const Diagnostics& d) {
     static const std::set<std::string> supported = {
         "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior",
-        "KHR_materials_transmission", "KHR_mesh_quantization"};
+        "KHR_materials_specular",
+        "KHR_materials_transmission", "KHR_mesh_quantization", "KHR_texture_transform"};
     for (size_t i = 0; i < model.extensionsRequired.size(); ++i)
         if (!supported.count(model.extensionsRequired[i]))
             d.fail("extensionsRequired[" + std::to_string(i) + "]",

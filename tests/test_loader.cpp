@@ -256,6 +256,35 @@ TEST(Loader, UnknownGltfPropertiesAreWarningsWithTheOneMeant) {
     for (const auto& w : d.warnings) EXPECT_EQ(w.find("extras"), std::string::npos) << w;
 }
 
+// Blender's spots: blend 0 writes innerConeAngle = outerConeAngle (glTF wants inner < outer), a
+// 180° spot writes outerConeAngle = π/2 rounded up to float32. Both are read as meant — a hard
+// edge (with a warning), the π/2 limit — while an inner cone wider than the outer stays an error.
+TEST(Loader, BlenderSpotsWithinFloatRoundingOfTheLimits) {
+    auto withSpot = [&](const std::string& name, const std::string& spot) {
+        const std::string path = triangleScene(
+            name, R"([{"name":"Tri","mesh":0},{"name":"Lamp","extensions":{"KHR_lights_punctual":{"light":0}}}])",
+            "[0,1]");
+        std::ifstream in(path);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in.close();
+        text.insert(text.rfind('}'), R"(,"extensionsUsed":["KHR_lights_punctual"],"extensions":{"KHR_lights_punctual":
+            {"lights":[{"type":"spot","intensity":10,"spot":)" + spot + "}]}}");
+        std::ofstream(path) << text;
+        return path;
+    };
+    SceneDesc hard = loadGltf(withSpot("spot_hard.gltf", R"({"innerConeAngle":0.3926991,"outerConeAngle":0.3926991})"));
+    ASSERT_EQ(hard.lights.size(), 1u);
+    EXPECT_EQ(hard.lights[0].innerConeAngle, hard.lights[0].outerConeAngle);
+    EXPECT_TRUE(hasWarning(hard, "a hard-edged cone"));
+    SceneDesc wide = loadGltf(withSpot("spot_wide.gltf", R"({"innerConeAngle":0,"outerConeAngle":1.57079637})"));
+    EXPECT_EQ(wide.lights[0].outerConeAngle, kPi / 2);
+    EXPECT_NE(loadError(withSpot("spot_bad.gltf", R"({"innerConeAngle":0.5,"outerConeAngle":0.4})")).find(
+                  "innerConeAngle: 0.5: must be in [0, outerConeAngle)"),
+              std::string::npos);
+    EXPECT_NE(loadError(withSpot("spot_over.gltf", R"({"outerConeAngle":1.6})")).find("must be in (0, pi/2]"),
+              std::string::npos);
+}
+
 // A velocity put in the material-style extras.terrell of a node is not lost without a word:
 // the warning says where it goes.
 TEST(Loader, VelocityUnderExtrasTerrellSaysWhereItGoes) {
@@ -511,6 +540,49 @@ TEST(Loader, EmbeddedPngTexture) {
     EXPECT_TRUE(t.nearest);
     ASSERT_EQ(s.materials.size(), 1u);
     EXPECT_EQ(s.materials[0].baseColorTexture.texture, 0);
+}
+
+// KHR_texture_transform (Blender writes it for a Mapping node, and may require it): the loader
+// keeps the extension's matrix T·R·S, here offset (0.5, 0), rotation π/2, scale (2, 3):
+// [c·2, s·3, 0.5; −s·2, c·3, 0] with c = 0, s = 1 — worked out from the spec by hand.
+TEST(Loader, TextureTransformIsTheExtensionsMatrix) {
+    std::ifstream in(dataFile("loader_texture.gltf"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string ref = "\"baseColorTexture\":{\"index\":0";
+    ASSERT_NE(text.find(ref), std::string::npos);
+    text.insert(text.find(ref) + ref.size(),
+                R"(,"extensions":{"KHR_texture_transform":{"offset":[0.5,0],"rotation":1.5707963267948966,"scale":[2,3]}})");
+    text.insert(text.rfind('}'), R"(,"extensionsUsed":["KHR_texture_transform"],"extensionsRequired":["KHR_texture_transform"])");
+    const std::string path = std::string(TERRELL_TEST_OUT) + "/texture_transform.gltf";
+    std::ofstream(path) << text;
+    SceneDesc s = loadGltf(path);
+    const double* m = s.materials.at(0).baseColorTexture.uvMatrix;
+    const double want[6] = {0, 3, 0.5, -2, 0, 0};
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(m[k], want[k], 1e-12) << k;
+    for (const auto& w : s.warnings) EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
+}
+
+// KHR_materials_specular as Blender writes it (specularColorFactor above 1 is allowed): read,
+// no warning; a texture is a warning (the factors alone are used).
+TEST(Loader, SpecularExtensionIsRead) {
+    std::ifstream in(dataFile("loader_texture.gltf"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string name = "\"name\":\"Textured\"";
+    ASSERT_NE(text.find(name), std::string::npos);
+    text.insert(text.find(name) + name.size(),
+                R"(,"extensions":{"KHR_materials_specular":{"specularFactor":0.3,"specularColorFactor":[2,1,0.5],
+                   "specularTexture":{"index":0}}})");
+    text.insert(text.rfind('}'), R"(,"extensionsUsed":["KHR_materials_specular"])");
+    const std::string path = std::string(TERRELL_TEST_OUT) + "/specular.gltf";
+    std::ofstream(path) << text;
+    SceneDesc s = loadGltf(path);
+    const MaterialDesc& m = s.materials.at(0);
+    EXPECT_TRUE(m.hasSpecular);
+    EXPECT_DOUBLE_EQ(m.specular, 0.3);
+    EXPECT_DOUBLE_EQ(m.specularColor[0], 2);
+    EXPECT_DOUBLE_EQ(m.specularColor[2], 0.5);
+    EXPECT_TRUE(hasWarning(s, "KHR_materials_specular.specularTexture: not supported"));
+    EXPECT_FALSE(hasWarning(s, "extensionsUsed"));
 }
 
 TEST(Loader, ShippedScenesLoad) {

@@ -42,7 +42,7 @@ namespace {
 // A unit quad z = 0 facing +z with uvs mapping the image upright (glTF: v runs down the image)
 // or mirrored left-right, a uniform normal map that tilts the normal towards the image's top,
 // with or without a TANGENT attribute. The shading normal at the centre.
-Vec3 mappedNormal(bool mirrored, bool tangents) {
+Vec3 mappedNormal(bool mirrored, bool tangents, double rotation = 0) {
     TextureDesc tex;
     tex.name = "tilt.png";
     tex.width = tex.height = 1;
@@ -53,6 +53,9 @@ Vec3 mappedNormal(bool mirrored, bool tangents) {
     MaterialDesc m;
     m.bsdf = BsdfKind::Lambert;
     m.normalTexture.texture = 0;
+    const double c = std::cos(rotation), sn = std::sin(rotation);  // KHR_texture_transform's R
+    const double L[6] = {c, sn, 0, -sn, c, 0};
+    std::copy(L, L + 6, m.normalTexture.uvMatrix);
     d.materials.push_back(m);
     MeshDesc q;
     q.material = 0;
@@ -81,4 +84,76 @@ TEST(Material, NormalMapsKeepTheirHandednessOnMirroredUvs) {
             EXPECT_GT(n.y, 0.3) << "mirrored " << mirrored << " tangents " << tangents;
             EXPECT_NEAR(n.x, 0, 1e-6);
         }
+}
+
+// KHR_texture_transform rotates the map's tangent frame with its coordinates: rotated by π/2,
+// u' = v and v' = −u (the extension's matrix), so "towards +v'" — the map's tilt — is towards
+// −u, i.e. −x on the upright quad (by hand from the spec's matrix).
+TEST(Material, RotatedNormalMapTurnsItsTangentFrame) {
+    Vec3 n = mappedNormal(false, false, kPi / 2);
+    EXPECT_LT(n.x, -0.3);
+    EXPECT_NEAR(n.y, 0, 1e-6);
+}
+
+// The transform moves where a texture is read: a 2 × 1 emission texture, red | green, read at
+// u = 0.25 glows red, and with offset 0.5 the texel at u = 0.75, green.
+TEST(Material, TextureTransformOffsetsTheLookup) {
+    TextureDesc tex;
+    tex.name = "halves.png";
+    tex.width = 2;
+    tex.height = 1;
+    tex.channels = 3;
+    tex.nearest = true;
+    tex.texels = {1, 0, 0, 0, 1, 0};
+    const std::vector<TextureDesc> colour = {tex}, data = {tex};  // must outlive the materials
+    MaterialDesc plain;
+    plain.emissiveFactor[0] = plain.emissiveFactor[1] = plain.emissiveFactor[2] = 1.0;
+    plain.emissiveTexture.texture = 0;
+    MaterialDesc shifted = plain;
+    shifted.emissiveTexture.uvMatrix[2] = 0.5;
+    Material a(plain, colour, data), b(shifted, colour, data);
+    SampledWavelengths red = SampledWavelengths::sampleUniform(0.0, 1, 650, 651);
+    SampledWavelengths green = SampledWavelengths::sampleUniform(0.0, 1, 530, 531);
+    const Vec2 uv{0.25, 0.5};
+    EXPECT_GT(a.emitted(uv, red)[0], 5 * a.emitted(uv, green)[0]);
+    EXPECT_GT(b.emitted(uv, green)[0], 5 * b.emitted(uv, red)[0]);
+}
+
+// KHR_materials_specular, by hand from the extension: a dielectric's F0 is
+// min(F0(ior) · specularColor, 1) · specular and its F90 is specular. specular 0 leaves the bare
+// Lambertian base (f = ρ/π in every direction, the specular lobe gone); specularColor 0.5 at
+// ior 1.5 halves F0 to 0.02, seen as F = F0 at normal incidence in a smooth material's
+// reflected peak — compared against the same material without the extension (F0 = 0.04).
+TEST(Material, SpecularExtensionScalesTheDielectricFresnel) {
+    const std::vector<TextureDesc> none;
+    SampledWavelengths l = SampledWavelengths::sampleUniform(0.3, 4, 400, 700);
+    ShadingGeometry g;
+    g.ng = g.ns = {0, 0, 1};
+    MaterialDesc base;
+    base.metallic = 0;
+    base.roughness = 0.5;
+    base.baseColor[0] = base.baseColor[1] = base.baseColor[2] = 0.5;  // a grey: constant spectrum
+    MaterialDesc off = base;
+    off.hasSpecular = true;
+    off.specular = 0;
+    Material noSpecular(off, none, none);
+    SampledWavelengths rest = l, camera = l;
+    Bsdf b = noSpecular.bsdf(g, rest, camera);
+    for (double theta : {0.1, 0.7, 1.3}) {
+        SampledSpectrum f = b.f({0, 0, 1}, {std::sin(theta), 0, std::cos(theta)});
+        EXPECT_NEAR(f[0], 0.5 / kPi, 1e-9) << theta;
+    }
+    MaterialDesc smooth = base;
+    smooth.roughness = 0.05;
+    smooth.baseColor[0] = smooth.baseColor[1] = smooth.baseColor[2] = 0;  // specular alone
+    MaterialDesc half = smooth;
+    half.hasSpecular = true;
+    half.specularColor[0] = half.specularColor[1] = half.specularColor[2] = 0.5;
+    Material plain(smooth, none, none), halved(half, none, none);
+    const Vec3 n{0, 0, 1};
+    rest = l, camera = l;
+    const double f0 = plain.bsdf(g, rest, camera).f(n, n)[0];
+    rest = l, camera = l;
+    const double fHalf = halved.bsdf(g, rest, camera).f(n, n)[0];
+    EXPECT_NEAR(fHalf / f0, 0.02 / 0.04, 1e-6);
 }

@@ -1,7 +1,8 @@
 // The glTF 2.0 metallic-roughness model (glTF spec, Appendix B): a Lambertian base under a
 // GGX specular layer with Schlick's Fresnel, metals tinting the specular by the base colour;
-// KHR_materials_ior sets the dielectric F0 and KHR_materials_transmission blends in a smooth
-// dielectric lobe (our simplification: transmission is treated as perfectly smooth).
+// KHR_materials_ior sets the dielectric F0, KHR_materials_specular scales and tints it (and sets
+// the dielectric F90), and KHR_materials_transmission blends in a smooth dielectric lobe (our
+// simplification: transmission is treated as perfectly smooth).
 #pragma once
 #include "core/bsdf/dielectric.h"
 #include "core/bsdf/microfacet.h"
@@ -13,25 +14,33 @@ struct GltfPbrBsdf {
     double metallic = 1, roughness = 1;
     double ior = 1.5;
     double transmission = 0;
+    // KHR_materials_specular: the dielectric F0 per wavelength, min(F0(ior) · specularColor, 1) ·
+    // specular, and F90 = specular; without it F0 = F0(ior), F90 = 1.
+    bool hasSpecular = false;
+    SampledSpectrum specularF0{};
+    double specularF90 = 1;
 
     GgxDistribution ggx() const {
         double a = roughness * roughness;
         return {std::max(a, 1e-4)};
     }
-    double dielectricF0() const {
+    double iorF0() const {
         double r = (ior - 1) / (ior + 1);
         return r * r;
     }
+    double dielectricF0(int i) const { return hasSpecular ? specularF0[i] : iorF0(); }
+    double dielectricF90() const { return hasSpecular ? specularF90 : 1.0; }
     // Probability of sampling the specular lobe (a heuristic; correctness does not depend on it).
     double specularProbability() const { return 0.5 + 0.5 * metallic; }
 
     SampledSpectrum schlick(double cosH) const {
         double m = std::pow(std::clamp(1 - cosH, 0.0, 1.0), 5.0);
         SampledSpectrum F(baseColor.size());
-        double f0d = dielectricF0();
+        const double f90d = dielectricF90(), f90 = f90d + (1 - f90d) * metallic;
         for (int i = 0; i < F.size(); ++i) {
+            double f0d = dielectricF0(i);
             double f0 = f0d + (baseColor[i] - f0d) * metallic;
-            F[i] = f0 + (1 - f0) * m;
+            F[i] = f0 + (f90 - f0) * m;
         }
         return F;
     }
@@ -49,11 +58,12 @@ struct GltfPbrBsdf {
         SampledSpectrum F = schlick(cosH);
         GgxDistribution d = ggx();
         double spec = d.D(wm) * d.G(wo, wi) / (4 * wo.z * wi.z);
-        double fd = dielectricF0();
         double md = std::pow(std::clamp(1 - cosH, 0.0, 1.0), 5.0);
-        double Fdiel = fd + (1 - fd) * md;
+        const double f90d = dielectricF90();
         SampledSpectrum out(baseColor.size());
         for (int i = 0; i < out.size(); ++i) {
+            double fd = dielectricF0(i);
+            double Fdiel = fd + (f90d - fd) * md;
             double diffuse = (1 - metallic) * (1 - Fdiel) * baseColor[i] * kInvPi;
             out[i] = (1 - transmission) * (diffuse + F[i] * spec);
         }

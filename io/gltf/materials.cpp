@@ -109,8 +109,40 @@ TextureRef MaterialLoader::textureRef(int index, int texCoord, const Value::Obje
         warn(path + ".texCoord", std::to_string(texCoord) +
                                      ": only TEXCOORD_0 is loaded; the texture uses it instead");
     if (extensions)
-        for (const auto& kv : *extensions)
-            warn(path + ".extensions." + kv.first, "extension not supported, ignored");
+        for (const auto& kv : *extensions) {
+            const std::string ep = path + ".extensions." + kv.first;
+            if (kv.first != "KHR_texture_transform") {
+                warn(ep, "extension not supported, ignored");
+                continue;
+            }
+            const Value& e = kv.second;
+            if (!e.IsObject()) fail(ep, "must be an object");
+            auto pair = [&](const char* key, double fallback, double out[2]) {
+                out[0] = out[1] = fallback;
+                if (!e.Has(key)) return;
+                const Value& v = e.Get(key);
+                if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+                    fail(ep + "." + key, toJson(jsonOf(v)) + ": must be two numbers");
+                for (int k = 0; k < 2; ++k) {
+                    out[k] = v.Get(k).GetNumberAsDouble();
+                    if (!std::isfinite(out[k])) fail(ep + "." + key, fmtNum(out[k]) + ": must be finite");
+                }
+            };
+            double offset[2], scale[2], rotation = 0;
+            pair("offset", 0.0, offset);
+            pair("scale", 1.0, scale);
+            if (e.Has("rotation"))
+                rotation = cx_.extras.number(jsonOf(e.Get("rotation")), ep + ".rotation", -1e9, 1e9);
+            if (e.Has("texCoord")) {
+                int tc = int(cx_.extras.number(jsonOf(e.Get("texCoord")), ep + ".texCoord", 0, 64));
+                if (tc != 0)
+                    warn(ep + ".texCoord", std::to_string(tc) + ": only TEXCOORD_0 is loaded; the texture uses it instead");
+            }
+            // The extension's T · R · S, with R = [cos r, sin r; −sin r, cos r].
+            const double c = std::cos(rotation), s = std::sin(rotation);
+            const double m[6] = {c * scale[0], s * scale[1], offset[0], -s * scale[0], c * scale[1], offset[1]};
+            std::copy(m, m + 6, r.uvMatrix);
+        }
     return r;
 }
 
@@ -180,6 +212,20 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
             // ior 0 is the extension's "infinitely reflective" limit: keep a very large index.
             d.ior = Spectrum::constant(ior == 0 ? 1e6 : ior);
             hasKhrIor = true;
+        } else if (kv.first == "KHR_materials_specular") {
+            d.hasSpecular = true;
+            if (e.IsObject() && e.Has("specularFactor"))
+                d.specular = extras.number(jsonOf(e.Get("specularFactor")), ep + ".specularFactor", 0, 1);
+            if (e.IsObject() && e.Has("specularColorFactor")) {
+                const Value& c = e.Get("specularColorFactor");
+                if (!c.IsArray() || c.ArrayLen() != 3)
+                    fail(ep + ".specularColorFactor", toJson(jsonOf(c)) + ": must be three numbers");
+                for (int k = 0; k < 3; ++k)
+                    d.specularColor[k] = extras.number(jsonOf(c.Get(k)), ep + ".specularColorFactor", 0,
+                                                       std::numeric_limits<double>::infinity());
+            }
+            for (const char* tex : {"specularTexture", "specularColorTexture"})
+                if (e.IsObject() && e.Has(tex)) warn(ep + "." + tex, "not supported, the factor alone is used");
         } else if (kv.first == "KHR_materials_transmission") {
             if (e.IsObject() && e.Has("transmissionFactor"))
                 d.transmission = extras.number(jsonOf(e.Get("transmissionFactor")),

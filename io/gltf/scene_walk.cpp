@@ -459,13 +459,19 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     if (d.kind == LightKind::Spot) {
         d.innerConeAngle = l.spot.innerConeAngle;
         d.outerConeAngle = l.spot.outerConeAngle;
-        if (!std::isfinite(d.outerConeAngle) || d.outerConeAngle <= 0 ||
-            d.outerConeAngle > kPi / 2 + 1e-9)
+        // π/2 as a float32 (Blender's 180° spot) is 1.57079637 > π/2: within float rounding
+        // of the limit, it is the limit.
+        if (d.outerConeAngle > kPi / 2 && d.outerConeAngle <= kPi / 2 + 1e-6) d.outerConeAngle = kPi / 2;
+        if (!std::isfinite(d.outerConeAngle) || d.outerConeAngle <= 0 || d.outerConeAngle > kPi / 2)
             fail(lp + ".spot.outerConeAngle", fmtNum(d.outerConeAngle) + ": must be in (0, pi/2]");
-        if (!std::isfinite(d.innerConeAngle) || d.innerConeAngle < 0 ||
-            d.innerConeAngle >= d.outerConeAngle)
+        // glTF asks for inner < outer; inner = outer (Blender's hard-edged spot, blend 0) is read
+        // as the hard edge it means, with a warning.
+        if (!std::isfinite(d.innerConeAngle) || d.innerConeAngle < 0 || d.innerConeAngle > d.outerConeAngle)
             fail(lp + ".spot.innerConeAngle",
                  fmtNum(d.innerConeAngle) + ": must be in [0, outerConeAngle)");
+        if (d.innerConeAngle == d.outerConeAngle)
+            warn(lp + ".spot.innerConeAngle",
+                 fmtNum(d.innerConeAngle) + ": equal to outerConeAngle (glTF wants it smaller): a hard-edged cone");
     }
 
     bool hasSpectrum = false;
