@@ -98,6 +98,28 @@ if(TERRELL_TESTS)
   set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
 endif()
 
+# --- Blender add-on (blender/render_terrell), driven headless in Debian's Blender -------------
+# Labelled integration: it tests Blender's exporter and our Python, no C++ the sanitizers see.
+if(TERRELL_TESTS)
+  add_test(NAME Blender.AddonRendersAMovingBody
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/blender/run.sh $<TARGET_FILE:terrell>)
+  set_tests_properties(Blender.AddonRendersAMovingBody PROPERTIES LABELS integration TIMEOUT 600)
+endif()
+# --- end of the Blender add-on's test ----------------------------------------------------------
+
+# A one-node Slurm cluster started and stopped by the test (tests/slurm/run.sh) for `terrell farm`.
+if(TERRELL_TESTS)
+  foreach(case "merge;FarmMergesToTheSingleProcessRender" "requeue;RequeuedTaskResumesItsPart")
+    list(GET case 0 scenario)
+    list(GET case 1 what)
+    set(name Slurm.${what})
+    add_test(NAME ${name}
+      COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run.sh $<TARGET_FILE:terrell> ${CMAKE_SOURCE_DIR} ${scenario})
+    # One cluster at a time: both would share the machine's two cores and slurmd's node name.
+    set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 400 RESOURCE_LOCK slurm)
+  endforeach()
+endif()
+
 # --- Python module: import terrell (python/CMakeLists.txt) ---
 add_subdirectory(python)
 # --- end of the Python module ---
