@@ -33,6 +33,17 @@ def write_scene(path):
     b.write(str(path))
 
 
+def outside_data(img):
+    """The fraction of the glow's spectrum lookups that fell outside its data (terrell's
+    terrell:outsideData metadata): at high speed the visible band comes from the rest frame's
+    ultraviolet, beyond the 300 nm where the tables end, so the colour there is not measured."""
+    for key, value in img.metadata.items():
+        if key.startswith("terrell:outsideData:materials") and key.endswith("emission"):
+            n, d = value.split("/")
+            return int(n) / int(d)
+    return 0.0
+
+
 def chromaticity(xyz):
     s = xyz.sum()
     return (xyz[0] / s, xyz[1] / s) if s > 0 else (float("nan"), float("nan"))
@@ -53,7 +64,7 @@ def main():
         scene = terrell.Scene.load(str(path))
     cube = scene.nodes.index("Cube")  # its glTF index: the object AOV
     rows = []
-    print("%6s %8s %8s %10s %8s %8s %8s" % ("beta", "x", "y", "Y", "D", "built", "ms"))
+    print("%6s %8s %8s %10s %8s %8s %8s %8s" % ("beta", "x", "y", "Y", "D", "outside", "built", "ms"))
     for k in range(a.steps):
         beta = 0.9 * k / max(1, a.steps - 1)
         scene.set_velocity("Cube", (beta, 0, 0))
@@ -64,8 +75,8 @@ def main():
         x, y = chromaticity(xyz)
         d = float(img.aov["doppler"][body].mean())
         rows.append((beta, x, y, xyz[1], d))
-        print("%6.2f %8.4f %8.4f %10.4g %8.4f %8d %8.1f" % (beta, x, y, xyz[1], d,
-              img.stats["bvhs_built"], 1000 * img.stats["build_seconds"]))
+        print("%6.2f %8.4f %8.4f %10.4g %8.4f %7.0f%% %8d %8.1f" % (beta, x, y, xyz[1], d,
+              100 * outside_data(img), img.stats["bvhs_built"], 1000 * img.stats["build_seconds"]))
     if a.plot:
         import matplotlib
         matplotlib.use("Agg")
