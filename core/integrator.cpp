@@ -16,10 +16,8 @@ Vec3 PathIntegrator::viewerSideNormal(const ShadingPoint& p) {
     return dot(p.wo, ns) >= 0 ? ns : -ns;
 }
 
-double PathIntegrator::environmentDirectionPdf(const Vec3& wi, const Vec3& nSide) const {
-    int i = scene_.environmentLightIndex();
-    if (i < 0) return 0.0;
-    return lights_.probability(size_t(i)) * std::max(0.0, dot(wi, nSide)) * kInvPi;
+double PathIntegrator::environmentDirectionPdf(double pick, const Vec3& wi, const Vec3& nSide) {
+    return pick * std::max(0.0, dot(wi, nSide)) * kInvPi;
 }
 
 SampledSpectrum PathIntegrator::environmentRadiance(const SampledWavelengths& l) const {
@@ -95,8 +93,13 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         Vec3 outBvh = visibility_.bvhLook(h.group, leave.direction);
         bool reflects = dot(outBvh, h.ngBvh) * dot(h.toBvh.direction, h.ngBvh) < 0;
         if (reflects == bs->transmission) break;
+        const LightReceiver here{h.event, p.frame};
+        const int sky = scene_.environmentLightIndex();
         prev = {bs->delta, bs->pdf, leave.rho,
-                bs->delta ? 0.0 : environmentDirectionPdf(wi, viewerSideNormal(p))};
+                bs->delta || sky < 0 ? 0.0
+                                     : environmentDirectionPdf(lights_.probability(size_t(sky), here),
+                                                               wi, viewerSideNormal(p)),
+                here};
         ray = visibility_.spawn(h, leave.direction, outBvh, eps_);
 
         if (depth + 1 >= settings_.rouletteDepth) {
@@ -117,7 +120,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     SampledSpectrum Le = mat.emitted(h.rest.uv, p.lambda) * p.reemission;
     if (prev.specular || !settings_.lightSampling || mesh.firstLight < 0) return Le;
     size_t light = size_t(mesh.firstLight + h.prim);
-    double pick = lights_.probability(light);
+    double pick = lights_.probability(light, prev.receiver);
     if (pick == 0) return Le;  // a light the model cannot sample: found by BSDF sampling alone
     // The hit's light-sampling pdf: in the BVH's frame, where emitters are sampled (physics.md
     // 4.4 step 5), at distance σ = ρ s; then converted to the frame the direction was sampled in.
@@ -135,9 +138,9 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& b
                                                   int& rays) const {
     double u = sampler.get1D(Sampler::Bounce::LightChoice);
     if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
-    size_t i = lights_.sample(u);
-    double pick = lights_.probability(i);
-    const LightRef& ref = scene_.lights()[i];
+    const LightSampler::Choice choice = lights_.sample(u, {v.hit.event, v.shading.frame});
+    const double pick = choice.probability;
+    const LightRef& ref = scene_.lights()[choice.light];
     switch (ref.type) {
     case LightType::Punctual:
         return directFromPunctual(v, scene_.punctualLights()[ref.index], bsdf, frame, rays) *
@@ -146,7 +149,7 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& b
         return directFromTriangle(v, scene_.triangleLights()[ref.index], pick, bsdf, frame,
                                   sampler, rays);
     case LightType::Environment:
-        return directFromEnvironment(v, bsdf, frame, sampler, rays);
+        return directFromEnvironment(v, pick, bsdf, frame, sampler, rays);
     }
     return SampledSpectrum(v.shading.lambda.size(), 0.0);
 }
@@ -221,16 +224,15 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
-    double sMax = dist * toWorld.rho;  // world look-back distance s = σ · ν_world/ν_emitter
+    // Visible when nothing lies between: an occlusion query up to the sampled point, stopped
+    // short of it by the offsets at both ends — the origin pushed off its surface and the float
+    // vertices of the triangle, each within eps_ of the emitter-frame distance σ (the query
+    // starts from the exact event in every group but the shading point's own) — and converted
+    // to the world look-back distance s = σ · ν_world/ν_emitter (physics.md 4.1).
+    if (dist <= 2 * eps_) return zero;
+    double sMax = (dist - 2 * eps_) * toWorld.rho;
     rays += int(scene_.groups().size());
-    // Visible when the first surface along the ray is the sampled triangle itself (or lies at
-    // its distance): exact in every frame, unlike shortening the ray by a margin that the
-    // origin offset and the frame changes would have to be converted into.
-    ConeHit blocker;
-    if (visibility_.intersect(leaving(h, toWorld.direction), &blocker, sMax * (1 + 1e-3),
-                              h.pathLength) &&
-        !(blocker.mesh == tl.mesh && blocker.prim == tl.prim) && blocker.s < sMax * (1 - 1e-3))
-        return zero;
+    if (visibility_.occluded(leaving(h, toWorld.direction), sMax, h.pathLength)) return zero;
 
     Vec2 uv;
     if (!m.uvs.empty())
@@ -243,7 +245,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     return f * Le * (powerHeuristic(lightPdf, bsdfPdf) / lightPdf);
 }
 
-SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, const Bsdf& bsdf,
+SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pick, const Bsdf& bsdf,
                                                       const Frame& frame, Sampler& sampler,
                                                       int& rays) const {
     const ShadingPoint& p = v.shading;
@@ -253,7 +255,7 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, const Bsd
     // there is known whatever the aberration of the sky.
     Vec3 nSide = viewerSideNormal(p);
     Vec3 wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
-    double lightPdf = environmentDirectionPdf(wi, nSide);
+    double lightPdf = environmentDirectionPdf(pick, wi, nSide);
     if (lightPdf <= 0) return zero;
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));

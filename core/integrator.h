@@ -53,6 +53,7 @@ private:
         double pdf = 0;            // solid-angle pdf of the direction, in that vertex's frame
         double rhoToWorld = 1;     // ν_world / ν_vertex of the photon on the segment
         double environmentPdf = 0; // pdf with which sky sampling there picks the direction
+        LightReceiver receiver;    // where it was, for the light choice's probability there
     };
     // A hit and its shading point, with the ray that leaves it along a world direction.
     struct Vertex {
@@ -63,7 +64,8 @@ private:
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
     // Sky sampling: cosine-weighted about the normal on the side the path arrived from.
     static Vec3 viewerSideNormal(const ShadingPoint& p);
-    double environmentDirectionPdf(const Vec3& wi, const Vec3& viewerSideNormal) const;
+    // pick: the probability of having chosen the sky at that shading point.
+    static double environmentDirectionPdf(double pick, const Vec3& wi, const Vec3& viewerSideNormal);
     SampledSpectrum emittedAtHit(const Vertex& v, const PreviousVertex& prev) const;
     WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
@@ -75,8 +77,8 @@ private:
     SampledSpectrum directFromTriangle(const Vertex& v, const TriangleLight& light, double pickPdf,
                                        const Bsdf& bsdf, const Frame& frame, Sampler& sampler,
                                        int& rays) const;
-    SampledSpectrum directFromEnvironment(const Vertex& v, const Bsdf& bsdf, const Frame& frame,
-                                          Sampler& sampler, int& rays) const;
+    SampledSpectrum directFromEnvironment(const Vertex& v, double pickPdf, const Bsdf& bsdf,
+                                          const Frame& frame, Sampler& sampler, int& rays) const;
 
     const Scene& scene_;
     const VisibilityStrategy& visibility_;

@@ -459,3 +459,86 @@ TEST(Relativity, ApparentAnchorShowsThePivotWhereItWasAuthored) {
     auto t0 = centroid(Anchor::T0);  // seen 6 m off: out of the 3 m wide view
     EXPECT_TRUE(t0[2] == 0 || std::abs(t0[0] - px) > 10) << t0[0] << " " << t0[2];
 }
+
+// A shadow ray to a sampled point of an emitter sees every blocker before it: a lamp 10 m above
+// a floor behind an opaque black cover 5 mm in front of it lights nothing, at rest and moving
+// with its cover (a shortened ray that skips the last 0.1 % of the distance, 10 mm, leaked
+// through). Without the cover the same lamp lights the floor, so the zero is the cover's.
+TEST(Relativity, ShadowRaysSeeABlockerJustInFrontOfTheLamp) {
+    for (const Vec3& beta : {Vec3(), Vec3(0.5, 0, 0), Vec3(0, 0.3, 0.4)})
+        for (bool cover : {true, false}) {
+            SceneDesc d;
+            d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.8));
+            d.materials.push_back(emitterMaterial(Spectrum::constant(1.0)));
+            d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.0));
+            d.meshes.push_back(rectangleZ(-50, 50, -50, 50, 0, true, 0));
+            MeshDesc lamp = rectangleZ(-0.5, 0.5, -0.5, 0.5, 10, false, 1);
+            MeshDesc glass = rectangleZ(-1, 1, -1, 1, 9.995, false, 2);
+            for (MeshDesc* m : {&lamp, &glass}) {
+                m->pivot = Vec3(0, 0, 10);
+                m->velocity = beta;
+            }
+            d.meshes.push_back(lamp);
+            if (cover) d.meshes.push_back(glass);
+            CameraDesc cam = lookAt(Vec3(0, -3, 5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.8);
+            Rendered r = renderScene(std::move(d), cam, 8, 8, 16, 2);
+            double sum = 0;
+            for (float v : r.xyz) sum += v;
+            if (cover) EXPECT_EQ(sum, 0.0) << "beta " << beta.x << "," << beta.y << "," << beta.z;
+            else EXPECT_GT(sum, 1e-4) << "beta " << beta.x << "," << beta.y << "," << beta.z;
+        }
+}
+
+// Next-event estimation picks a moving emitter by the power it delivers where it is received:
+// half by rest power, half by rest power × D², D = ν_receiver/ν_emitter towards the emitter's
+// centre (core/lights.h). A lamp moving at β along x, seen from far ahead on its line of motion,
+// has D = √((1+β)/(1−β)) (the longitudinal Doppler factor); from far behind, its inverse. A
+// static point lamp shares the choice. The probabilities sum to 1, sample() reports what
+// probability() says, and a scene whose lamps rest picks by rest power alone.
+TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
+    const double b = 0.8, Dahead = std::sqrt((1 + b) / (1 - b));
+    SceneDesc d;
+    d.materials.push_back(emitterMaterial(Spectrum::constant(1.0)));
+    MeshDesc lamp = rectangleZ(-0.01, 0.01, -0.01, 0.01, 0, true, 0);
+    lamp.velocity = Vec3(b, 0, 0);
+    d.meshes.push_back(lamp);
+    LightDesc point;
+    point.position = Vec3(0, 5, 0);
+    point.spectrum = Spectrum::constant(1.0);
+    d.lights.push_back(point);
+    Scene scene(d);
+    ASSERT_EQ(scene.lights().size(), 3u);  // the point lamp, the quad's two triangles
+    double pw = 0, pe = 0;
+    for (size_t i = 0; i < scene.lights().size(); ++i)
+        (scene.lights()[i].type == LightType::Triangle ? pe : pw) += scene.lightPowers()[i];
+    LightSampler sampler(scene, true);
+    const Boost atRest;
+    for (double side : {1.0, -1.0}) {
+        // Far along the line of motion, at the time it sees the lamp's centre there.
+        const double x = side * 1e6;
+        LightReceiver r{{0.0, Vec3(x, 0, 0)}, &atRest};
+        const double D = side > 0 ? Dahead : 1 / Dahead;
+        const double expected = 0.5 * pe / (pe + pw) + 0.5 * pe * D * D / (pe * D * D + pw);
+        double lampProbability = 0, total = 0;
+        for (size_t i = 0; i < scene.lights().size(); ++i) {
+            double p = sampler.probability(i, r);
+            total += p;
+            if (scene.lights()[i].type == LightType::Triangle) lampProbability += p;
+        }
+        EXPECT_NEAR(total, 1.0, 1e-12);
+        EXPECT_NEAR(lampProbability, expected, 1e-6 * expected) << (side > 0 ? "ahead" : "behind");
+        for (double u : {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.999999}) {
+            LightSampler::Choice c = sampler.sample(u, r);
+            EXPECT_DOUBLE_EQ(c.probability, sampler.probability(c.light, r)) << u;
+        }
+    }
+    d.meshes[0].velocity = Vec3();
+    Scene still(d);
+    LightSampler restPower(still, true);
+    const Boost moving(Vec3(0.5, 0, 0));
+    LightReceiver r{{3.0, Vec3(7, 1, 2)}, &moving};
+    for (size_t i = 0; i < still.lights().size(); ++i) {
+        double expected = still.lightPowers()[i] / (pe + pw);
+        EXPECT_NEAR(restPower.probability(i, r), expected, 1e-9 * expected);  // CDF differences
+    }
+}
