@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "fixtures.h"
 
@@ -103,15 +105,82 @@ TEST(Render, WhiteFurnaceGlass) {
     EXPECT_NEAR(c.objectMean, 1.0, 0.02);
 }
 
-// The glTF model conserves energy: a white rough dielectric reflects at most the sky.
-TEST(Render, FurnaceGltfConservesEnergy) {
+// A closed convex body in a uniform sky of radiance 1 reflects, at each point, its directional
+// albedo a(θ_o) towards the camera (every direction it can receive from is sky). For glTF's
+// white dielectric at roughness 0.5 — diffuse (1 − F) / π plus Schlick-Fresnel GGX with
+// height-correlated Smith masking, F0 = 0.04, α = 0.25 (the core glTF specification's
+// formulas, written out here) — a(θ_o) is integrated by the midpoint rule over the hemisphere,
+// and the expected image is the mean of a(θ_o) over the fully covered pixels, each pixel's
+// rays met with the unit sphere analytically.
+TEST(Render, FurnaceGltfReflectsItsDirectionalAlbedo) {
+    const double alpha = 0.25, f0 = 0.04;
+    auto brdfCos = [&](double ct_o, double ct_i, double cosPhi) {
+        // wo = (sin_o, 0, cos_o), wi = (sin_i cosφ, sin_i sinφ, cos_i).
+        double so = std::sqrt(1 - ct_o * ct_o), si = std::sqrt(1 - ct_i * ct_i);
+        double hx = so + si * cosPhi, hy = si * std::sqrt(std::max(0.0, 1 - cosPhi * cosPhi)),
+               hz = ct_o + ct_i;
+        double hl = std::sqrt(hx * hx + hy * hy + hz * hz);
+        double cosH = (so * hx + ct_o * hz) / hl, cm = hz / hl;
+        double F = f0 + (1 - f0) * std::pow(1 - cosH, 5);
+        double t = cm * cm * (alpha * alpha - 1) + 1, D = alpha * alpha / (kPi * t * t);
+        auto lambda = [&](double c) {
+            return 0.5 * (std::sqrt(1 + alpha * alpha * (1 - c * c) / (c * c)) - 1);
+        };
+        double G = 1 / (1 + lambda(ct_o) + lambda(ct_i));
+        return ((1 - F) / kPi + F * D * G / (4 * ct_o * ct_i)) * ct_i;
+    };
+    auto albedo = [&](double ct_o) {
+        const int nt = 400, np = 200;  // θ_i in (0, π/2), φ in (0, π) doubled by symmetry
+        double sum = 0;
+        for (int i = 0; i < nt; ++i) {
+            double th = (i + 0.5) * (kPi / 2) / nt, ct = std::cos(th), st = std::sin(th);
+            for (int j = 0; j < np; ++j)
+                sum += brdfCos(ct_o, ct, std::cos((j + 0.5) * kPi / np)) * st;
+        }
+        return 2 * sum * (kPi / 2 / nt) * (kPi / np);
+    };
+    std::vector<double> table(65);
+    for (int k = 0; k <= 64; ++k) table[size_t(k)] = albedo(std::max(1e-3, k / 64.0));
+    auto albedoAt = [&](double c) {
+        double x = std::clamp(c, 0.0, 1.0) * 64;
+        int k = std::min(63, int(x));
+        return table[size_t(k)] + (table[size_t(k) + 1] - table[size_t(k)]) * (x - k);
+    };
+    // The camera of furnaceCamera(): at (0, 0, 3) looking down −z, yfov 0.9, square image.
+    const int w = 32;
+    const double halfH = std::tan(0.45);
+    double expected = 0;
+    int covered = 0;
+    for (int py = 0; py < w; ++py)
+        for (int px = 0; px < w; ++px) {
+            double sum = 0;
+            bool all = true;
+            for (int sy = 0; sy < 4 && all; ++sy)
+                for (int sx = 0; sx < 4 && all; ++sx) {
+                    double nx = 2 * (px + (sx + 0.5) / 4) / w - 1, ny = 1 - 2 * (py + (sy + 0.5) / 4) / w;
+                    Vec3 d = normalize(Vec3(nx * halfH, ny * halfH, -1));
+                    const Vec3 o(0, 0, 3);
+                    double b = dot(o, d), disc = b * b - (dot(o, o) - 1);
+                    if (disc <= 0) { all = false; break; }
+                    Vec3 n = o + d * (-b - std::sqrt(disc));  // the unit normal there
+                    sum += albedoAt(-dot(d, n)) / 16;
+                }
+            if (!all) continue;
+            expected += sum;
+            ++covered;
+        }
+    expected /= covered;
     SceneDesc d = furnace(BsdfKind::Gltf, 1.0, true);
     d.materials[0].metallic = 0.0;
     d.materials[0].roughness = 0.5;
-    Rendered r = renderScene(std::move(d), furnaceCamera(), 32, 32, 64);
+    Rendered r = renderScene(std::move(d), furnaceCamera(), w, w, 64);
     Coverage c = measure(r, 1.0);
-    EXPECT_LE(c.objectMean, 1.0 + 0.01);
-    EXPECT_GT(c.objectMean, 0.75);
+    ASSERT_GT(c.objectPixels, 100);
+    EXPECT_NEAR(c.objectMean, expected, 0.01 * expected) << covered << " covered pixels expected";
+    // Not a conservation law: glTF's mix weights the diffuse by 1 − F at the half vector, so
+    // at grazing views a(θ_o) exceeds 1 (1.00 at normal incidence, 1.07 at cos θ_o = 0.2,
+    // 1.11 at 0.1) and the image mean is about 1.005. The test checks the specification.
+    EXPECT_GT(table[6], 1.05);
 }
 
 // A Lambertian plane under a point light of intensity I at height h: L = (ρ/π) I h / r³.
@@ -133,13 +202,19 @@ TEST(Render, PointLightOnDiffusePlane) {
     cam.up = Vec3(0, 1, 0);
     cam.ymag = 1.0;
     const int w = 21;
-    Rendered r = renderScene(std::move(d), cam, w, w, 16, 1);
+    Rendered r = renderScene(std::move(d), cam, w, w, 64, 1);
     for (int px : {0, 5, 10, 15, 20}) {
-        // Pixel centre -> plane point (orthographic, [-1,1]² over the image).
-        double x = (2.0 * (px + 0.5) / w - 1.0), y = -(2.0 * (10 + 0.5) / w - 1.0);
-        double r2 = x * x + y * y + h * h;
-        double expected = rho / kPi * I * h / (r2 * std::sqrt(r2));
-        EXPECT_NEAR(r.Y(px, 10), expected, 0.03 * expected) << "pixel " << px;
+        // The pixel's mean over its footprint (orthographic, [-1,1]² over the image), by the
+        // midpoint rule: the pixel centre alone is 0.2 % high at the peak.
+        double expected = 0;
+        const int n = 32;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                double x = 2.0 * (px + (i + 0.5) / n) / w - 1.0, y = -(2.0 * (10 + (j + 0.5) / n) / w - 1.0);
+                double r2 = x * x + y * y + h * h;
+                expected += rho / kPi * I * h / (r2 * std::sqrt(r2)) / (n * n);
+            }
+        EXPECT_NEAR(r.Y(px, 10), expected, 0.004 * expected) << "pixel " << px;
     }
 }
 
