@@ -140,6 +140,7 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& b
     if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     const LightSampler::Choice choice = lights_.sample(u, {v.hit.event, v.shading.frame});
     const double pick = choice.probability;
+    if (pick == 0) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     const LightRef& ref = scene_.lights()[choice.light];
     switch (ref.type) {
     case LightType::Punctual:

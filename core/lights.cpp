@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/scene.h"
 
@@ -9,86 +10,122 @@ namespace terrell {
 
 LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
     std::vector<double> power = scene.lightPowers();
-    // The velocity group of each light: -1 for the world's (punctual lights, the sky).
-    std::vector<int> group(power.size(), -1);
+    // The class of each light: 0 for the world's, else one per (moving group, material).
+    std::vector<int> cls(power.size(), 0);
+    std::vector<double> area(power.size(), 0.0);  // sides · π · A: the power per unit luminance
+    std::map<std::pair<int, int>, int> classOfGroupMaterial;
+    std::vector<int> bodyOfGroup(scene.groups().size(), -1);
+    classes_.emplace_back();
     for (size_t i = 0; i < power.size(); ++i) {
         const LightRef& ref = scene.lights()[i];
         if (ref.type != LightType::Triangle) continue;
-        const RestMesh& m = scene.meshes()[scene.triangleLights()[ref.index].mesh];
-        if (!scene.groups()[m.group].isMoving()) continue;
-        if (!movingEmitters) power[i] = 0;
-        else if (power[i] > 0) group[i] = m.group;  // a dark one stays with the world's: p = 0
+        const TriangleLight& tl = scene.triangleLights()[size_t(ref.index)];
+        const RestMesh& m = scene.meshes()[size_t(tl.mesh)];
+        if (!scene.groups()[size_t(m.group)].isMoving()) continue;
+        if (!movingEmitters) {
+            power[i] = 0;
+            continue;
+        }
+        const Material& mat = scene.materialOf(m);
+        area[i] = (mat.emitsFromBack() ? 2 : 1) * kPi * tl.area;
+        auto [it, added] = classOfGroupMaterial.try_emplace({m.group, m.material}, int(classes_.size()));
+        if (added) {
+            if (bodyOfGroup[size_t(m.group)] < 0) {
+                bodyOfGroup[size_t(m.group)] = int(bodies_.size());
+                bodies_.push_back({&scene.groups()[size_t(m.group)].boost(), Vec3()});
+            }
+            LightClass c;
+            c.body = bodyOfGroup[size_t(m.group)];
+            c.shifted.resize(kCount);
+            for (int k = 0; k < kCount; ++k) {
+                double D = std::exp2(k * kStep - kRange);
+                c.shifted[size_t(k)] = D * D * D * mat.emittedLuminance(D);  // × area below
+            }
+            classes_.push_back(std::move(c));
+        }
+        cls[i] = it->second;
     }
     restPower_ = Distribution1D(power);
     empty_ = restPower_.empty();
-    bool anyMoving = false;
-    for (int g : group) anyMoving = anyMoving || g >= 0;
-    if (!anyMoving) return;
-
-    // One class per moving group with sampled emitters, the world's lights first.
-    std::vector<int> classOfGroup(scene.groups().size(), -1);
-    classes_.emplace_back();
-    classOf_.assign(power.size(), 0);
-    for (size_t i = 0; i < power.size(); ++i) {
-        int g = group[i];
-        if (g >= 0 && classOfGroup[size_t(g)] < 0) {
-            classOfGroup[size_t(g)] = int(classes_.size());
-            classes_.emplace_back();
-            classes_.back().frame = &scene.groups()[size_t(g)].boost();
-        }
-        classOf_[i] = g >= 0 ? classOfGroup[size_t(g)] : 0;
-        classes_[size_t(classOf_[i])].lights.push_back(i);
+    if (bodies_.empty()) {
+        classes_.clear();
+        return;
     }
+
+    classOf_ = cls;
     withinClass_.assign(power.size(), 0.0);
-    for (LightClass& c : classes_) {
+    for (size_t i = 0; i < power.size(); ++i) classes_[size_t(cls[i])].lights.push_back(i);
+    std::vector<Vec3> lo(bodies_.size(), Vec3(1e300, 1e300, 1e300)), hi(bodies_.size(), Vec3(-1e300, -1e300, -1e300));
+    for (size_t c = 0; c < classes_.size(); ++c) {
+        LightClass& k = classes_[c];
+        // The world's lights by power; a moving material's by area (its luminance is one), so
+        // that one dark at rest but bright when shifted is still chosen.
         std::vector<double> w;
-        for (size_t i : c.lights) w.push_back(power[i]);
-        c.byPower = Distribution1D(w);
-        for (double x : w) c.power += x;
-        for (size_t k = 0; k < c.lights.size(); ++k) withinClass_[c.lights[k]] = c.byPower.probability(k);
-        if (!c.frame) continue;
-        // The centre of the emitters' rest-frame bounds, and where it is in the world at t = 0:
-        // the rest event (τ, ξ) with t = γ (τ + β·ξ) = 0.
-        Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
-        for (size_t i : c.lights) {
+        double classArea = 0;
+        for (size_t i : k.lights) {
+            w.push_back(k.body < 0 ? power[i] : area[i]);
+            k.power += power[i];
+            classArea += area[i];
+        }
+        k.byPower = Distribution1D(w);
+        for (size_t j = 0; j < k.lights.size(); ++j) withinClass_[k.lights[j]] = k.byPower.probability(j);
+        for (double& p : k.shifted) p *= classArea;
+        if (k.body < 0) continue;
+        for (size_t i : k.lights) {
             const TriangleLight& tl = scene.triangleLights()[size_t(scene.lights()[i].index)];
             const RestMesh& m = scene.meshes()[size_t(tl.mesh)];
-            for (int k = 0; k < 3; ++k) {
-                Vec3 v = m.vertex(m.indices[size_t(3 * tl.prim + k)]);
+            for (int v = 0; v < 3; ++v) {
+                Vec3 x = m.vertex(m.indices[size_t(3 * tl.prim + v)]);
                 for (int a = 0; a < 3; ++a) {
-                    lo[a] = std::min(lo[a], v[a]);
-                    hi[a] = std::max(hi[a], v[a]);
+                    lo[size_t(k.body)][a] = std::min(lo[size_t(k.body)][a], x[a]);
+                    hi[size_t(k.body)][a] = std::max(hi[size_t(k.body)][a], x[a]);
                 }
             }
         }
-        Vec3 xi = (lo + hi) * 0.5;
-        c.centreAtZero = c.frame->toWorld({-dot(c.frame->beta(), xi), xi}).x;
     }
+    // Each body's centre in its rest frame, and where it is in the world at t = 0: the rest
+    // event (τ, ξ) with t = γ (τ + β·ξ) = 0.
+    for (size_t b = 0; b < bodies_.size(); ++b) {
+        Vec3 xi = (lo[b] + hi[b]) * 0.5;
+        bodies_[b].centreAtZero = bodies_[b].frame->toWorld({-dot(bodies_[b].frame->beta(), xi), xi}).x;
+    }
+    empty_ = false;
+    for (const LightClass& k : classes_)
+        for (double p : k.shifted) empty_ = empty_ && !(p > 0);
+    empty_ = empty_ && restPower_.empty();
+}
+
+double LightSampler::powerAt(const LightClass& c, double D) const {
+    double x = std::clamp((std::log2(D) + kRange) / kStep, 0.0, double(kCount - 1));
+    int k = std::min(kCount - 2, int(x));
+    return c.shifted[size_t(k)] + (c.shifted[size_t(k) + 1] - c.shifted[size_t(k)]) * (x - k);
 }
 
 void LightSampler::classProbabilities(const LightReceiver& r, std::vector<double>& p) const {
+    thread_local std::vector<double> D;
+    D.assign(bodies_.size(), 1.0);
+    for (size_t b = 0; b < bodies_.size(); ++b) {
+        const MovingBody& body = bodies_[b];
+        Vec3 q = apparentPosition(body.centreAtZero, body.frame->beta(), r.event.x, r.event.t);
+        Vec3 look = q - r.event.x;
+        double len = length(look);
+        // D = ν_receiver/ν_emitter = (ν_receiver/ν_world) / (ν_emitter/ν_world).
+        if (len > 0) D[b] = r.frame->lookToRest(look / len).rho / body.frame->lookToRest(look / len).rho;
+    }
     p.resize(classes_.size());
-    double total = 0, beamedTotal = 0;
+    double rest = 0, shifted = 0;
     for (size_t c = 0; c < classes_.size(); ++c) {
         const LightClass& k = classes_[c];
-        double d2 = 1;
-        if (k.frame) {
-            Vec3 q = apparentPosition(k.centreAtZero, k.frame->beta(), r.event.x, r.event.t);
-            Vec3 look = q - r.event.x;
-            double len = length(look);
-            if (len > 0) {
-                look = look / len;
-                // D = ν_receiver/ν_emitter = (ν_receiver/ν_world) / (ν_emitter/ν_world).
-                double d = r.frame->lookToRest(look).rho / k.frame->lookToRest(look).rho;
-                d2 = d * d;
-            }
-        }
-        p[c] = k.power * d2;
-        total += k.power;
-        beamedTotal += p[c];
+        p[c] = k.body < 0 ? k.power : powerAt(k, D[size_t(k.body)]);
+        rest += k.power;
+        shifted += p[c];
     }
+    // Either half alone when the other has nothing (a scene whose only moving emitters are
+    // dark at rest, or a receiver that sees every emitter shifted out of the visible).
+    const double restShare = rest > 0 ? (shifted > 0 ? 0.5 : 1.0) : 0.0;
     for (size_t c = 0; c < classes_.size(); ++c)
-        p[c] = 0.5 * classes_[c].power / total + 0.5 * p[c] / beamedTotal;
+        p[c] = (rest > 0 ? restShare * classes_[c].power / rest : 0.0) +
+               (shifted > 0 ? (1 - restShare) * p[c] / shifted : 0.0);
 }
 
 LightSampler::Choice LightSampler::sample(double u, const LightReceiver& r) const {
@@ -101,6 +138,7 @@ LightSampler::Choice LightSampler::sample(double u, const LightReceiver& r) cons
     size_t c = 0;
     double below = 0;
     while (c + 1 < p.size() && (p[c] == 0 || u >= below + p[c])) below += p[c++];
+    if (p[c] == 0) return {0, 0.0};  // nothing this receiver can see: no light sample
     double remapped = std::clamp((u - below) / p[c], 0.0, 0x1.fffffffffffffp-1);
     const LightClass& k = classes_[c];
     size_t j = k.byPower.sample(remapped);

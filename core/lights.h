@@ -38,16 +38,18 @@ struct LightReceiver {
 // (MIS then gives such a hit full weight).
 //
 // By power: a scene whose sampled lights all rest in the world picks by rest-frame power, the
-// same at every shading point, at no cost. A moving emitter delivers its power beamed: at a
-// receiver where its photons arrive with ν_receiver/ν_emitter = D, the irradiance is D² times
-// what the same emitter at rest would give at the same rest-frame distance (bolometric
-// radiance × D⁴, solid angle × D⁻², physics.md 4.3) — up to 19× ahead of a body at β = 0.9 and
-// 1/19 behind it, so rest-power picking starves the receivers it beams onto and they sparkle.
-// Each moving emitting group is then one class, chosen with probability
-// ½ P_c / Σ P + ½ P_c D_c² / Σ P D², D_c taken along the look towards the group's centre as
-// the receiver sees it (its retarded position); the world's lights are one class with D = 1.
-// The rest-power half keeps every light's probability at least half of what rest power gives
-// it, whatever the centre misses on a large or near body. Within a class, by rest power.
+// same at every shading point, at no cost. A moving emitter delivers its power beamed and
+// shifted: where its photons arrive with D = ν_receiver/ν_emitter, light sampling's estimate
+// scales as D³ Le(D λ) (radiance ρ⁵ over the pdf's ρ², physics.md 4.3–4.4), so the luminance
+// it delivers is D³ ∫ Le(D λ) ȳ(λ) dλ instead of ∫ Le ȳ dλ — D² of the bolometric power, and far
+// more than that for a red emitter shifted into the visible. Rest-power picking starves the
+// receivers it beams onto, and they sparkle. So the emitters of each moving group are one
+// class per material, whose power at D is tabulated once; a receiver evaluates D once per
+// group, along the look towards the centre of the group's emitters at their retarded
+// position, and chooses class c with probability ½ P_c(1) / Σ P(1) + ½ P_c(D_c) / Σ P(D);
+// the world's lights are one class with D = 1. The rest-power half keeps every light at least
+// half of what rest power gives it, whatever the centre misses on a large or near body.
+// Within a class, by power (area).
 class LightSampler {
 public:
     LightSampler(const Scene& scene, bool movingEmitters);
@@ -61,19 +63,29 @@ public:
     double probability(size_t lightIndex, const LightReceiver& r) const;
 
 private:
-    // The lights of one velocity group (or the world's), picked by rest power among themselves.
+    // The lights of one material on one moving group (or all of the world's), chosen among
+    // themselves by power.
     struct LightClass {
         std::vector<size_t> lights;
         Distribution1D byPower;
-        double power = 0;
-        const Boost* frame = nullptr;  // world -> the emitters' rest frame; null for the world
-        Vec3 centreAtZero;             // world position at t = 0 of the group's centre
+        double power = 0;             // at rest (D = 1)
+        int body = -1;                // into bodies_; -1 for the world's lights
+        std::vector<double> shifted;  // power at D = 2^(k·kStep − kRange), k = 0 … kCount − 1
     };
+    // A moving group's emitters: where they are, to look at them from a receiver.
+    struct MovingBody {
+        const Boost* frame = nullptr;  // world -> their rest frame
+        Vec3 centreAtZero;             // world position at t = 0 of their bounds' centre
+    };
+    static constexpr double kRange = 8, kStep = 0.125;  // log2 D over [−8, 8]
+    static constexpr int kCount = 129;
+    double powerAt(const LightClass& c, double D) const;
     // The classes' probabilities at r, into `p` (one per class).
     void classProbabilities(const LightReceiver& r, std::vector<double>& p) const;
 
     Distribution1D restPower_;         // all lights; the whole story when nothing sampled moves
     std::vector<LightClass> classes_;  // empty when nothing sampled moves
+    std::vector<MovingBody> bodies_;
     std::vector<int> classOf_;         // per light
     std::vector<double> withinClass_;  // per light: its probability inside its class
     bool empty_ = true;

@@ -37,6 +37,9 @@ public:
     SampledSpectrum emitted(const Vec2& uv, const SampledWavelengths& restLambda) const;
     // Rough luminance of the emission, for choosing lights by power.
     double emittedLuminance() const { return emittedLuminance_; }
+    // The same for emission arriving Doppler-shifted by D = ν_received/ν_emitted: the
+    // luminance of its spectrum at D λ (Spectrum::luminance), without the radiance factor.
+    double emittedLuminance(double D) const { return emissive_ ? emissionSpectrum_.luminance(D) : 0.0; }
     // Shading normal after the normal map (tangent space per glTF), unit.
     Vec3 shadingNormal(const ShadingGeometry& g) const;
     const MaterialDesc& desc() const { return desc_; }

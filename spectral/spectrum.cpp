@@ -517,12 +517,12 @@ double Spectrum::maxValue() const {
     return std::min(scale_ >= 0 ? scale_ * hi : scale_ * lo, ceiling_);
 }
 
-double Spectrum::luminance() const {
+double Spectrum::luminance(double shift) const {
     if (!impl_) return 0.0;
     double sum = 0;
     for (int l = int(kLambdaMin); l <= int(kLambdaMax); ++l) {
         bool outside;
-        double v = impl_->eval(l, outside);
+        double v = impl_->eval(shift * l, outside);
         sum += (std::isfinite(ceiling_) ? std::min(v * scale_, ceiling_) / scale_ : v) * cie::yBar(l);
     }
     return scale_ * sum / cie::yIntegral();

@@ -64,7 +64,9 @@ public:
     bool isBlack() const;      // zero everywhere
     double maxValue() const;   // upper bound over all λ (light power heuristics)
     // ∫ s(λ) ȳ(λ) dλ / ∫ ȳ dλ over the CIE table: the luminance a radiance spectrum has.
-    double luminance() const;
+    // With `shift`, ∫ s(shift · λ) ȳ(λ) dλ / ∫ ȳ dλ: the luminance of its shape when every
+    // wavelength arrives divided by `shift` (a Doppler factor; the ρ⁵ of radiance not included).
+    double luminance(double shift = 1.0) const;
 
     // Only spectra backed by data have a data range and count lookups (operator() and
     // sample(), one per wavelength): tables and files, CIE illuminants, rgbIlluminant (its

@@ -489,16 +489,23 @@ TEST(Relativity, ShadowRaysSeeABlockerJustInFrontOfTheLamp) {
         }
 }
 
-// Next-event estimation picks a moving emitter by the power it delivers where it is received:
-// half by rest power, half by rest power × D², D = ν_receiver/ν_emitter towards the emitter's
-// centre (core/lights.h). A lamp moving at β along x, seen from far ahead on its line of motion,
-// has D = √((1+β)/(1−β)) (the longitudinal Doppler factor); from far behind, its inverse. A
-// static point lamp shares the choice. The probabilities sum to 1, sample() reports what
-// probability() says, and a scene whose lamps rest picks by rest power alone.
+// Next-event estimation picks a moving emitter by the luminance it delivers where it is
+// received: half by rest power, half by power × D³ Y(D)/Y(1), with D = ν_receiver/ν_emitter
+// towards the emitter's centre and Y(D) = ∫ Le(D λ) ȳ(λ) dλ (core/lights.h). A 3000 K lamp
+// moving at β along x, seen from far ahead on its line of motion, has D = √((1+β)/(1−β)) (the
+// longitudinal Doppler factor); from far behind, its inverse; Y(D) is Planck's law summed here
+// on 0.1 nm. A static point lamp shares the choice. The probabilities sum to 1, sample() reports
+// what probability() says, and a scene whose lamps rest picks by rest power alone.
 TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
-    const double b = 0.8, Dahead = std::sqrt((1 + b) / (1 - b));
+    const double b = 0.8, Dahead = std::sqrt((1 + b) / (1 - b)), T = 3000;
+    const double peak = planck(2.897771955e6 / T, T);
+    auto Y = [&](double D) {
+        double sum = 0;
+        for (double l = 360.05; l < 830; l += 0.1) sum += planck(D * l, T) / peak * cie::yBar(l) * 0.1;
+        return sum;
+    };
     SceneDesc d;
-    d.materials.push_back(emitterMaterial(Spectrum::constant(1.0)));
+    d.materials.push_back(emitterMaterial(Spectrum::blackbody(T)));
     MeshDesc lamp = rectangleZ(-0.01, 0.01, -0.01, 0.01, 0, true, 0);
     lamp.velocity = Vec3(b, 0, 0);
     d.meshes.push_back(lamp);
@@ -518,7 +525,8 @@ TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
         const double x = side * 1e6;
         LightReceiver r{{0.0, Vec3(x, 0, 0)}, &atRest};
         const double D = side > 0 ? Dahead : 1 / Dahead;
-        const double expected = 0.5 * pe / (pe + pw) + 0.5 * pe * D * D / (pe * D * D + pw);
+        const double shifted = pe * D * D * D * Y(D) / Y(1);
+        const double expected = 0.5 * pe / (pe + pw) + 0.5 * shifted / (shifted + pw);
         double lampProbability = 0, total = 0;
         for (size_t i = 0; i < scene.lights().size(); ++i) {
             double p = sampler.probability(i, r);
@@ -526,7 +534,8 @@ TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
             if (scene.lights()[i].type == LightType::Triangle) lampProbability += p;
         }
         EXPECT_NEAR(total, 1.0, 1e-12);
-        EXPECT_NEAR(lampProbability, expected, 1e-6 * expected) << (side > 0 ? "ahead" : "behind");
+        // The power is tabulated in steps of 2^(1/8) in D and interpolated: 1 %.
+        EXPECT_NEAR(lampProbability, expected, 0.01 * expected) << (side > 0 ? "ahead" : "behind");
         for (double u : {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.999999}) {
             LightSampler::Choice c = sampler.sample(u, r);
             EXPECT_DOUBLE_EQ(c.probability, sampler.probability(c.light, r)) << u;
