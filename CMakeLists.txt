@@ -96,6 +96,10 @@ if(TERRELL_TESTS)
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/study_plot_test.sh ${CMAKE_SOURCE_DIR}/apps/study_plot.py
             ${CMAKE_SOURCE_DIR}/data/cie1931_2deg_360_830_1nm.csv)
   set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
+  # `terrell bench` at tiny sizes: bench.json parses and has every section (no timings checked).
+  add_test(NAME Bench.JsonSmoke
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/bench_smoke.sh $<TARGET_FILE:terrell> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Bench.JsonSmoke PROPERTIES TIMEOUT 60)
 endif()
 
 # --- Blender add-on (blender/render_terrell), driven headless in Debian's Blender -------------

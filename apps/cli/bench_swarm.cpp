@@ -1,12 +1,13 @@
 // terrell bench --swarm: many bodies, each with its own velocity (a swarm, traffic, an asteroid
 // field): k spheres of about 1k triangles in front of the camera, every one a velocity group of
-// its own, rendered at 160 x 160. Reports samples per second against k = 1 and against the same
+// its own, rendered at 160 x 160. Reports samples per second (medians) against k = 1 and against the same
 // k bodies at rest (one group, one BVH): the second ratio is what the groups cost.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "apps/cli/bench.h"
+#include "apps/cli/bench_timing.h"
 #include "core/camera.h"
 #include "core/film.h"
 #include "core/renderer.h"
@@ -74,16 +75,17 @@ SceneDesc swarm(int k, bool moving) {
 
 }  // namespace
 
-void benchSwarm(int repeat) {
+nlohmann::json benchSwarm(int repeat, int maxBodies) {
     std::printf("many velocity groups: k spheres of 1056 triangles, each its own group, 160 x 160, "
-                "8 spp, best of %d, interleaved\n\n", repeat);
+                "8 spp, max depth 3, median of %d, interleaved\n\n", repeat);
     std::printf("  %6s %10s %12s %14s %16s\n", "k", "seconds", "M samples/s", "time vs k = 1",
                 "time vs at rest");
     CameraDesc cam;
     cam.name = "swarm";
     cam.yfov = 0.75;
     double first = 0;
-    for (int k : {1, 4, 16, 64, 256, 1024}) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int k = 1; k <= maxBodies; k *= 4) {
         Scene moving(swarm(k, true)), still(swarm(k, false));
         Camera camera(cam, 160, 160, 0.0);
         Model movingModel(moving, ModelSettings{}, viewOf(camera));
@@ -91,20 +93,33 @@ void benchSwarm(int repeat) {
         RenderSettings s;
         s.spp = 8;
         s.integrator.maxDepth = 3;
-        double t = 1e300, tStill = 1e300;
         RenderStats st;
-        for (int r = 0; r < repeat; ++r) {
+        Interleaved runs;
+        const int inMotion = runs.addTimed([&] {
             Film film(160, 160, AovSet{});
             st = render(moving, movingModel, camera, s, film);
-            t = std::min(t, st.seconds);
-            Film stillFilm(160, 160, AovSet{});
-            tStill = std::min(tStill, render(still, stillModel, camera, s, stillFilm).seconds);
-        }
+            return st.seconds;
+        });
+        const int atRest = runs.addTimed([&] {
+            Film film(160, 160, AovSet{});
+            return render(still, stillModel, camera, s, film).seconds;
+        });
+        runs.run(repeat);
+        const double t = runs.median(inMotion), tStill = runs.median(atRest);
         if (first == 0) first = t;
         std::printf("  %6d %10.4f %12.3f %14.2f %16.2f\n", k, t, st.cameraSamples / t / 1e6, t / first,
                     t / tStill);
         std::fflush(stdout);
+        rows.push_back({{"k", k},
+                        {"triangles", moving.triangleCount()},
+                        {"seconds", t},
+                        {"at_rest_seconds", tStill},
+                        {"m_samples_per_s", st.cameraSamples / t / 1e6},
+                        {"vs_k1", t / first},
+                        {"vs_at_rest", t / tStill}});
     }
+    std::printf("\n");
+    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles_per_body", 1056}, {"rows", rows}};
 }
 
 }  // namespace terrell::cli

@@ -1,0 +1,161 @@
+// terrell bench, traversal: the same rays traced by bare rtcIntersect1 and by terrell's
+// visibility query (docs/physics.md 4.1: boost into each group, intersect, map back), so the
+// ratio is what the query adds to Embree's traversal.
+//
+// Two sets of rays: the camera's primary rays, and secondary rays. The secondary rays are
+// GENERATED, not recorded from the path tracer (the integrator has no hook to record its rays,
+// and the bench does not change the integrator): from every primary hit of the scene at rest,
+// up to kBounces diffuse bounces, each a cosine-weighted direction about the geometric normal
+// on the side the ray arrived from, spawned off the surface by the strategy's own spawn (the
+// offset the path tracer uses). They are incoherent like the path tracer's diffuse bounces;
+// glossy and specular bounces, which would be more coherent, are not represented.
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "apps/cli/bench.h"
+#include "apps/cli/bench_timing.h"
+#include "core/bsdf/common.h"
+#include "core/sampler.h"
+#include "core/scene.h"
+#include "core/visibility.h"
+
+namespace terrell::cli {
+
+namespace {
+
+constexpr int kBounces = 3;
+
+// A uniform number in [0, 1) from (ray, bounce, dimension): the generated rays depend on
+// nothing but their index, whatever the thread count.
+double hashUniform(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    x ^= x >> 31;
+    return double(x >> 11) * 0x1.0p-53;
+}
+
+// The ray where Embree sees it: a ray leaving a surface starts at its offset position in the
+// BVH (the world at rest), a camera ray at its world origin.
+RTCRayHit embreeRay(const WorldRay& w) {
+    RTCRayHit rh;
+    const Vec3& o = w.originGroup >= 0 ? w.originBvh : w.origin.x;
+    rh.ray.org_x = float(o.x);
+    rh.ray.org_y = float(o.y);
+    rh.ray.org_z = float(o.z);
+    rh.ray.dir_x = float(w.direction.x);
+    rh.ray.dir_y = float(w.direction.y);
+    rh.ray.dir_z = float(w.direction.z);
+    rh.ray.tnear = 0;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+size_t bareTrace(const Model& model, const std::vector<WorldRay>& rays) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, rays.size(), 1024), size_t(0),
+        [&](const tbb::blocked_range<size_t>& r, size_t hits) {
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            for (size_t i = r.begin(); i != r.end(); ++i)
+                for (const GroupBvh& g : model.visibility->bvhs()) {
+                    RTCRayHit rh = embreeRay(rays[i]);
+                    rtcIntersect1(g.rtc(), &ctx, &rh);
+                    hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                }
+            return hits;
+        },
+        std::plus<size_t>());
+}
+
+size_t queryTrace(const Model& model, const std::vector<WorldRay>& rays) {
+    const VisibilityStrategy& query = *model.visibility;
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, rays.size(), 1024), size_t(0),
+        [&](const tbb::blocked_range<size_t>& r, size_t hits) {
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                ConeHit h;
+                hits += query.intersect(rays[i], &h);
+            }
+            return hits;
+        },
+        std::plus<size_t>());
+}
+
+}  // namespace
+
+std::vector<WorldRay> primaryRays(const Camera& camera, int width, int height, int spp, uint64_t seed) {
+    const size_t n = size_t(width) * height * spp;
+    std::vector<WorldRay> rays(n);
+    const SamplerKeys keys(seed);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+        const int x = int(i / spp % width), y = int(i / spp / width);
+        Vec2 u = Sampler(keys, x, y, int(i % spp)).getPixel2D();
+        CameraRay c = camera.generateRay(x + u.x, y + u.y);
+        rays[i] = {c.origin, c.direction, -1, {}, 0};
+    });
+    return rays;
+}
+
+std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldRay>& primary) {
+    const VisibilityStrategy& query = *still.visibility;
+    const double eps = rayEpsilon(query.scene());
+    // Each primary ray's bounces are written to its own kBounces slots; escaped paths leave
+    // their slots empty (direction zero), dropped after.
+    std::vector<WorldRay> slots(primary.size() * kBounces);
+    tbb::parallel_for(size_t(0), primary.size(), [&](size_t i) {
+        WorldRay ray = primary[i];
+        for (int b = 0; b < kBounces; ++b) {
+            ConeHit hit;
+            if (!query.intersect(ray, &hit)) break;
+            const RestFrameHit h = query.restFrameHit(ray, hit, 0);
+            const Vec3 n = h.arrivedOnFront() ? h.ngBvh : -h.ngBvh;
+            const uint64_t key = (uint64_t(i) * kBounces + b) * 2;
+            const Vec3 d = Frame(n).toWorld(sampleCosineHemisphere(hashUniform(key), hashUniform(key + 1)));
+            ray = query.spawn(h, d, query.bvhLook(h.group, d), eps);
+            slots[i * kBounces + b] = ray;
+        }
+    });
+    std::vector<WorldRay> rays;
+    rays.reserve(slots.size());
+    for (const WorldRay& r : slots)
+        if (r.direction.x != 0 || r.direction.y != 0 || r.direction.z != 0) rays.push_back(r);
+    return rays;
+}
+
+nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
+                         int repeat) {
+    Interleaved runs;
+    size_t bareHits = 0, queryHits = 0;
+    const int bare = runs.add([&] { bareHits = bareTrace(model, rays); });
+    const int query = runs.add([&] { queryHits = queryTrace(model, rays); });
+    runs.run(repeat);
+    const double queries = double(rays.size()) * double(model.visibility->bvhs().size());
+    const double tBare = runs.median(bare), tQuery = runs.median(query);
+    std::printf("  %-34s %10zu %9.4f %9.4f %9.2f %9.2f %7.2f\n", what.c_str(), rays.size(), tBare, tQuery,
+                queries / tBare / 1e6, queries / tQuery / 1e6, tQuery / tBare);
+    return {{"rays", rays.size()},
+            {"bvh_queries", queries},
+            {"bare_hits", bareHits},
+            {"query_hits", queryHits},
+            {"bare_seconds", tBare},
+            {"query_seconds", tQuery},
+            {"bare_mqueries_per_s", queries / tBare / 1e6},
+            {"query_mqueries_per_s", queries / tQuery / 1e6},
+            {"query_vs_bare_time", tQuery / tBare}};
+}
+
+void printRaysHeader(int repeat) {
+    std::printf("traversal (median of %d)          rays     bare s   query s  bare M/s query M/s   ratio\n",
+                repeat);
+}
+
+}  // namespace terrell::cli
