@@ -88,10 +88,11 @@ studies: setup-test build
 
 # Everything BENCHMARKS.md reports, in one run (medians of 3, interleaved; a few minutes):
 # SCENE's start-up, traversal, paths and snapshots, the swarm's k-sweep, and Embree's tutorial
-# path tracer against its replica ("not installed" in bench.json without embree-tools).
+# path tracer against its replica ("not installed" in out/bench.json without embree-tools).
 BENCH_ARGS ?= --width 320 --height 180 --spp 4
 bench: build
-	$(TERRELL) bench $(SCENE) $(BENCH_ARGS) --json bench.json --embree-tutorial data/scenes/cornell-embree.gltf
+	@mkdir -p out
+	$(TERRELL) bench $(SCENE) $(BENCH_ARGS) --json out/bench.json --embree-tutorial data/scenes/cornell-embree.gltf
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) out

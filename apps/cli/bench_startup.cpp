@@ -113,6 +113,9 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
     const int write = runs.add([&] { job.write(*frame, job.previewExposure(*frame)); });
     const int process1 = runs.addTimed([&] { return processOn(1); });
     const int process2 = runs.addTimed([&] { return processOn(2); });
+    // The floor under every whole-process figure: exec, the dynamic linker loading Embree, OCIO,
+    // OpenEXR and TBB, and exit, with nothing read or built.
+    const int launch = runs.addTimed([&] { return runProcess({selfPath(), "--version"}).seconds; });
     runs.run(repeat);
     std::error_code ignored;
     fs::remove(exr, ignored);
@@ -120,14 +123,15 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
     const double tLoad = runs.median(load), tBuild = runs.median(build), tBvh = runs.median(bvh);
     const double tWrite = runs.median(write);
     const double r1 = runs.median(render1), r2 = runs.median(render2);
-    const double p1 = runs.median(process1), p2 = runs.median(process2);
+    const double p1 = runs.median(process1), p2 = runs.median(process2), tLaunch = runs.median(launch);
     std::printf("start-up of a render (median of %d; tables once, cold)     seconds\n", repeat);
     std::printf("  tables (OCIO config, RGB -> spectrum table)           %9.4f\n", tables);
     std::printf("  scene load (glTF)                                     %9.4f\n", tLoad);
     std::printf("  scene build (rest meshes, materials, lights)          %9.4f\n", tBuild);
     std::printf("  BVH build (visibility strategy, one BVH per group)    %9.4f\n", tBvh);
     std::printf("  before the first sample (the four above)              %9.4f\n", tables + tLoad + tBuild + tBvh);
-    std::printf("  EXR write                                             %9.4f\n\n", tWrite);
+    std::printf("  EXR write                                             %9.4f\n", tWrite);
+    std::printf("  process launch and exit (terrell --version)           %9.4f\n\n", tLaunch);
     std::printf("threads (median of %d)                 1 thread  2 threads   speedup\n", repeat);
     std::printf("  render loop                         %9.4f %10.4f %9.2f\n", r1, r2, r1 / r2);
     std::printf("  whole process (terrell render)      %9.4f %10.4f %9.2f\n", p1, p2, p1 / p2);
@@ -144,7 +148,8 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
               {"scene_build_seconds", tBuild},
               {"bvh_build_seconds", tBvh},
               {"before_first_sample_seconds", tables + tLoad + tBuild + tBvh},
-              {"exr_write_seconds", tWrite}}},
+              {"exr_write_seconds", tWrite},
+              {"process_launch_seconds", tLaunch}}},
             {"threads",
              {{"render_loop_seconds", {{"1", r1}, {"2", r2}}},
               {"render_loop_speedup", r1 / r2},
