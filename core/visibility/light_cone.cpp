@@ -53,6 +53,7 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
         g.hi += g.beta * reference;
     }
     tree_ = GroupTree(std::move(groups), reference);
+    staticWorld_ = scene.groups().size() == 1 && !scene.groups()[0].isMoving();
 }
 
 void LightConeVisibility::inRestFrame(const WorldRay& ray, int g, Vec3* origin,
@@ -70,6 +71,10 @@ bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sM
                                     SnapshotCoverage*) const {
     bool found = false;
     double best = sMax;
+    // Nothing moves: one BVH in the world frame, which Embree culls as well as the tree would.
+    if (staticWorld_)
+        return nearestInGroup(0, ray.originGroup == 0 ? ray.originBvh : ray.origin.x,
+                              FrameChange{ray.direction, 1.0}, 0.0, &best, hit);
     tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, best, [&](int g, double) {
         Vec3 o;
         FrameChange fc;
@@ -81,6 +86,9 @@ bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sM
 }
 
 bool LightConeVisibility::occluded(const WorldRay& ray, double sMax, double) const {
+    if (staticWorld_)
+        return bvhs_[0].occluded(ray.originGroup == 0 ? ray.originBvh : ray.origin.x, ray.direction,
+                                 0.0, sMax);
     bool blocked = false;
     tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, sMax, [&](int g, double) {
         Vec3 o;

@@ -32,6 +32,7 @@ private:
     void inRestFrame(const WorldRay& ray, int g, Vec3* origin, FrameChange* fc) const;
 
     GroupTree tree_;
+    bool staticWorld_ = false;  // one group, at rest: the tree has nothing to cull
 };
 
 }  // namespace terrell
