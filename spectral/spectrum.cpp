@@ -1,6 +1,6 @@
 // Spectrum kinds (spectrum.h). One shared, immutable Impl per distinct spectrum; sample()
 // switches once on the kind and loops over the wavelengths: no virtual call, no lock. Table
-// lookups are counted with relaxed atomics kept on their own cache line.
+// lookups are counted per thread (see "counters and registry").
 #include "spectral/spectrum.h"
 
 #include <algorithm>
@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <cstdint>
 #include <mutex>
+#include <stdexcept>
 
 #include "core/data_path.h"
 #include "core/error.h"
@@ -159,13 +161,122 @@ const D65Normalised& d65Normalised() {
 }
 
 // ---- counters and registry -----------------------------------------------------------------
+//
+// Every counting spectrum (its Impl, shared by its copies) owns a small integer id. Each thread
+// counts its own lookups in its own block of (lookups, outside) pairs indexed by that id, with
+// plain relaxed loads and stores: no atomic read-modify-write and no cache line shared between
+// threads on the render's hot path. stats() sums the blocks of every thread, plus what threads
+// that have exited left behind; reset zeroes them all. Both are exact when no render is running
+// (between renders and frames, which is when they are called).
+
+struct CountPair {
+    std::atomic<unsigned long long> lookups{0}, outside{0};
+};
+constexpr std::size_t kCountChunk = 256;     // ids per chunk of a thread's block
+constexpr std::size_t kMaxCountChunks = 4096;  // at most ~1M counting spectra alive at once
+
+struct ThreadCounts {
+    std::atomic<CountPair*> chunks[kMaxCountChunks] = {};
+    ~ThreadCounts();
+    CountPair& at(std::uint32_t id) {
+        CountPair* c = chunks[id / kCountChunk].load(std::memory_order_acquire);
+        if (!c) c = grow(id / kCountChunk);
+        return c[id % kCountChunk];
+    }
+    CountPair* peek(std::uint32_t id) const {
+        CountPair* c = chunks[id / kCountChunk].load(std::memory_order_acquire);
+        return c ? &c[id % kCountChunk] : nullptr;
+    }
+    CountPair* grow(std::size_t chunk);
+};
+
+struct LookupCounters;
+
+struct Registry {
+    std::mutex mutex;
+    std::vector<LookupCounters*> byId;   // null where the id is free
+    std::vector<std::uint32_t> freeIds;
+    std::vector<ThreadCounts*> threads;  // every thread that has counted and not exited
+};
+// Never destroyed: spectra with static storage and exiting threads may outlive any static.
+Registry& registry() {
+    static Registry* r = new Registry;
+    return *r;
+}
+
+CountPair* ThreadCounts::grow(std::size_t chunk) {
+    if (chunk >= kMaxCountChunks) throw std::length_error("too many counting spectra alive");
+    CountPair* c = new CountPair[kCountChunk];
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);  // readers walk chunks under this lock
+    chunks[chunk].store(c, std::memory_order_release);
+    return c;
+}
+
+// The calling thread's block, made on its first count; handed back (its counts folded into the
+// spectra) when the thread exits.
+struct ThreadSlot {
+    ThreadCounts* counts = nullptr;
+    ~ThreadSlot() { delete counts; }
+};
+thread_local ThreadSlot tlsCounts;
+
+ThreadCounts* newThreadCounts() {
+    auto* t = new ThreadCounts;
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.threads.push_back(t);
+    return t;
+}
+
+inline ThreadCounts& threadCounts() {
+    ThreadSlot& s = tlsCounts;
+    if (!s.counts) s.counts = newThreadCounts();
+    return *s.counts;
+}
+
+inline void addCount(std::atomic<unsigned long long>& c, unsigned long long n) {
+    c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+}
 
 struct LookupCounters {
-    alignas(64) mutable std::atomic<unsigned long long> lookups{0};
-    mutable std::atomic<unsigned long long> outside{0};
     alignas(64) mutable std::mutex nameMutex;
     mutable std::string name;  // guarded by nameMutex
     bool counted = false;
+    static constexpr std::uint32_t kUnregistered = ~std::uint32_t(0);
+    std::uint32_t id = kUnregistered;  // set by registerCounters (counted spectra only)
+    // Counts of threads that have exited, guarded by the registry's mutex.
+    mutable unsigned long long retiredLookups = 0, retiredOutside = 0;
+
+    LookupCounters() = default;
+    LookupCounters(const LookupCounters&) = delete;
+    LookupCounters& operator=(const LookupCounters&) = delete;
+    ~LookupCounters();
+
+    void count(unsigned long long lookups, unsigned long long outside) const {
+        CountPair& c = threadCounts().at(id);
+        addCount(c.lookups, lookups);
+        if (outside) addCount(c.outside, outside);
+    }
+
+    // Caller holds the registry's mutex.
+    void sumLocked(const Registry& r, unsigned long long& lookups, unsigned long long& outside) const {
+        lookups = retiredLookups;
+        outside = retiredOutside;
+        for (const ThreadCounts* t : r.threads)
+            if (const CountPair* c = t->peek(id)) {
+                lookups += c->lookups.load(std::memory_order_relaxed);
+                outside += c->outside.load(std::memory_order_relaxed);
+            }
+    }
+    void resetLocked(const Registry& r) const {
+        retiredLookups = retiredOutside = 0;
+        for (const ThreadCounts* t : r.threads)
+            if (CountPair* c = t->peek(id)) {
+                c->lookups.store(0, std::memory_order_relaxed);
+                c->outside.store(0, std::memory_order_relaxed);
+            }
+    }
 
     SpectrumLookupStats stats() const {
         SpectrumLookupStats s;
@@ -173,28 +284,48 @@ struct LookupCounters {
             std::lock_guard<std::mutex> lock(nameMutex);
             s.name = name;
         }
-        s.lookups = lookups.load(std::memory_order_relaxed);
-        s.outside = outside.load(std::memory_order_relaxed);
+        if (counted && id != kUnregistered) {
+            Registry& r = registry();
+            std::lock_guard<std::mutex> lock(r.mutex);
+            sumLocked(r, s.lookups, s.outside);
+        }
         return s;
     }
 };
 
-struct Registry {
-    std::mutex mutex;
-    std::vector<std::weak_ptr<const LookupCounters>> entries;
-};
-Registry& registry() {
-    static Registry r;
-    return r;
-}
-
-void registerCounters(const std::shared_ptr<const LookupCounters>& c) {
+ThreadCounts::~ThreadCounts() {
     Registry& r = registry();
     std::lock_guard<std::mutex> lock(r.mutex);
-    r.entries.erase(std::remove_if(r.entries.begin(), r.entries.end(),
-                                   [](const std::weak_ptr<const LookupCounters>& w) { return w.expired(); }),
-                    r.entries.end());
-    r.entries.push_back(c);
+    for (std::size_t id = 0; id < r.byId.size(); ++id)
+        if (LookupCounters* lc = r.byId[id])
+            if (const CountPair* c = peek(std::uint32_t(id))) {
+                lc->retiredLookups += c->lookups.load(std::memory_order_relaxed);
+                lc->retiredOutside += c->outside.load(std::memory_order_relaxed);
+            }
+    r.threads.erase(std::remove(r.threads.begin(), r.threads.end(), this), r.threads.end());
+    for (auto& chunk : chunks) delete[] chunk.load(std::memory_order_relaxed);
+}
+
+LookupCounters::~LookupCounters() {
+    if (id == kUnregistered) return;
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    resetLocked(r);  // the id's next owner starts from zero
+    r.byId[id] = nullptr;
+    r.freeIds.push_back(id);
+}
+
+void registerCounters(const std::shared_ptr<LookupCounters>& c) {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    if (!r.freeIds.empty()) {
+        c->id = r.freeIds.back();
+        r.freeIds.pop_back();
+        r.byId[c->id] = c.get();
+    } else {
+        c->id = std::uint32_t(r.byId.size());
+        r.byId.push_back(c.get());
+    }
 }
 
 std::string trim(const std::string& s) {
@@ -408,10 +539,7 @@ double Spectrum::operator()(double lambda) const {
     if (!impl_) return 0.0;
     bool outside = false;
     const double v = impl_->eval(lambda, outside);
-    if (impl_->counted) {
-        impl_->lookups.fetch_add(1, std::memory_order_relaxed);
-        if (outside) impl_->outside.fetch_add(1, std::memory_order_relaxed);
-    }
+    if (impl_->counted) impl_->count(1, outside ? 1 : 0);
     return std::min(v * scale_, ceiling_);
 }
 
@@ -456,10 +584,7 @@ SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
         }
         break;
     }
-    if (im.counted) {
-        im.lookups.fetch_add(static_cast<unsigned long long>(n), std::memory_order_relaxed);
-        if (outside) im.outside.fetch_add(static_cast<unsigned long long>(outside), std::memory_order_relaxed);
-    }
+    if (im.counted) im.count(static_cast<unsigned long long>(n), static_cast<unsigned long long>(outside));
     if (ceiling_ < std::numeric_limits<double>::infinity())
         for (int i = 0; i < n; ++i) out[i] = std::min(out[i], ceiling_);
     return out;
@@ -473,8 +598,7 @@ void Spectrum::countLookups(const SampledWavelengths& lambdas) const {
         impl_->eval(lambdas[i], o);
         outside += o;
     }
-    impl_->lookups.fetch_add(static_cast<unsigned long long>(lambdas.size()), std::memory_order_relaxed);
-    if (outside) impl_->outside.fetch_add(outside, std::memory_order_relaxed);
+    impl_->count(static_cast<unsigned long long>(lambdas.size()), outside);
 }
 
 bool Spectrum::isConstant() const {
@@ -542,17 +666,19 @@ void Spectrum::setName(std::string name) {
 }
 
 std::vector<SpectrumLookupStats> allSpectrumLookupStats() {
-    std::vector<std::shared_ptr<const LookupCounters>> live;
-    {
-        Registry& r = registry();
-        std::lock_guard<std::mutex> lock(r.mutex);
-        for (const auto& w : r.entries)
-            if (auto p = w.lock()) live.push_back(std::move(p));
-    }
     std::vector<SpectrumLookupStats> out;
-    for (const auto& p : live) {
-        SpectrumLookupStats s = p->stats();
-        if (s.lookups > 0) out.push_back(std::move(s));
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    for (const LookupCounters* c : r.byId) {
+        if (!c) continue;
+        SpectrumLookupStats s;
+        c->sumLocked(r, s.lookups, s.outside);
+        if (s.lookups == 0) continue;
+        {
+            std::lock_guard<std::mutex> nameLock(c->nameMutex);
+            s.name = c->name;
+        }
+        out.push_back(std::move(s));
     }
     return out;
 }
@@ -560,11 +686,8 @@ std::vector<SpectrumLookupStats> allSpectrumLookupStats() {
 void resetSpectrumLookupStats() {
     Registry& r = registry();
     std::lock_guard<std::mutex> lock(r.mutex);
-    for (const auto& w : r.entries)
-        if (auto p = w.lock()) {
-            p->lookups.store(0, std::memory_order_relaxed);
-            p->outside.store(0, std::memory_order_relaxed);
-        }
+    for (const LookupCounters* c : r.byId)
+        if (c) c->resetLocked(r);
 }
 
 }  // namespace terrell
