@@ -28,6 +28,11 @@ const VisibleConstants& visible() {
     return c;
 }
 
+// atanh(v) for |v| < 1 by one log: glibc's atanh goes through log1p, several times dearer.
+// The log of (1 + v)/(1 − v) is within an ulp or two of it in absolute terms, so λ moves by
+// < 1e-12 nm; the pdf is computed from v and so stays that of the sample.
+inline double atanhFast(double v) { return 0.5 * std::log((1.0 + v) / (1.0 - v)); }
+
 void checkCount(int n) {
     if (n < 1 || n > kMaxWavelengths)
         throw std::invalid_argument("SampledWavelengths: n = " + std::to_string(n) +
@@ -52,7 +57,7 @@ double SampledWavelengths::visiblePdf(double lambda) {
 double SampledWavelengths::sampleVisibleLambda(double u) {
     const VisibleConstants& c = visible();
     u = std::min(std::max(u, 0.0), 1.0);
-    const double lambda = kCentre + std::atanh(c.tanhMin + u * c.tanhRange) / kA;
+    const double lambda = kCentre + atanhFast(c.tanhMin + u * c.tanhRange) / kA;
     return std::min(std::max(lambda, kLambdaMin), kLambdaMax);
 }
 
@@ -64,7 +69,7 @@ SampledWavelengths SampledWavelengths::sampleVisible(double u, int n) {
     for (int i = 0; i < n; ++i) {
         // v = tanh(a(λ − λ0)) directly from the CDF, and 1/cosh² = 1 − tanh²: no cosh needed.
         const double v = c.tanhMin + std::min(std::max(rotated(u, i, n), 0.0), 1.0) * c.tanhRange;
-        const double lambda = kCentre + std::atanh(v) / kA;
+        const double lambda = kCentre + atanhFast(v) / kA;
         w.lambda_[i] = std::min(std::max(lambda, kLambdaMin), kLambdaMax);
         w.pdf_[i] = c.norm * (1.0 - v * v);
     }
