@@ -66,6 +66,8 @@ SampledWavelengths SampledWavelengths::sampleVisible(double u, int n) {
     const VisibleConstants& c = visible();
     SampledWavelengths w;
     w.n_ = n;
+    detail::fillValues(w.lambda_, n, 0.0);
+    detail::fillValues(w.pdf_, n, 0.0);
     for (int i = 0; i < n; ++i) {
         // v = tanh(a(λ − λ0)) directly from the CDF, and 1/cosh² = 1 − tanh²: no cosh needed.
         const double v = c.tanhMin + std::min(std::max(rotated(u, i, n), 0.0), 1.0) * c.tanhRange;
@@ -81,6 +83,8 @@ SampledWavelengths SampledWavelengths::sampleUniform(double u, int n, double lo,
     if (!(hi > lo)) throw std::invalid_argument("SampledWavelengths::sampleUniform: hi <= lo");
     SampledWavelengths w;
     w.n_ = n;
+    detail::fillValues(w.lambda_, n, 0.0);
+    detail::fillValues(w.pdf_, n, 0.0);
     const double pdf = 1.0 / (hi - lo);
     for (int i = 0; i < n; ++i) {
         w.lambda_[i] = lo + rotated(u, i, n) * (hi - lo);

@@ -19,6 +19,20 @@ public:
     // 1 <= n <= kMaxWavelengths (std::invalid_argument otherwise). pdf(i) is the density of
     // wavelength i alone; cie::toXYZ averages the n estimates.
     static SampledWavelengths sampleVisible(double u, int n);
+
+    SampledWavelengths() = default;
+    // Copies only the wavelengths in use (sampled_spectrum.h, detail).
+    SampledWavelengths(const SampledWavelengths& o) : n_(o.n_), terminated_(o.terminated_) {
+        detail::copyValues(lambda_, o.lambda_, n_);
+        detail::copyValues(pdf_, o.pdf_, n_);
+    }
+    SampledWavelengths& operator=(const SampledWavelengths& o) {
+        n_ = o.n_;
+        terminated_ = o.terminated_;
+        detail::copyValues(lambda_, o.lambda_, n_);
+        detail::copyValues(pdf_, o.pdf_, n_);
+        return *this;
+    }
     // Uniform on [lo, hi] (tests; also the reference estimator).
     static SampledWavelengths sampleUniform(double u, int n, double lo = kLambdaMin,
                                             double hi = kLambdaMax);
@@ -44,8 +58,8 @@ public:
 private:
     int n_ = 0;
     bool terminated_ = false;
-    double lambda_[kMaxWavelengths] = {};
-    double pdf_[kMaxWavelengths] = {};
+    double lambda_[kMaxWavelengths];  // the blocks in use are set (sampled_spectrum.h, detail)
+    double pdf_[kMaxWavelengths];
 };
 
 }  // namespace terrell
