@@ -57,7 +57,9 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         // Step 1: into the frame the body is shaded in, by the model's Doppler rule.
         ShadingPoint p = doppler_.enter(h, lambda, beta);
-        const Vertex v{h, p};
+        const LightSampler::AtReceiver here =
+            settings_.lightSampling ? lights_.at({h.event, p.frame}) : LightSampler::AtReceiver{};
+        const Vertex v{h, p, here};
         const RestMesh& mesh = scene_.meshes()[h.mesh];
         const Material& mat = scene_.materialOf(mesh);
         if (depth == 0) out.first = {true, h.s, h.rest.ns, mesh.node, p.doppler, h.event.t};
@@ -93,7 +95,6 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         Vec3 outBvh = visibility_.bvhLook(h.group, leave.direction);
         bool reflects = dot(outBvh, h.ngBvh) * dot(h.toBvh.direction, h.ngBvh) < 0;
         if (reflects == bs->transmission) break;
-        const LightReceiver here{h.event, p.frame};
         const int sky = scene_.environmentLightIndex();
         prev = {bs->delta, bs->pdf, leave.rho,
                 bs->delta || sky < 0 ? 0.0
@@ -120,7 +121,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     SampledSpectrum Le = mat.emitted(h.rest.uv, p.lambda) * p.reemission;
     if (prev.specular || !settings_.lightSampling || mesh.firstLight < 0) return Le;
     size_t light = size_t(mesh.firstLight + h.prim);
-    double pick = lights_.probability(light, prev.receiver);
+    double pick = lights_.probability(light, prev.lights);
     if (pick == 0) return Le;  // a light the model cannot sample: found by BSDF sampling alone
     // The hit's light-sampling pdf: in the BVH's frame, where emitters are sampled (physics.md
     // 4.4 step 5), at distance σ = ρ s; then converted to the frame the direction was sampled in.
@@ -138,7 +139,7 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& b
                                                   int& rays) const {
     double u = sampler.get1D(Sampler::Bounce::LightChoice);
     if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
-    const LightSampler::Choice choice = lights_.sample(u, {v.hit.event, v.shading.frame});
+    const LightSampler::Choice choice = lights_.sample(u, v.lights);
     const double pick = choice.probability;
     if (pick == 0) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     const LightRef& ref = scene_.lights()[choice.light];

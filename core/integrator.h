@@ -53,12 +53,13 @@ private:
         double pdf = 0;            // solid-angle pdf of the direction, in that vertex's frame
         double rhoToWorld = 1;     // ν_world / ν_vertex of the photon on the segment
         double environmentPdf = 0; // pdf with which sky sampling there picks the direction
-        LightReceiver receiver;    // where it was, for the light choice's probability there
+        LightSampler::AtReceiver lights;  // the light choice there, for an emitter's MIS weight
     };
     // A hit and its shading point, with the ray that leaves it along a world direction.
     struct Vertex {
         const RestFrameHit& hit;
         const ShadingPoint& shading;
+        const LightSampler::AtReceiver& lights;  // the light choice at this shading point
     };
 
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;

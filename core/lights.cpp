@@ -101,7 +101,14 @@ double LightSampler::powerAt(const LightClass& c, double D) const {
     return c.shifted[size_t(k)] + (c.shifted[size_t(k) + 1] - c.shifted[size_t(k)]) * (x - k);
 }
 
-void LightSampler::classProbabilities(const LightReceiver& r, std::vector<double>& p) const {
+LightSampler::AtReceiver LightSampler::at(const LightReceiver& r) const {
+    AtReceiver here;
+    if (classes_.empty()) return here;
+    here.size_ = classes_.size();
+    if (here.size_ > AtReceiver::kInline) here.more_.resize(here.size_ - AtReceiver::kInline);
+    auto slot = [&](size_t c) -> double& {
+        return c < AtReceiver::kInline ? here.inline_[c] : here.more_[c - AtReceiver::kInline];
+    };
     thread_local std::vector<double> D;
     D.assign(bodies_.size(), 1.0);
     for (size_t b = 0; b < bodies_.size(); ++b) {
@@ -112,44 +119,40 @@ void LightSampler::classProbabilities(const LightReceiver& r, std::vector<double
         // D = ν_receiver/ν_emitter = (ν_receiver/ν_world) / (ν_emitter/ν_world).
         if (len > 0) D[b] = r.frame->lookToRest(look / len).rho / body.frame->lookToRest(look / len).rho;
     }
-    p.resize(classes_.size());
     double rest = 0, shifted = 0;
     for (size_t c = 0; c < classes_.size(); ++c) {
         const LightClass& k = classes_[c];
-        p[c] = k.body < 0 ? k.power : powerAt(k, D[size_t(k.body)]);
+        slot(c) = k.body < 0 ? k.power : powerAt(k, D[size_t(k.body)]);
         rest += k.power;
-        shifted += p[c];
+        shifted += slot(c);
     }
     // Either half alone when the other has nothing (a scene whose only moving emitters are
     // dark at rest, or a receiver that sees every emitter shifted out of the visible).
     const double restShare = rest > 0 ? (shifted > 0 ? 0.5 : 1.0) : 0.0;
     for (size_t c = 0; c < classes_.size(); ++c)
-        p[c] = (rest > 0 ? restShare * classes_[c].power / rest : 0.0) +
-               (shifted > 0 ? (1 - restShare) * p[c] / shifted : 0.0);
+        slot(c) = (rest > 0 ? restShare * classes_[c].power / rest : 0.0) +
+                  (shifted > 0 ? (1 - restShare) * slot(c) / shifted : 0.0);
+    return here;
 }
 
-LightSampler::Choice LightSampler::sample(double u, const LightReceiver& r) const {
+LightSampler::Choice LightSampler::sample(double u, const AtReceiver& here) const {
     if (classes_.empty()) {
         size_t i = restPower_.sample(u);
         return {i, restPower_.probability(i)};
     }
-    thread_local std::vector<double> p;
-    classProbabilities(r, p);
     size_t c = 0;
     double below = 0;
-    while (c + 1 < p.size() && (p[c] == 0 || u >= below + p[c])) below += p[c++];
-    if (p[c] == 0) return {0, 0.0};  // nothing this receiver can see: no light sample
-    double remapped = std::clamp((u - below) / p[c], 0.0, 0x1.fffffffffffffp-1);
+    while (c + 1 < here.size_ && (here[c] == 0 || u >= below + here[c])) below += here[c++];
+    if (here[c] == 0) return {0, 0.0};  // nothing this receiver can see: no light sample
+    double remapped = std::clamp((u - below) / here[c], 0.0, 0x1.fffffffffffffp-1);
     const LightClass& k = classes_[c];
     size_t j = k.byPower.sample(remapped);
-    return {k.lights[j], p[c] * k.byPower.probability(j)};
+    return {k.lights[j], here[c] * k.byPower.probability(j)};
 }
 
-double LightSampler::probability(size_t i, const LightReceiver& r) const {
+double LightSampler::probability(size_t i, const AtReceiver& here) const {
     if (classes_.empty()) return restPower_.probability(i);
-    thread_local std::vector<double> p;
-    classProbabilities(r, p);
-    return p[size_t(classOf_[i])] * withinClass_[i];
+    return here[size_t(classOf_[i])] * withinClass_[i];
 }
 
 double spotAttenuation(const LightDesc& light, const Vec3& w) {

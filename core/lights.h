@@ -2,6 +2,7 @@
 // triangles of emissive meshes (at rest in their group's frame), and the choice among them
 // for next-event estimation.
 #pragma once
+#include <array>
 #include <vector>
 
 #include "core/distribution.h"
@@ -54,13 +55,30 @@ class LightSampler {
 public:
     LightSampler(const Scene& scene, bool movingEmitters);
     bool empty() const { return empty_; }
+
+    // The classes' probabilities at one receiver, worked out once per shading point for its
+    // light sample, the sky's pdf there and the MIS weight of an emitter its bounce then hits.
+    // Empty (and free) when nothing sampled moves.
+    class AtReceiver {
+    public:
+        double operator[](size_t c) const { return c < kInline ? inline_[c] : more_[c - kInline]; }
+
+    private:
+        friend class LightSampler;
+        static constexpr size_t kInline = 8;
+        std::array<double, kInline> inline_{};
+        std::vector<double> more_;  // a scene with more classes than kInline
+        size_t size_ = 0;
+    };
+    AtReceiver at(const LightReceiver& r) const;
+
     struct Choice {
         size_t light;        // index into Scene::lights()
         double probability;  // of choosing it, at this receiver
     };
     // The light for u in [0, 1).
-    Choice sample(double u, const LightReceiver& r) const;
-    double probability(size_t lightIndex, const LightReceiver& r) const;
+    Choice sample(double u, const AtReceiver& here) const;
+    double probability(size_t lightIndex, const AtReceiver& here) const;
 
 private:
     // The lights of one material on one moving group (or all of the world's), chosen among
@@ -80,8 +98,6 @@ private:
     static constexpr double kRange = 8, kStep = 0.125;  // log2 D over [−8, 8]
     static constexpr int kCount = 129;
     double powerAt(const LightClass& c, double D) const;
-    // The classes' probabilities at r, into `p` (one per class).
-    void classProbabilities(const LightReceiver& r, std::vector<double>& p) const;
 
     Distribution1D restPower_;         // all lights; the whole story when nothing sampled moves
     std::vector<LightClass> classes_;  // empty when nothing sampled moves

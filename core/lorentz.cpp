@@ -63,7 +63,7 @@ Vec3 apparentPosition(const Vec3& p0, const Vec3& beta, const Vec3& camera, doub
     // (1 − β²) r² + 2 (A·β) r − |A|² = 0, whose non-negative root is the look-back distance.
     Vec3 A = p0 - camera + beta * tc;
     double ab = dot(A, beta), a2 = lengthSquared(A);
-    double oneMinusB2 = 1 / (Boost(beta).gamma() * Boost(beta).gamma());
+    double oneMinusB2 = 1 - lengthSquared(beta);  // 1/γ²
     double r = (-ab + std::sqrt(ab * ab + oneMinusB2 * a2)) / oneMinusB2;
     return camera + A - beta * r;
 }

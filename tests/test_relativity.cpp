@@ -523,7 +523,7 @@ TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
     for (double side : {1.0, -1.0}) {
         // Far along the line of motion, at the time it sees the lamp's centre there.
         const double x = side * 1e6;
-        LightReceiver r{{0.0, Vec3(x, 0, 0)}, &atRest};
+        const LightSampler::AtReceiver r = sampler.at({{0.0, Vec3(x, 0, 0)}, &atRest});
         const double D = side > 0 ? Dahead : 1 / Dahead;
         const double shifted = pe * D * D * D * Y(D) / Y(1);
         const double expected = 0.5 * pe / (pe + pw) + 0.5 * shifted / (shifted + pw);
@@ -545,7 +545,7 @@ TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
     Scene still(d);
     LightSampler restPower(still, true);
     const Boost moving(Vec3(0.5, 0, 0));
-    LightReceiver r{{3.0, Vec3(7, 1, 2)}, &moving};
+    const LightSampler::AtReceiver r = restPower.at({{3.0, Vec3(7, 1, 2)}, &moving});
     for (size_t i = 0; i < still.lights().size(); ++i) {
         double expected = still.lightPowers()[i] / (pe + pw);
         EXPECT_NEAR(restPower.probability(i, r), expected, 1e-9 * expected);  // CDF differences
