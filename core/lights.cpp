@@ -95,8 +95,7 @@ LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
     empty_ = empty_ && restPower_.empty();
 }
 
-double LightSampler::powerAt(const LightClass& c, double D) const {
-    double x = std::clamp((std::log2(D) + kRange) / kStep, 0.0, double(kCount - 1));
+double LightSampler::powerAt(const LightClass& c, double x) const {
     int k = std::min(kCount - 2, int(x));
     return c.shifted[size_t(k)] + (c.shifted[size_t(k) + 1] - c.shifted[size_t(k)]) * (x - k);
 }
@@ -109,15 +108,18 @@ LightSampler::AtReceiver LightSampler::at(const LightReceiver& r) const {
     auto slot = [&](size_t c) -> double& {
         return c < AtReceiver::kInline ? here.inline_[c] : here.more_[c - AtReceiver::kInline];
     };
+    // Each body's D as a position on the tables' grid (log₂ D), worked out once for its classes.
     thread_local std::vector<double> D;
-    D.assign(bodies_.size(), 1.0);
+    D.assign(bodies_.size(), kRange / kStep);
     for (size_t b = 0; b < bodies_.size(); ++b) {
         const MovingBody& body = bodies_[b];
         Vec3 q = apparentPosition(body.centreAtZero, body.frame->beta(), r.event.x, r.event.t);
         Vec3 look = q - r.event.x;
         double len = length(look);
         // D = ν_receiver/ν_emitter = (ν_receiver/ν_world) / (ν_emitter/ν_world).
-        if (len > 0) D[b] = r.frame->lookToRest(look / len).rho / body.frame->lookToRest(look / len).rho;
+        if (len <= 0) continue;
+        double d = r.frame->lookToRest(look / len).rho / body.frame->lookToRest(look / len).rho;
+        D[b] = std::clamp((std::log2(d) + kRange) / kStep, 0.0, double(kCount - 1));
     }
     double rest = 0, shifted = 0;
     for (size_t c = 0; c < classes_.size(); ++c) {

@@ -97,7 +97,8 @@ private:
     };
     static constexpr double kRange = 8, kStep = 0.125;  // log2 D over [−8, 8]
     static constexpr int kCount = 129;
-    double powerAt(const LightClass& c, double D) const;
+    // Class c's power at grid position x = (log₂ D + kRange) / kStep, interpolated.
+    double powerAt(const LightClass& c, double x) const;
 
     Distribution1D restPower_;         // all lights; the whole story when nothing sampled moves
     std::vector<LightClass> classes_;  // empty when nothing sampled moves
