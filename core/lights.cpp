@@ -89,10 +89,11 @@ LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
         Vec3 xi = (lo[b] + hi[b]) * 0.5;
         bodies_[b].centreAtZero = bodies_[b].frame->toWorld({-dot(bodies_[b].frame->beta(), xi), xi}).x;
     }
-    empty_ = false;
+    // Emitters dark at rest can still be chosen where they arrive shifted into the visible.
+    bool anyShifted = false;
     for (const LightClass& k : classes_)
-        for (double p : k.shifted) empty_ = empty_ && !(p > 0);
-    empty_ = empty_ && restPower_.empty();
+        for (double p : k.shifted) anyShifted = anyShifted || p > 0;
+    empty_ = restPower_.empty() && !anyShifted;
 }
 
 double LightSampler::powerAt(const LightClass& c, double x) const {
