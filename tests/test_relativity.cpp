@@ -551,3 +551,41 @@ TEST(Relativity, LightChoiceFollowsDopplerBeaming) {
         EXPECT_NEAR(restPower.probability(i, r), expected, 1e-9 * expected);  // CDF differences
     }
 }
+
+// An emitter dark at rest — a band at 900–1400 nm, nothing in the visible — descending on a
+// floor at β = 0.6 arrives blue-shifted by up to D = 2 into the visible. Next-event estimation
+// must still choose it where it arrives shifted (core/lights.h: its power at D, with nothing at
+// rest), and then agree with BSDF sampling alone, which finds it by hitting it.
+TEST(Relativity, LightSamplingFindsAnEmitterDarkAtRest) {
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.7));
+    d.materials.push_back(emitterMaterial(Spectrum::table({850, 900, 1400, 1450}, {0, 1, 1, 0},
+                                                          SpectrumRole::Emission, "infrared")));
+    d.meshes.push_back(rectangleZ(-500, 500, -500, 500, 0, true, 0));
+    MeshDesc lamp = rectangleZ(-2, 2, -2, 2, 1, false, 1);
+    lamp.pivot = Vec3(0, 0, 1);
+    lamp.velocity = Vec3(0, 0, -0.6);
+    d.meshes.push_back(lamp);
+    Scene scene(d);
+    double restPower = 0;
+    for (double p : scene.lightPowers()) restPower += p;
+    ASSERT_EQ(restPower, 0.0);
+    // Chosen below it, where it arrives shifted (the floor under the camera, seen at t ≈ −0.6).
+    LightSampler lights(scene, true);
+    const Boost atRest;
+    const LightSampler::AtReceiver below = lights.at({{-0.6, Vec3(0, 0, 0)}, &atRest});
+    double chosen = 0;
+    for (size_t i = 0; i < scene.lights().size(); ++i) chosen += lights.probability(i, below);
+    EXPECT_NEAR(chosen, 1.0, 1e-12);
+    CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
+    auto mean = [&](bool nee) {
+        Rendered r = renderScene(d, cam, 4, 4, 4096, 1, 7, nee);
+        double m = 0;
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 4; ++x) m += r.Y(x, y) / 16;
+        return m;
+    };
+    double withNee = mean(true), bsdfOnly = mean(false);
+    EXPECT_GT(bsdfOnly, 1e-4);
+    EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly);
+}
