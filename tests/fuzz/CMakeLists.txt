@@ -16,7 +16,7 @@ set(TERRELL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover
                        -fno-omit-frame-pointer)
 
 # The loader: io/gltf_loader.cpp, its tinygltf side in io/gltf/, and the format-agnostic pieces
-# it shares (extras, messages, the scene-folder rule).
+# it shares (extras, messages, the scene-folder rule, the node tree and its velocities).
 file(GLOB TERRELL_FUZZ_LOADER_STAGES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/gltf/*.cpp)
 add_executable(fuzz_loader
   ${CMAKE_CURRENT_LIST_DIR}/fuzz_loader.cpp
@@ -25,6 +25,7 @@ add_executable(fuzz_loader
   ${CMAKE_SOURCE_DIR}/io/extras.cpp
   ${CMAKE_SOURCE_DIR}/io/messages.cpp
   ${CMAKE_SOURCE_DIR}/io/scene_folder.cpp
+  ${CMAKE_SOURCE_DIR}/io/scene_nodes.cpp
   ${CMAKE_SOURCE_DIR}/core/scene_desc.cpp
   ${CMAKE_SOURCE_DIR}/core/lorentz.cpp
   ${CMAKE_SOURCE_DIR}/spectral/cie.cpp
