@@ -57,9 +57,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         // Step 1: into the frame the body is shaded in, by the model's Doppler rule.
         ShadingPoint p = doppler_.enter(h, lambda, beta);
-        const LightSampler::AtReceiver here =
-            settings_.lightSampling ? lights_.at({h.event, p.frame}) : LightSampler::AtReceiver{};
-        const Vertex v{h, p, here};
+        const Vertex v{h, p};
         const RestMesh& mesh = scene_.meshes()[h.mesh];
         const Material& mat = scene_.materialOf(mesh);
         if (depth == 0) out.first = {true, h.s, h.rest.ns, mesh.node, p.doppler, h.event.t};
@@ -74,9 +72,13 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         Frame frame(p.geometry.ns);
         Vec3 woLocal = frame.toLocal(p.wo);
 
-        // Step 5: next-event estimation.
-        if (settings_.lightSampling && !bsdf.isDelta())
-            L += beta * sampleDirectLight(v, bsdf, frame, sampler, out.rays) * p.reemission;
+        // Step 5: next-event estimation. The light choice here also serves the sky's pdf and
+        // the MIS weight of the emitter the bounce may hit; a delta lobe needs neither.
+        const bool nee = settings_.lightSampling && !bsdf.isDelta();
+        const LightSampler::AtReceiver here =
+            nee ? lights_.at({h.event, p.frame}) : LightSampler::AtReceiver{};
+        if (nee)
+            L += beta * sampleDirectLight(v, here, bsdf, frame, sampler, out.rays) * p.reemission;
 
         // Step 3: sample a direction and leave the body's frame. A delta lobe reflects the
         // arriving wavelengths, which differ from the body's own only under the paper's rule.
@@ -134,12 +136,14 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     return Le * powerHeuristic(prev.pdf, pdfEmitter * emitterToPrev.pdfFactor());
 }
 
-SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v, const Bsdf& bsdf,
+SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v,
+                                                  const LightSampler::AtReceiver& here,
+                                                  const Bsdf& bsdf,
                                                   const Frame& frame, Sampler& sampler,
                                                   int& rays) const {
     double u = sampler.get1D(Sampler::Bounce::LightChoice);
     if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
-    const LightSampler::Choice choice = lights_.sample(u, v.lights);
+    const LightSampler::Choice choice = lights_.sample(u, here);
     const double pick = choice.probability;
     if (pick == 0) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     const LightRef& ref = scene_.lights()[choice.light];

@@ -59,7 +59,6 @@ private:
     struct Vertex {
         const RestFrameHit& hit;
         const ShadingPoint& shading;
-        const LightSampler::AtReceiver& lights;  // the light choice at this shading point
     };
 
     SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
@@ -71,7 +70,9 @@ private:
     WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
     // adds the BVH queries it made to `rays`.
-    SampledSpectrum sampleDirectLight(const Vertex& v, const Bsdf& bsdf, const Frame& frame,
+    // here: the light choice at v (LightSampler::at).
+    SampledSpectrum sampleDirectLight(const Vertex& v, const LightSampler::AtReceiver& here,
+                                      const Bsdf& bsdf, const Frame& frame,
                                       Sampler& sampler, int& rays) const;
     SampledSpectrum directFromPunctual(const Vertex& v, const LightDesc& light, const Bsdf& bsdf,
                                        const Frame& frame, int& rays) const;

@@ -71,6 +71,13 @@ struct Rendered {
     std::vector<float> xyz, alpha;
     int width = 0, height = 0;
     double Y(int x, int y) const { return xyz[3 * (size_t(y) * width + x) + 1]; }
+    // The mean of Y over the image.
+    double meanY() const {
+        double m = 0;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) m += Y(x, y) / (width * height);
+        return m;
+    }
 };
 
 // The camera events of rays starting at `camera` at time t.

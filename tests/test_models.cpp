@@ -290,13 +290,7 @@ TEST(Models, LightSamplingAgreesWithBsdfSamplingUnderEveryCombination) {
                 d.environment = Spectrum::constant(0.5);
             }
             CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
-            auto mean = [&](bool nee) {
-                Rendered r = renderScene(d, cam, 4, 4, c.spp, 1, 7, nee, m);
-                double sum = 0;
-                for (int y = 0; y < 4; ++y)
-                    for (int x = 0; x < 4; ++x) sum += r.Y(x, y) / 16;
-                return sum;
-            };
+            auto mean = [&](bool nee) { return renderScene(d, cam, 4, 4, c.spp, 1, 7, nee, m).meanY(); };
             double withNee = mean(true), bsdfOnly = mean(false);
             EXPECT_GT(withNee, 0.01) << label(m) << ": " << c.what;
             EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly) << label(m) << ": " << c.what;
@@ -317,11 +311,7 @@ TEST(Models, NoDopplerLightsLikeAtRestForALampMovingInItsPlane) {
         ceiling.velocity = beta;
         d.meshes.push_back(ceiling);
         CameraDesc cam = lookAt(Vec3(0, -0.2, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.2);
-        Rendered r = renderScene(d, cam, 8, 8, 512, 1, 3, true, m);
-        double sum = 0;
-        for (int y = 0; y < 8; ++y)
-            for (int x = 0; x < 8; ++x) sum += r.Y(x, y) / 64;
-        return sum;
+        return renderScene(d, cam, 8, 8, 512, 1, 3, true, m).meanY();
     };
     for (GeometryModel g : kGeometries) {
         ModelSettings m = combination(g, DopplerModel::None);

@@ -371,13 +371,7 @@ TEST(Relativity, LightSamplingAgreesWithBsdfSamplingUnderMotion) {
             d.environment = Spectrum::constant(0.5);
         }
         CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
-        auto mean = [&](bool nee) {
-            Rendered r = renderScene(d, cam, 4, 4, 4096, 1, 7, nee);
-            double m = 0;
-            for (int y = 0; y < 4; ++y)
-                for (int x = 0; x < 4; ++x) m += r.Y(x, y) / 16;
-            return m;
-        };
+        auto mean = [&](bool nee) { return renderScene(d, cam, 4, 4, 4096, 1, 7, nee).meanY(); };
         double withNee = mean(true), bsdfOnly = mean(false);
         EXPECT_GT(withNee, 0.01) << c.what;
         EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly) << c.what;
@@ -578,13 +572,7 @@ TEST(Relativity, LightSamplingFindsAnEmitterDarkAtRest) {
     for (size_t i = 0; i < scene.lights().size(); ++i) chosen += lights.probability(i, below);
     EXPECT_NEAR(chosen, 1.0, 1e-12);
     CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
-    auto mean = [&](bool nee) {
-        Rendered r = renderScene(d, cam, 4, 4, 4096, 1, 7, nee);
-        double m = 0;
-        for (int y = 0; y < 4; ++y)
-            for (int x = 0; x < 4; ++x) m += r.Y(x, y) / 16;
-        return m;
-    };
+    auto mean = [&](bool nee) { return renderScene(d, cam, 4, 4, 4096, 1, 7, nee).meanY(); };
     double withNee = mean(true), bsdfOnly = mean(false);
     EXPECT_GT(bsdfOnly, 1e-4);
     EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly);

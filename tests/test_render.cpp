@@ -237,10 +237,7 @@ TEST(Render, AreaLightOnDiffusePlaneFormFactor) {
     double A = a / h, s = std::sqrt(1 + A * A);
     double F = (1 / (2 * kPi)) * 2 * (A / s) * std::atan(A / s);
     double expected = rho / kPi * 4 * kPi * Le * F;
-    double mean = 0;
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) mean += r.Y(x, y) / 16;
-    EXPECT_NEAR(mean, expected, 0.01 * expected);
+    EXPECT_NEAR(r.meanY(), expected, 0.01 * expected);
 }
 
 // An emitter seen directly shows its radiance; from behind a one-sided emitter is dark.
@@ -253,10 +250,7 @@ TEST(Render, EmitterSeenDirectly) {
     d.meshes.push_back(rectangleZ(-1, 1, -1, 1, 0, true, 0));
     Rendered front = renderScene(d, lookAt(Vec3(0, 0, 2), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.2), 8, 8, 16);
     Rendered back = renderScene(d, lookAt(Vec3(0, 0, -2), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.2), 8, 8, 16);
-    double mean = 0;
-    for (int y = 0; y < 8; ++y)
-        for (int x = 0; x < 8; ++x) mean += front.Y(x, y) / 64;
-    EXPECT_NEAR(mean, 2.5, 0.025);
+    EXPECT_NEAR(front.meanY(), 2.5, 0.025);
     EXPECT_EQ(back.Y(4, 4), 0.0);
 }
 
