@@ -17,4 +17,8 @@ double autoExposure(const std::vector<float>& xyz) {
     return std::log2(0.18) - sum / double(n) / std::log(2.0);
 }
 
+double previewExposure(const std::optional<double>& ev, const std::vector<float>& xyz) {
+    return ev ? *ev : autoExposure(xyz);
+}
+
 }  // namespace terrell

@@ -2,6 +2,7 @@
 // would have rendered.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
@@ -46,8 +47,7 @@ const char* const kMergeHelp =
 
 int mergeCommand(const std::vector<std::string>& argv) {
     std::string output, preview, view, ocioConfig;
-    double exposure = 0;
-    bool autoExposure = true;  // the preview's, as terrell render
+    std::optional<double> exposure;  // the preview's; none: automatic, as terrell render
     std::vector<std::string> parts;
     bool quiet = false;
     Args a(argv);
@@ -57,11 +57,8 @@ int mergeCommand(const std::vector<std::string>& argv) {
             std::fputs(kMergeHelp, stdout);
             return 0;
         } else if (arg == "--preview") preview = a.value(arg);
-        else if (arg == "--exposure") {
-            std::string v = a.value(arg);
-            autoExposure = v == "auto";
-            if (!autoExposure) exposure = parseDouble(arg, v);
-        } else if (arg == "--view") view = a.value(arg);
+        else if (arg == "--exposure") exposure = parseExposure(arg, a.value(arg));
+        else if (arg == "--view") view = a.value(arg);
         else if (arg == "--ocio-config") ocioConfig = a.value(arg);
         else if (arg == "-q" || arg == "--quiet") quiet = true;
         else if (!arg.empty() && arg[0] == '-')
@@ -91,9 +88,9 @@ int mergeCommand(const std::vector<std::string>& argv) {
     out.exrPath = output;
     out.pngPath = preview;
     out.previewView = view.empty() ? colour.defaultView() : colour.view(view);
-    out.previewExposure = autoExposure ? terrell::autoExposure(merged.film.xyz()) : exposure;
+    out.previewExposure = previewExposure(exposure, merged.film.xyz());
     out.doubles["terrell:previewExposure"] = out.previewExposure;
-    out.ints["terrell:previewExposureAuto"] = autoExposure ? 1 : 0;
+    out.ints["terrell:previewExposureAuto"] = exposure ? 0 : 1;
     out.strings["terrell:previewView"] = out.previewView;
     writeImages(merged.film, colour, out);
     if (!quiet)

@@ -38,6 +38,11 @@ double parseDouble(const std::string& option, const std::string& value) {
     return v;
 }
 
+std::optional<double> parseExposure(const std::string& option, const std::string& value) {
+    if (value == "auto") return std::nullopt;
+    return parseDouble(option, value);
+}
+
 std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value) {
     size_t eq = value.rfind('=');
     if (eq == std::string::npos || eq == 0)

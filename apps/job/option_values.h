@@ -3,6 +3,7 @@
 // its arguments over as the text a user would have typed.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -14,6 +15,8 @@ namespace terrell {
 int parseInt(const std::string& option, const std::string& value, long lo, long hi);
 uint64_t parseSeed(const std::string& option, const std::string& value);
 double parseDouble(const std::string& option, const std::string& value);
+// "EV" in stops, or "auto": none (the preview's automatic exposure, io/exposure.h).
+std::optional<double> parseExposure(const std::string& option, const std::string& value);
 // "NAME=bx,by,bz" with finite components and |β| < 1.
 std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value);
 

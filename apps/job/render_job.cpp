@@ -230,7 +230,7 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
 }
 
 double RenderJob::previewExposure(const Frame& frame) const {
-    return r_.exposure ? *r_.exposure : autoExposure(frame.film.xyz());
+    return terrell::previewExposure(r_.exposure, frame.film.xyz());
 }
 
 void RenderJob::write(const Frame& frame, double previewExposure) const {

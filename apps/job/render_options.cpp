@@ -69,10 +69,8 @@ void RenderRequestBuilder::set(const std::string& arg, const std::string& v) {
     else if (arg == "--ocio-config") r.ocioConfig = v;
     else if (arg == "--aov") r.aovs = AovSet::parse(v);
     else if (arg == "--spectral") r.spectral = SpectralBins::parse(arg, v);
-    else if (arg == "--exposure") {
-        if (v == "auto") r.exposure.reset();
-        else r.exposure = parseDouble(arg, v);
-    } else if (arg == "--view") r.view = v;
+    else if (arg == "--exposure") r.exposure = parseExposure(arg, v);
+    else if (arg == "--view") r.view = v;
     else if (arg == "--width") r.width = parseInt(arg, v, 1, 16384);
     else if (arg == "--height") r.height = parseInt(arg, v, 1, 16384);
     else if (arg == "--spp") r.settings.spp = parseInt(arg, v, 1, 1 << 20);
