@@ -13,6 +13,10 @@ Boost::Boost(const Vec3& beta) : beta_(beta) {
     gamma_ = 1.0 / std::sqrt(oneMinusB2);
     gammaMinusOne_ = b2 * gamma_ * gamma_ / (1.0 + gamma_);
     coeff_ = gamma_ * gamma_ / (1.0 + gamma_);
+    if (!identity_) {
+        unit_ = beta / betaLength_;
+        farSide_ = 1.0 / (gamma_ * gamma_ * (1.0 + betaLength_));
+    }
 }
 
 Boost Boost::inverse() const { return Boost(-beta_); }
@@ -29,27 +33,25 @@ Event Boost::toWorld(const Event& e) const {
     return {gamma_ * (e.t + bx), e.x + beta_ * (coeff_ * bx + gamma_ * e.t)};
 }
 
-FrameChange Boost::transformLook(const Vec3& d, const Vec3& beta, double betaLength, double gamma,
-                                 double coeff) {
+FrameChange Boost::transformLook(const Vec3& d, const Vec3& beta, const Vec3& unit,
+                                 double betaLength, double gamma, double coeff, double farSide) {
     double bd = dot(beta, d);
     Vec3 k = d + beta * (coeff * bd + gamma);
     // 1 + β·d cancels when d is nearly −β̂ and |β| → 1. With u = β̂, |d| = 1:
     // 1 + β·d = (1 − |β|) + |β| (1 + u·d) = 1/(γ²(1+|β|)) + |β| |d + u|²/2, a sum of
     // non-negative terms (physics.md 3: "compute 1 − β·d stably").
-    Vec3 u = beta / betaLength;
-    double onePlusBd = 1.0 / (gamma * gamma * (1.0 + betaLength)) +
-                       0.5 * betaLength * lengthSquared(d + u);
+    double onePlusBd = farSide + 0.5 * betaLength * lengthSquared(d + unit);
     return {normalize(k), gamma * onePlusBd};
 }
 
 FrameChange Boost::lookToRest(const Vec3& d) const {
     if (identity_) return {d, 1.0};
-    return transformLook(d, beta_, betaLength_, gamma_, coeff_);
+    return transformLook(d, beta_, unit_, betaLength_, gamma_, coeff_, farSide_);
 }
 
 FrameChange Boost::lookToWorld(const Vec3& w) const {
     if (identity_) return {w, 1.0};
-    return transformLook(w, -beta_, betaLength_, gamma_, coeff_);
+    return transformLook(w, -beta_, -unit_, betaLength_, gamma_, coeff_, farSide_);
 }
 
 Vec3 contractedNormal(const Vec3& n, const Boost& b) {

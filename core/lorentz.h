@@ -85,8 +85,11 @@ public:
     FrameChange lookToWorld(const Vec3& restLook) const;
 
 private:
-    static FrameChange transformLook(const Vec3& look, const Vec3& beta, double betaLength,
-                                     double gamma, double coeff);
+    // unit = β/|β| and farSide = 1/(γ²(1+|β|)) = 1 − |β| are the boost's own, worked out
+    // once: a look direction changes frame several times per bounce.
+    static FrameChange transformLook(const Vec3& look, const Vec3& beta, const Vec3& unit,
+                                     double betaLength, double gamma, double coeff,
+                                     double farSide);
 
     bool identity_ = true;
     Vec3 beta_;
@@ -94,6 +97,8 @@ private:
     double gamma_ = 1;
     double gammaMinusOne_ = 0;
     double coeff_ = 0;  // (γ−1)/β² = γ²/(1+γ), finite at β → 0
+    Vec3 unit_;          // β̂
+    double farSide_ = 0; // 1 − |β| as 1/(γ²(1+|β|)), exact as |β| → 1
 };
 
 // The world-frame normal, at any instant, of a body whose rest-frame normal is n: the body is
