@@ -90,3 +90,47 @@ TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
     }
     EXPECT_GT(met, 1000);
 }
+
+// The two-lane test the traversal uses gives range()'s answer bit for bit, for single groups and
+// for regions with a spread of velocities, including the rays along which a bound does not move
+// (d_c + β_c = 0, the case of a division by zero).
+TEST(GroupTree, PairTestAgreesWithRangeBitForBit) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    auto region = [&](bool single) {
+        GroupTree::Group g = randomGroup(rng, 4);
+        GroupTree::Region r{g.lo, g.hi, g.beta, g.beta};
+        if (!single)
+            for (int c = 0; c < 3; ++c) {
+                r.betaLo[c] -= 0.3 * std::abs(u(rng));
+                r.betaHi[c] += 0.3 * std::abs(u(rng));
+            }
+        return r;
+    };
+    int met = 0, zeroDenominators = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        GroupTree::Region r[2] = {region(trial % 2 == 0), region(trial % 3 == 0)};
+        Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.5));
+        if (trial % 7 == 0) {  // one bound standing still along the ray on one axis
+            const int c = trial % 3;
+            r[trial % 2].betaLo[c] = -d[c];
+            ++zeroDenominators;
+        }
+        const double w = 5 * u(rng), sHi = trial % 5 == 0 ? INFINITY : 60.0;
+        bool hit[2];
+        double entry[2];
+        GroupTree::rangeOfPair(o, d, w, r[0], r[1], 0, sHi, hit, entry);
+        for (int k = 0; k < 2; ++k) {
+            double e, x;
+            bool expected = GroupTree::range(o, d, w, r[k].lo, r[k].hi, r[k].betaLo, r[k].betaHi,
+                                             0, sHi, &e, &x);
+            ASSERT_EQ(hit[k], expected) << trial << " lane " << k;
+            if (expected) {
+                ++met;
+                ASSERT_EQ(entry[k], e) << trial << " lane " << k;
+            }
+        }
+    }
+    EXPECT_GT(met, 2000);
+    EXPECT_GT(zeroDenominators, 2000);
+}

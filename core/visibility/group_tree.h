@@ -30,6 +30,15 @@ public:
     static bool range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, const Vec3& hi,
                       const Vec3& betaLo, const Vec3& betaHi, double sLo, double sHi,
                       double* entry, double* exit);
+    // A box at the reference time and the box of the velocities of what it holds.
+    struct Region {
+        Vec3 lo, hi, betaLo, betaHi;
+    };
+    // range() for two regions at once (the two children of a node, one per SSE2 lane), with
+    // the same arithmetic in the same order, so the same bits; only entries are returned.
+    static void rangeOfPair(const Vec3& o, const Vec3& d, double w, const Region& a,
+                            const Region& b, double sLo, double sHi, bool hit[2],
+                            double entry[2]);
 
     // Calls visit(group, entry) for the groups the ray can meet within [0, limit) — re-reading
     // `limit`, which visit may lower — nearest entry first where the tree can tell; visit
@@ -39,8 +48,8 @@ public:
 
 private:
     struct Node {
-        Vec3 lo, hi, betaLo, betaHi;
-        int first, count;  // leaf: order_[first .. first + count); inner: count = 0, children
+        Region region;
+        int first, count;  // leaf: the one group order_[first], count = 1; inner: count = 0
         int left = -1, right = -1;
     };
     int build(int first, int count);
@@ -62,40 +71,37 @@ void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& l
     };
     Entry stack[64];
     int top = 0;
-    double e, x;
-    const Node& root = nodes_[0];
-    if (!range(o, d, w, root.lo, root.hi, root.betaLo, root.betaHi, 0, limit, &e, &x)) return;
-    stack[top++] = {0, e};
+    {
+        const Region& r = nodes_[0].region;
+        double e, x;
+        if (!range(o, d, w, r.lo, r.hi, r.betaLo, r.betaHi, 0, limit, &e, &x)) return;
+        stack[top++] = {0, e};
+    }
     while (top > 0) {
         Entry cur = stack[--top];
         if (cur.entry >= limit) continue;
         const Node& n = nodes_[cur.node];
-        if (n.count > 0) {
-            for (int i = n.first; i < n.first + n.count; ++i) {
-                const Group& g = groups_[order_[i]];
-                if (range(o, d, w, g.lo, g.hi, g.beta, g.beta, 0, limit, &e, &x) && e < limit &&
-                    visit(order_[i], e))
-                    return;
-            }
+        // A leaf was admitted by its group's own range (exact for one velocity).
+        if (n.count == 1) {
+            if (visit(order_[n.first], cur.entry)) return;
             continue;
         }
-        double el, xl, er, xr;
-        const Node &l = nodes_[n.left], &r = nodes_[n.right];
-        bool hl = range(o, d, w, l.lo, l.hi, l.betaLo, l.betaHi, 0, limit, &el, &xl);
-        bool hr = range(o, d, w, r.lo, r.hi, r.betaLo, r.betaHi, 0, limit, &er, &xr);
+        bool hit[2];
+        double e[2];
+        rangeOfPair(o, d, w, nodes_[n.left].region, nodes_[n.right].region, 0, limit, hit, e);
         // The nearer child on top of the stack, so it is visited first.
-        if (hl && hr) {
-            if (el <= er) {
-                stack[top++] = {n.right, er};
-                stack[top++] = {n.left, el};
+        if (hit[0] && hit[1]) {
+            if (e[0] <= e[1]) {
+                stack[top++] = {n.right, e[1]};
+                stack[top++] = {n.left, e[0]};
             } else {
-                stack[top++] = {n.left, el};
-                stack[top++] = {n.right, er};
+                stack[top++] = {n.left, e[0]};
+                stack[top++] = {n.right, e[1]};
             }
-        } else if (hl) {
-            stack[top++] = {n.left, el};
-        } else if (hr) {
-            stack[top++] = {n.right, er};
+        } else if (hit[0]) {
+            stack[top++] = {n.left, e[0]};
+        } else if (hit[1]) {
+            stack[top++] = {n.right, e[1]};
         }
     }
 }
