@@ -71,11 +71,14 @@ void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& l
     };
     Entry stack[64];
     int top = 0;
-    {
+    // An inner root is not tested: the test of its children is the same cull, two at once.
+    if (nodes_[0].count == 1) {
         const Region& r = nodes_[0].region;
         double e, x;
         if (!range(o, d, w, r.lo, r.hi, r.betaLo, r.betaHi, 0, limit, &e, &x)) return;
         stack[top++] = {0, e};
+    } else {
+        stack[top++] = {0, 0.0};
     }
     while (top > 0) {
         Entry cur = stack[--top];
