@@ -63,8 +63,18 @@ const char* const kBenchHelp =
 
 namespace {
 
-SceneDesc atRest(SceneDesc d) {
-    for (auto& m : d.meshes) m.velocity = Vec3();
+// The same bodies at rest where the camera at `camera`, at time t_c, sees them: each moving
+// body moved from its pivot at t = 0 to its retarded position, so that both renders show it in
+// view (a body at 0.9 c seen in front of the camera was metres away at t = 0).
+SceneDesc atRest(SceneDesc d, const Vec3& camera, double cameraTime) {
+    for (auto& m : d.meshes) {
+        if (m.velocity.x == 0 && m.velocity.y == 0 && m.velocity.z == 0) continue;
+        const Vec3 shift = apparentPosition(m.pivot, m.velocity, camera, cameraTime) - m.pivot;
+        for (size_t k = 0; k + 2 < m.positions.size(); k += 3)
+            for (int c = 0; c < 3; ++c) m.positions[k + c] = float(m.positions[k + c] + shift[c]);
+        m.pivot += shift;
+        m.velocity = Vec3();
+    }
     return d;
 }
 
@@ -245,7 +255,7 @@ int benchCommand(const std::vector<std::string>& argv) {
     SceneDesc desc = loadGltf(scenePath, load);
     CameraDesc camDesc = chooseCamera(desc, cameraName, false);
     resolveApparentAnchors(desc, camDesc.position, time);
-    Scene moving(desc), still(atRest(desc));
+    Scene moving(desc), still(atRest(desc, camDesc.position, time));
     Camera camera(camDesc, width, height, time);
     const ViewRange view = viewOf(camera);
     ModelSettings lorentz, paper = ModelSettings::named("sfarti2009");

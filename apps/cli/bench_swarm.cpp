@@ -42,7 +42,8 @@ MeshDesc sphere(const Vec3& centre, double radius, int seg) {
 }
 
 // k bodies on a jittered grid filling the view 30 m away, each seen where it is placed, with a
-// velocity of its own (a hash of its index: up to 0.6 c in any direction).
+// velocity of its own (a hash of its index: up to 0.6 c in any direction), or the same bodies
+// at rest where the moving ones are seen.
 SceneDesc swarm(int k, bool moving) {
     SceneDesc d;
     MaterialDesc grey;
@@ -65,7 +66,8 @@ SceneDesc swarm(int k, bool moving) {
                -30 + 4 * (hash(3 * i) - 0.5));
         Vec3 beta(hash(3 * i + 1) - 0.5, hash(3 * i + 2) - 0.5, hash(7 * i + 5) - 0.5);
         beta = normalize(beta) * (0.1 + 0.5 * hash(11 * i + 1));
-        Vec3 pivot = pivotSeenAt(q, beta, Vec3(), 0.0);
+        // Moving, each is placed so that the camera sees it at q; at rest it stands at q.
+        Vec3 pivot = moving ? pivotSeenAt(q, beta, Vec3(), 0.0) : q;
         MeshDesc m = sphere(pivot, 0.35 * spacing, 24);  // 24 x 22 = 1056 triangles
         m.velocity = moving ? beta : Vec3();
         d.meshes.push_back(std::move(m));
