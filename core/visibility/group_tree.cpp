@@ -1,6 +1,8 @@
 #include "core/visibility/group_tree.h"
 
+#if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <limits>
@@ -63,6 +65,15 @@ bool GroupTree::range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, co
 void GroupTree::rangeOfPair(const Vec3& o, const Vec3& d, double w, const Region& a,
                             const Region& b, double sLo, double sHi, bool hit[2],
                             double entry[2]) {
+#if !defined(__SSE2__)
+    // Without SSE2 (not x86-64): the scalar test twice, the same answer.
+    const Region* r[2] = {&a, &b};
+    for (int k = 0; k < 2; ++k) {
+        double x;
+        hit[k] = range(o, d, w, r[k]->lo, r[k]->hi, r[k]->betaLo, r[k]->betaHi, sLo, sHi,
+                       &entry[k], &x);
+    }
+#else
     // range() line by line, lane 0 for a and lane 1 for b. _mm_min_pd(s, x) is s < x ? s : x,
     // which is std::min(x, s); _mm_max_pd(s, e) is std::max(e, s): NaNs fall out alike.
     auto pair = [](double forA, double forB) { return _mm_set_pd(forB, forA); };
@@ -107,6 +118,7 @@ void GroupTree::rangeOfPair(const Vec3& o, const Vec3& d, double w, const Region
     _mm_storeu_pd(entry, bestEntry);
     hit[0] = met & 1;
     hit[1] = (met & 2) != 0;
+#endif
 }
 
 GroupTree::GroupTree(std::vector<Group> groups, double referenceTime)
