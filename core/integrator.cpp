@@ -43,7 +43,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     for (int depth = 0;; ++depth) {
         sampler.startBounce(depth);
         ConeHit found;
-        out.rays += int(scene_.groups().size());
+        ++out.rays;
         if (!visibility_.intersect(ray, &found, std::numeric_limits<double>::infinity(),
                                    pathLength, depth == 0 ? coverage : nullptr)) {
             double w = prev.specular || !settings_.lightSampling
@@ -187,7 +187,7 @@ SampledSpectrum PathIntegrator::directFromPunctual(const Vertex& v, const LightD
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
-    rays += int(scene_.groups().size());
+    ++rays;
     if (visibility_.occluded(leaving(h, dWorld), sMax * (1 - 1e-7), h.pathLength)) return zero;
     SampledSpectrum E = light.spectrum.sample(inSource(p.lambda, fc)) *
                         (invDist2 * spot * fc.receivedIrradianceFactor());
@@ -237,7 +237,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     // to the world look-back distance s = σ · ν_world/ν_emitter (physics.md 4.1).
     if (dist <= 2 * eps_) return zero;
     double sMax = (dist - 2 * eps_) * toWorld.rho;
-    rays += int(scene_.groups().size());
+    ++rays;
     if (visibility_.occluded(leaving(h, toWorld.direction), sMax, h.pathLength)) return zero;
 
     Vec2 uv;
@@ -267,7 +267,7 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     FrameChange leave = p.outgoing(wi);
-    rays += int(scene_.groups().size());
+    ++rays;
     if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
                              v.hit.pathLength))
         return zero;

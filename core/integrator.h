@@ -35,7 +35,7 @@ struct FirstHit {
 struct PathSample {
     SampledSpectrum radiance;  // at the camera wavelengths, camera frame
     FirstHit first;
-    int rays = 0;              // BVH queries (per group) made for this path, for throughput
+    int rays = 0;              // rays traced for this path (camera, bounce, shadow), for throughput
 };
 
 class PathIntegrator {
@@ -69,7 +69,7 @@ private:
     SampledSpectrum emittedAtHit(const Vertex& v, const PreviousVertex& prev) const;
     WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
-    // adds the BVH queries it made to `rays`.
+    // adds the rays it traced to `rays`.
     // here: the light choice at v (LightSampler::at).
     SampledSpectrum sampleDirectLight(const Vertex& v, const LightSampler::AtReceiver& here,
                                       const Bsdf& bsdf, const Frame& frame,

@@ -29,7 +29,8 @@ struct RenderStats {
     double seconds = 0;
     int sppCompleted = 0;          // samples of the range finished for every pixel
     uint64_t cameraSamples = 0;
-    uint64_t rays = 0;             // BVH queries, primary + secondary + shadow, per group
+    uint64_t rays = 0;             // rays traced: camera + bounce + shadow (one per ray, whatever
+                                   // the number of velocity groups it is tested against)
     uint64_t nonFiniteSamples = 0; // NaN/Inf estimates: counted, written as zero
     uint64_t lostPixels = 0;       // snapshot: a moving body on the ray, no snapshot accepted
     uint64_t smearedPixels = 0;    // snapshot: hits accepted on more than one snapshot

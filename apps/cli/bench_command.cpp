@@ -109,7 +109,7 @@ nlohmann::json benchPaths(const Scene& still, const Model& stillExact, const Sce
             return k.stats.seconds;
         });
     runs.run(repeat);
-    std::printf("paths (median of %d)               seconds   M samples/s   queries/sample   time vs at rest\n",
+    std::printf("paths (median of %d)               seconds   M samples/s      rays/sample   time vs at rest\n",
                 repeat);
     nlohmann::json rows = nlohmann::json::array();
     const double tStill = runs.median(kinds[0].run);
@@ -121,8 +121,8 @@ nlohmann::json benchPaths(const Scene& still, const Model& stillExact, const Sce
         rows.push_back({{"what", k.what},
                         {"seconds", t},
                         {"m_samples_per_s", k.stats.cameraSamples / t / 1e6},
-                        {"m_queries_per_s", k.stats.rays / t / 1e6},
-                        {"queries_per_sample", perSample},
+                        {"m_rays_per_s", k.stats.rays / t / 1e6},
+                        {"rays_per_sample", perSample},
                         {"vs_at_rest", t / tStill}});
     }
     std::printf("\n");

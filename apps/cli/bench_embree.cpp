@@ -100,11 +100,11 @@ nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat) {
     }
     const double embreePaths = double(kSize) * kSize * kEmbreeSpp / runs.median(embree) / 1e6;
     const double terrellPaths = double(terrellStats.cameraSamples) / runs.median(ours) / 1e6;
-    const double terrellQueries = double(terrellStats.rays) / runs.median(ours) / 1e6;
+    const double terrellRays = double(terrellStats.rays) / runs.median(ours) / 1e6;
     std::printf("  Embree pathtracer (RGB), %d x %d x %d spp per frame   %8.3f M paths/s  (%.2f M rays/s, its count)\n",
                 kSize, kSize, kEmbreeSpp, embreePaths, median(embreeRays));
-    std::printf("  terrell (spectral, 4 lambda), %d x %d x %d spp         %8.3f M paths/s  (%.2f M BVH queries/s)\n",
-                kSize, kSize, kTerrellSpp, terrellPaths, terrellQueries);
+    std::printf("  terrell (spectral, 4 lambda), %d x %d x %d spp         %8.3f M paths/s  (%.2f M rays/s)\n",
+                kSize, kSize, kTerrellSpp, terrellPaths, terrellRays);
     std::printf("  Embree / terrell                                        %8.2f\n\n", embreePaths / terrellPaths);
     return {{"status", "measured"},
             {"embree_command", command},
@@ -117,7 +117,7 @@ nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat) {
                                   {"max_depth", kMaxPath}, {"threads", kThreads}}},
             {"terrell_timing", "render loop of an in-process render, scene and BVH build excluded"},
             {"terrell_mpaths_per_s", terrellPaths},
-            {"terrell_mqueries_per_s", terrellQueries},
+            {"terrell_mrays_per_s", terrellRays},
             {"embree_over_terrell", embreePaths / terrellPaths},
             {"note", "terrell is spectral (4 wavelengths per path) with relativistic frame changes; "
                      "Embree's tutorial path tracer is RGB"}};

@@ -209,7 +209,7 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
                      q->slices, q->sliceDt, q->epsilon, 100.0 * stats.lostPixels / pixels,
                      100.0 * stats.smearedPixels / pixels);
     }
-    std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M BVH queries/s\n", stats.seconds,
+    std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M rays/s\n", stats.seconds,
                  stats.cameraSamples / seconds / 1e6, stats.rays / seconds / 1e6);
     std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), r.colorspace.c_str(), r.half ? ", half" : "");
     if (!r.preview.empty())
