@@ -120,6 +120,12 @@ const BadCase kBadCases[] = {
       "--allow-external-files"}},
     {"light_on_moving_node.gltf",
      {"nodes[1](Headlight).extensions.KHR_lights_punctual", "[0.5,0,0]", "emissive mesh"}},
+    // Checked as numbers before tinygltf's int conversion (which truncates 0.5 to light 0 and
+    // is undefined for 1e300).
+    {"light_index_huge.gltf",
+     {"nodes[1](Headlight).extensions.KHR_lights_punctual.light", "1e+300", "no such light"}},
+    {"light_index_fraction.gltf",
+     {"nodes[1](Headlight).extensions.KHR_lights_punctual.light", "0.5", "no such light"}},
     {"unknown_camera.gltf", {"scenes[0](Scene).extras.terrell.camera", "\"Nope\"", "no camera"}},
     {"missing_image.gltf", {"images[0](nothere.png)", "\"nothere.png\"", "missing or unreadable"}},
     {"deep_nesting.gltf", {"nested deeper than"}},

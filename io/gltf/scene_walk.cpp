@@ -35,6 +35,7 @@ private:
 
     void addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot,
                  int anchor);
+    // lightIndex: checked by the caller to name a light of the file.
     void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                   const std::string& path);
     void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
@@ -225,7 +226,14 @@ void SceneWalker::walkScene() {
             const Value& v = le->second;
             if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
                 fail(lp, toJson(jsonOf(v)) + ": must be {\"light\": index}");
-            addLight(int(i), v.Get("light").GetNumberAsInt(), world, beta, lp);
+            // Read as a double and checked before any conversion: tinygltf's int would truncate
+            // 0.5 to light 0, and converting 1e300 to int is undefined.
+            const Value& index = v.Get("light");
+            const double k = index.GetNumberAsDouble();
+            if (!(k >= 0 && k < double(model_.lights.size())) || k != std::floor(k))
+                fail(lp + ".light", toJson(jsonOf(index)) + ": no such light (" +
+                                        std::to_string(model_.lights.size()) + " defined)");
+            addLight(int(i), int(k), world, beta, lp);
         }
         for (const auto& kv : n.extensions)
             if (kv.first != "KHR_lights_punctual")
@@ -419,8 +427,6 @@ void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity
 // extras.terrell.spectrum replaces color × intensity with an absolute radiometric spectrum.
 void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                       const std::string& path) {
-    if (lightIndex < 0 || size_t(lightIndex) >= model_.lights.size())
-        fail(path + ".light", std::to_string(lightIndex) + ": no such light");
     const auto& l = model_.lights[size_t(lightIndex)];
     const std::string lp = "extensions.KHR_lights_punctual." +
                            indexed("lights", size_t(lightIndex), l.name);
