@@ -12,19 +12,29 @@ inline constexpr int kMaxWavelengths = 16;
 
 namespace detail {
 // Storage of up to kMaxWavelengths values of which the first n are in use: a path carries 4 of
-// 16, so copies and constructors touch only the blocks of 4 that hold them (a whole-capacity
-// copy was a 264-byte rep movs per SampledWavelengths, several per bounce). Values past
-// roundUp(n) are never read; those in [n, roundUp(n)) are initialised.
+// 16, so copies, constructors and arithmetic touch only the blocks of 4 that hold them (a
+// whole-capacity copy was a 264-byte rep movs per SampledWavelengths, several per bounce), a
+// whole block at a time: loops of a fixed width of 4 compile to packed instructions where one
+// over n did not (element by element, with a run-time trip count). Values past roundUp(n) are
+// never read; those in [n, roundUp(n)) are initialised and only ever take part in the
+// element-wise arithmetic of their block, never in a result (the reductions stop at n).
 inline constexpr int kValueBlock = 4;
 static_assert(kMaxWavelengths % kValueBlock == 0);
 inline int usedBlocks(int n) { return (n + kValueBlock - 1) / kValueBlock; }
+inline int usedValues(int n) { return kValueBlock * usedBlocks(n); }
 inline void copyValues(double* dst, const double* src, int n) {
     for (int b = 0, e = usedBlocks(n); b < e; ++b)
         std::memcpy(dst + kValueBlock * b, src + kValueBlock * b, kValueBlock * sizeof(double));
 }
 inline void fillValues(double* dst, int n, double v) {
-    const int used = kValueBlock * usedBlocks(n);
+    const int used = usedValues(n);
     for (int i = 0; i < used; ++i) dst[i] = i < n ? v : 0.0;
+}
+// f(i) for every i of the blocks in use, block by block.
+template <class F>
+inline void forUsedValues(int n, F f) {
+    for (int b = 0, e = usedBlocks(n); b < e; ++b)
+        for (int j = 0; j < kValueBlock; ++j) f(kValueBlock * b + j);
 }
 }  // namespace detail
 
@@ -39,29 +49,38 @@ public:
         return *this;
     }
 
+    // Values f(i), i < n (and f of the rest of the last block, see detail).
+    template <class F>
+    static SampledSpectrum generate(int n, F f) {
+        SampledSpectrum r;
+        r.n_ = n;
+        detail::forUsedValues(n, [&](int i) { r.v_[i] = f(i); });
+        return r;
+    }
+
     int size() const { return n_; }
     double operator[](int i) const { return v_[i]; }
     double& operator[](int i) { return v_[i]; }
 
     SampledSpectrum& operator+=(const SampledSpectrum& o) {
-        for (int i = 0; i < n_; ++i) v_[i] += o.v_[i];
+        detail::forUsedValues(n_, [&](int i) { v_[i] += o.v_[i]; });
         return *this;
     }
     SampledSpectrum& operator-=(const SampledSpectrum& o) {
-        for (int i = 0; i < n_; ++i) v_[i] -= o.v_[i];
+        detail::forUsedValues(n_, [&](int i) { v_[i] -= o.v_[i]; });
         return *this;
     }
     SampledSpectrum& operator*=(const SampledSpectrum& o) {
-        for (int i = 0; i < n_; ++i) v_[i] *= o.v_[i];
+        detail::forUsedValues(n_, [&](int i) { v_[i] *= o.v_[i]; });
         return *this;
     }
     SampledSpectrum& operator*=(double s) {
-        for (int i = 0; i < n_; ++i) v_[i] *= s;
+        detail::forUsedValues(n_, [&](int i) { v_[i] *= s; });
         return *this;
     }
     // Division that treats 0/0 as 0: a zero pdf only ever pairs with a zero contribution.
     SampledSpectrum& safeDivide(const SampledSpectrum& o) {
-        for (int i = 0; i < n_; ++i) v_[i] = o.v_[i] != 0.0 ? v_[i] / o.v_[i] : 0.0;
+        detail::forUsedValues(n_, [&](int i) { v_[i] = o.v_[i] != 0.0 ? v_[i] / o.v_[i] : 0.0; });
         return *this;
     }
 
@@ -92,10 +111,21 @@ private:
     std::array<double, kMaxWavelengths> v_;  // see detail: only the blocks in use are set
 };
 
-inline SampledSpectrum operator+(SampledSpectrum a, const SampledSpectrum& b) { return a += b; }
-inline SampledSpectrum operator-(SampledSpectrum a, const SampledSpectrum& b) { return a -= b; }
-inline SampledSpectrum operator*(SampledSpectrum a, const SampledSpectrum& b) { return a *= b; }
-inline SampledSpectrum operator*(SampledSpectrum a, double s) { return a *= s; }
-inline SampledSpectrum operator*(double s, SampledSpectrum a) { return a *= s; }
+// Built in place (generate): an operand taken by value was one more copy per operator.
+inline SampledSpectrum operator+(const SampledSpectrum& a, const SampledSpectrum& b) {
+    return SampledSpectrum::generate(a.size(), [&](int i) { return a[i] + b[i]; });
+}
+inline SampledSpectrum operator-(const SampledSpectrum& a, const SampledSpectrum& b) {
+    return SampledSpectrum::generate(a.size(), [&](int i) { return a[i] - b[i]; });
+}
+inline SampledSpectrum operator*(const SampledSpectrum& a, const SampledSpectrum& b) {
+    return SampledSpectrum::generate(a.size(), [&](int i) { return a[i] * b[i]; });
+}
+inline SampledSpectrum operator*(const SampledSpectrum& a, double s) {
+    return SampledSpectrum::generate(a.size(), [&](int i) { return a[i] * s; });
+}
+inline SampledSpectrum operator*(double s, const SampledSpectrum& a) {
+    return SampledSpectrum::generate(a.size(), [&](int i) { return s * a[i]; });
+}
 
 }  // namespace terrell

@@ -109,7 +109,7 @@ void SampledWavelengths::terminateSecondary() {
 
 SampledWavelengths SampledWavelengths::scaled(double factor) const {
     SampledWavelengths w = *this;
-    for (int i = 0; i < n_; ++i) w.lambda_[i] *= factor;
+    detail::forUsedValues(n_, [&](int i) { w.lambda_[i] *= factor; });
     return w;
 }
 
