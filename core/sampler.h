@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/sobol02.h"
 #include "core/vecmath.h"
 
 namespace terrell {
@@ -101,6 +102,7 @@ public:
     int dimension() const { return dimension_; }
 
 private:
+    // Inline below: a path draws some 30 of them, and as calls they were a tenth of its time.
     uint32_t firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S reversed
     double sample1D(int dimension) const;
     Vec2 sample2D(int dimension) const;
@@ -109,5 +111,30 @@ private:
     uint32_t reversedMorton_, reversedSample_;
     int dimension_ = 0, bounce_ = kFirstBounceDimension;
 };
+
+// With W = S reversed and L = M reversed (each a Laine–Karras permutation of the reversed
+// input), the first coordinate's digits M ⊕ Pᵀ S read as a fraction are L ⊕ supersetSums(W):
+// reversing the 5-bit digit position complements it, which turns subsets into supersets. The
+// second coordinate's, P S, are subsetSums(W).
+inline uint32_t Sampler::firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const {
+    return laineKarras(reversedMorton_, k.pixel) ^ supersetSums(W);
+}
+
+inline double Sampler::sample1D(int dimension) const {
+    const SamplerKeys::Dimension k = (*keys_)[dimension];
+    return owenScrambledUnit(firstFraction(k, laineKarras(reversedSample_, k.sample)), k.first);
+}
+
+inline Vec2 Sampler::sample2D(int dimension) const {
+    const SamplerKeys::Dimension k = (*keys_)[dimension];
+    const uint32_t W = laineKarras(reversedSample_, k.sample);
+    // P S is the same in every pixel: its scramble is keyed by the pixel too, so that pixels do
+    // not share their second coordinates (within a pixel a scramble keeps the net a net). The
+    // key is a hash of both: one linear in the pixel would tie the dimensions together.
+    const uint32_t pixelKey = uint32_t(mixBits((uint64_t(k.second) << 32) | reversedMorton_));
+    Vec2 u;
+    owenScrambledUnits(firstFraction(k, W), k.first, subsetSums(W), pixelKey, &u.x, &u.y);
+    return u;
+}
 
 }  // namespace terrell

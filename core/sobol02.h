@@ -96,4 +96,21 @@ inline uint64_t mixBits(uint64_t v) {
 // [0, 1).
 inline double toUnit(uint32_t fraction) { return fraction * 0x1p-32; }
 
+// Owen scrambling of an unscrambled binary fraction (bit 31 = 1/2): reversed into its digits,
+// permuted (owenScrambledFraction), reversed back; in [0, 1).
+inline double owenScrambledUnit(uint32_t fraction, uint32_t key) {
+    return toUnit(owenScrambledFraction(reverseBits32(fraction), key));
+}
+
+// The same for two fractions, the four reversals two at a time in one 64-bit word.
+inline void owenScrambledUnits(uint32_t a, uint32_t keyA, uint32_t b, uint32_t keyB, double* ua,
+                               double* ub) {
+    const uint64_t digits = reverseBits64((uint64_t(a) << 32) | b);  // b's digits : a's digits
+    const uint64_t permuted = (uint64_t(laineKarras(uint32_t(digits >> 32), keyB)) << 32) |
+                              laineKarras(uint32_t(digits), keyA);
+    const uint64_t both = reverseBits64(permuted);
+    *ua = toUnit(uint32_t(both >> 32));
+    *ub = toUnit(uint32_t(both));
+}
+
 }  // namespace terrell
