@@ -11,7 +11,7 @@ const Boost kWorld;  // the identity: shading in the world frame
 
 class ExactDoppler final : public DopplerRule {
 public:
-    explicit ExactDoppler(const Scene& scene) : DopplerRule(scene) {}
+    explicit ExactDoppler(const Scene& scene) : DopplerRule(scene, false) {}
     const char* name() const override { return "exact"; }
 
 private:
@@ -20,7 +20,7 @@ private:
 
 class PaperDoppler final : public DopplerRule {
 public:
-    explicit PaperDoppler(const Scene& scene) : DopplerRule(scene) {}
+    explicit PaperDoppler(const Scene& scene) : DopplerRule(scene, true) {}
     const char* name() const override { return "paper"; }
 
 private:
@@ -35,7 +35,7 @@ private:
 
 class NoDoppler final : public DopplerRule {
 public:
-    explicit NoDoppler(const Scene& scene) : DopplerRule(scene) {}
+    explicit NoDoppler(const Scene& scene) : DopplerRule(scene, false) {}
     const char* name() const override { return "none"; }
 
 private:
@@ -53,12 +53,14 @@ ShadingPoint DopplerRule::enter(const RestFrameHit& h, const SampledWavelengths&
     p.received = inDestination(worldLambda, p.fromWorld);
     if (!p.fromWorld.unshifted()) throughput *= p.fromWorld.radianceFactor();
     // The receiver of light leaving this surface is where the ray came from: −d in the world.
-    p.reemission = reemission(h.group, -h.look);
+    p.reemission = reshapes_ ? reemission(h.group, -h.look) : 1.0;
     p.lambda = p.reemission == 1.0 ? p.received : p.received.scaled(p.reemission);
     p.doppler = p.reemission / p.fromWorld.rho;
     p.geometry = h.rest;
-    p.geometry.ng = shadingNormal(h.group, h.rest.ng);
-    p.geometry.ns = shadingNormal(h.group, h.rest.ns);
+    if (reshapes_) {
+        p.geometry.ng = shadingNormal(h.group, h.rest.ng);
+        p.geometry.ns = shadingNormal(h.group, h.rest.ns);
+    }
     if (dot(p.geometry.ns, p.geometry.ng) < 0) p.geometry.ns = -p.geometry.ns;
     return p;
 }
@@ -79,7 +81,7 @@ DopplerRule::Received DopplerRule::fromEmitter(const ShadingPoint& p, int e,
     // frequency ratio between the two shading frames is ν_p/ν_world · (ν_world/ν_emitter or 1).
     double worldOverEmitter = shadingFrame(e).isIdentity() ? 1.0 : emitterToWorld.rho;
     FrameChange emitterToShading{incident.direction, incident.rho * worldOverEmitter};
-    double D = reemission(e, -emitterToWorld.direction);
+    double D = reshapes_ ? reemission(e, -emitterToWorld.direction) : 1.0;
     SampledWavelengths l = inSource(p.lambda, emitterToShading);
     return {D == 1.0 ? l : l.scaled(D), emitterToShading.receivedRadianceFactor() * D};
 }

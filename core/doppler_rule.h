@@ -69,7 +69,10 @@ public:
                          const FrameChange& incident) const;
 
 protected:
-    explicit DopplerRule(const Scene& scene) : scene_(scene) {}
+    // reshapes: the rule overrides shadingNormal and reemission (the paper's). Those of the
+    // others are the identity, which enter() and fromEmitter() then take as it is instead of
+    // asking for it (virtual calls at every bounce).
+    DopplerRule(const Scene& scene, bool reshapes) : scene_(scene), reshapes_(reshapes) {}
     // The frame group g's bodies are shaded in: their rest frame or the world (identity).
     virtual const Boost& shadingFrame(int group) const = 0;
     virtual Vec3 shadingNormal(int group, const Vec3& restNormal) const { return restNormal; }
@@ -77,6 +80,7 @@ protected:
     virtual double reemission(int group, const Vec3& towardsReceiver) const { return 1.0; }
 
     const Scene& scene_;
+    const bool reshapes_;
 };
 
 std::unique_ptr<DopplerRule> makeDopplerRule(const Scene& scene, DopplerModel model);

@@ -42,16 +42,6 @@ FrameChange Boost::transformLook(const Vec3& d, const Vec3& beta, double betaLen
     return {normalize(k), gamma * onePlusBd};
 }
 
-FrameChange Boost::lookToRest(const Vec3& d) const {
-    if (identity_) return {d, 1.0};
-    return transformLook(d, beta_, betaLength_, gamma_, coeff_);
-}
-
-FrameChange Boost::lookToWorld(const Vec3& w) const {
-    if (identity_) return {w, 1.0};
-    return transformLook(w, -beta_, betaLength_, gamma_, coeff_);
-}
-
 Vec3 contractedNormal(const Vec3& n, const Boost& b) {
     if (b.isIdentity()) return n;
     Vec3 u = b.beta() / length(b.beta());

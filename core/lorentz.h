@@ -79,10 +79,17 @@ public:
     // A backward ("look") direction d of a world ray, i.e. the photon travels along −d,
     // seen in the rest frame: k/|k| with k = d + ((γ−1)/β²)(β·d)β + γβ, ρ = a = γ(1 + β·d)
     // (physics.md 4.1–4.2).
-    FrameChange lookToRest(const Vec3& worldLook) const;
+    // Inline, so that a group at rest (the identity, exactly) costs a test and no call.
+    FrameChange lookToRest(const Vec3& worldLook) const {
+        return identity_ ? FrameChange{worldLook, 1.0}
+                         : transformLook(worldLook, beta_, betaLength_, gamma_, coeff_);
+    }
     // A rest-frame look direction ω in the world: the same formula with −β, ρ = b = γ(1 − β·ω)
     // (physics.md 4.4 step 3).
-    FrameChange lookToWorld(const Vec3& restLook) const;
+    FrameChange lookToWorld(const Vec3& restLook) const {
+        return identity_ ? FrameChange{restLook, 1.0}
+                         : transformLook(restLook, -beta_, betaLength_, gamma_, coeff_);
+    }
 
 private:
     static FrameChange transformLook(const Vec3& look, const Vec3& beta, double betaLength,
