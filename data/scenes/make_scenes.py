@@ -461,6 +461,11 @@ def bad_files(out):
                tiny(material_terrell={"reflectance": {"file": "../secret.csv"}}).to_dict())
     write_json(os.path.join(out, "light_on_moving_node.gltf"),
                tiny(velocity=[0.5, 0, 0], light=True).to_dict())
+    # light indices that name no light: tinygltf's int would truncate 0.5 to 0, and 1e300 has
+    # no int at all
+    for name, index in (("light_index_huge.gltf", 1e300), ("light_index_fraction.gltf", 0.5)):
+        mutate(name, lambda g, k=index: g["nodes"][1]["extensions"]["KHR_lights_punctual"]
+               .update(light=k), base=tiny(light=True))
 
     def unknown_camera(g):
         g["scenes"][0]["extras"] = {"terrell": {"camera": "Nope"}}
