@@ -93,6 +93,9 @@ BENCH_ARGS ?= --width 320 --height 180 --spp 4
 bench: build
 	@mkdir -p out
 	$(TERRELL) bench $(SCENE) $(BENCH_ARGS) --json out/bench.json --embree-tutorial data/scenes/cornell-embree.gltf
+	python3 data/scenes/make_scenes.py --bench-sphere out/bench-sphere.gltf
+	$(TERRELL) bench out/bench-sphere.gltf --width 320 --height 320 --spp 32 --swarm-max 0 \
+	  --json out/bench-sphere.json
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) out

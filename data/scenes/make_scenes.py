@@ -6,6 +6,10 @@
                                               only writes DIR/<demo>-static.gltf: each demo
                                               with its moving bodies at rest where they are
                                               seen at t_c = 0 (the c → ∞ picture, to compare)
+    python3 data/scenes/make_scenes.py --bench-sphere FILE
+                                              only writes FILE: a 65k-triangle sphere at β = 0.9
+                                              in view, the scene `make bench` times moving
+                                              against at rest
 
 Writes
     data/scenes/materials.gltf            a static material showcase (lambert, mirror, glass, gold,
@@ -736,12 +740,37 @@ def cornell_embree():
     return b
 
 
+def bench_sphere():
+    """The performance issue's moving-against-static scene, for `make bench`: one sphere of
+    65,024 triangles at β = 0.9 across the view on a floor, under a sun and a sky. Its pivot is
+    placed so that the camera sees it in front, and the bench's at-rest twin stands there."""
+    b = GltfBuilder()
+    white = lambert(b, "White", value=0.8)
+    grey = lambert(b, "Floor", value=0.3)
+    camera = (0.0, 1.0, 6.0)
+    beta = [0.9, 0.0, 0.0]
+    where = (0.0, 1.0, 0.0)
+    b.add_node("Ball", mesh=b.add_mesh("Ball", uv_sphere(0.8, 256, 128), white),
+               translation=seen_at(where, beta, camera), velocity=beta)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(20, 20), grey))
+    b.add_node("Sun", light=b.add_light("Sun", "directional",
+                                        spectrum={"blackbody": 5800, "scale": 2}),
+               **look_at((3, 6, 4), (0, 0, 0)))
+    b.add_node("Camera", camera=b.add_camera("Camera", yfov=0.6, aspect=1.0),
+               **look_at(camera, where))
+    b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.2})
+    return b
+
+
 DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
          "arch-flight": arch_flight, "car-headlights": car_headlights,
          "doppler-spheres": doppler_spheres}
 
 
 def main(argv):
+    if len(argv) == 2 and argv[0] == "--bench-sphere":
+        bench_sphere().write(argv[1])
+        return
     if len(argv) == 2 and argv[0] == "--static-twins":
         # c → ∞ comparisons: every moving body at rest where the camera sees it at t_c = 0
         os.makedirs(argv[1], exist_ok=True)
