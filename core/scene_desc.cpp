@@ -4,15 +4,19 @@
 
 namespace terrell {
 
+void moveBody(MeshDesc& m, const Vec3& pivot) {
+    const Vec3 by = pivot - m.pivot;
+    for (size_t k = 0; k + 2 < m.positions.size(); k += 3)
+        for (int c = 0; c < 3; ++c) m.positions[k + c] = float(m.positions[k + c] + by[c]);
+    m.pivot = pivot;
+}
+
 void resolveApparentAnchors(SceneDesc& scene, const Vec3& camera, double cameraTime) {
     for (MeshDesc& m : scene.meshes) {
         if (m.anchor != Anchor::Apparent) continue;
         m.anchor = Anchor::T0;
         if (lengthSquared(m.velocity) == 0) continue;
-        Vec3 p0 = pivotSeenAt(m.pivot, m.velocity, camera, cameraTime), by = p0 - m.pivot;
-        for (size_t k = 0; k + 2 < m.positions.size(); k += 3)
-            for (int c = 0; c < 3; ++c) m.positions[k + c] = float(m.positions[k + c] + by[c]);
-        m.pivot = p0;
+        moveBody(m, pivotSeenAt(m.pivot, m.velocity, camera, cameraTime));
     }
 }
 

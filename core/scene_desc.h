@@ -131,6 +131,10 @@ struct SceneDesc {
     std::vector<std::string> warnings;  // unknown keys, ignored features
 };
 
+// Moves body m, rest shape unchanged, so that its pivot is at `pivot`: every position shifts by
+// pivot − m.pivot.
+void moveBody(MeshDesc& m, const Vec3& pivot);
+
 // Moves every body anchored "apparent" so that the camera at `camera`, at camera time t_c,
 // sees its pivot where it was authored: p0 = q − β (t_c − |q − camera|) (physics.md 2). Its
 // pivot then means t = 0, like every other body's.

@@ -68,11 +68,8 @@ namespace {
 // view (a body at 0.9 c seen in front of the camera was metres away at t = 0).
 SceneDesc atRest(SceneDesc d, const Vec3& camera, double cameraTime) {
     for (auto& m : d.meshes) {
-        if (m.velocity.x == 0 && m.velocity.y == 0 && m.velocity.z == 0) continue;
-        const Vec3 shift = apparentPosition(m.pivot, m.velocity, camera, cameraTime) - m.pivot;
-        for (size_t k = 0; k + 2 < m.positions.size(); k += 3)
-            for (int c = 0; c < 3; ++c) m.positions[k + c] = float(m.positions[k + c] + shift[c]);
-        m.pivot += shift;
+        if (lengthSquared(m.velocity) == 0) continue;
+        moveBody(m, apparentPosition(m.pivot, m.velocity, camera, cameraTime));
         m.velocity = Vec3();
     }
     return d;

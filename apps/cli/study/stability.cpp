@@ -49,10 +49,7 @@ void setSpeeds(SceneDesc& d, double v, const Vec3& camera, double tc) {
         if (speed == 0) continue;
         Vec3 q = apparentPosition(m.pivot, m.velocity, camera, tc);
         Vec3 beta = m.velocity * (v / speed);
-        Vec3 pivot = pivotSeenAt(q, beta, camera, tc), by = pivot - m.pivot;
-        for (size_t k = 0; k + 2 < m.positions.size(); k += 3)
-            for (int c = 0; c < 3; ++c) m.positions[k + c] = float(m.positions[k + c] + by[c]);
-        m.pivot = pivot;
+        moveBody(m, pivotSeenAt(q, beta, camera, tc));
         m.velocity = beta;
     }
 }
