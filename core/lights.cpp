@@ -12,7 +12,7 @@ LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
     std::vector<double> power = scene.lightPowers();
     // The class of each light: 0 for the world's, else one per (moving group, material).
     std::vector<int> cls(power.size(), 0);
-    std::vector<double> area(power.size(), 0.0);  // sides · π · A: the power per unit luminance
+    std::vector<double> area(power.size(), 0.0);  // TriangleLight::powerPerLuminance
     std::map<std::pair<int, int>, int> classOfGroupMaterial;
     std::vector<int> bodyOfGroup(scene.groups().size(), -1);
     classes_.emplace_back();
@@ -27,7 +27,7 @@ LightSampler::LightSampler(const Scene& scene, bool movingEmitters) {
             continue;
         }
         const Material& mat = scene.materialOf(m);
-        area[i] = (mat.emitsFromBack() ? 2 : 1) * kPi * tl.area;
+        area[i] = tl.powerPerLuminance;
         auto [it, added] = classOfGroupMaterial.try_emplace({m.group, m.material}, int(classes_.size()));
         if (added) {
             if (bodyOfGroup[size_t(m.group)] < 0) {

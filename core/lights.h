@@ -15,6 +15,9 @@ struct TriangleLight {
     int mesh = -1;
     int prim = -1;
     double area = 0;  // rest-frame area
+    // sides · π · area (two sides when the material emits from its back): the light's power is
+    // this times its luminance.
+    double powerPerLuminance = 0;
 };
 
 enum class LightType { Punctual, Triangle, Environment };

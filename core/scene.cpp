@@ -173,8 +173,8 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPoo
         for (int t = 0; t < m.triangleCount(); ++t) {
             double area = triangleArea(m, t);
             lights_.push_back({LightType::Triangle, int(triangleLights_.size())});
-            triangleLights_.push_back({int(mi), t, area});
-            lightPowers_.push_back(sides * kPi * area * mat.emittedLuminance());
+            triangleLights_.push_back({int(mi), t, area, sides * kPi * area});
+            lightPowers_.push_back(triangleLights_.back().powerPerLuminance * mat.emittedLuminance());
         }
     }
     if (desc_.hasEnvironment && !desc_.environment.isBlack()) {
