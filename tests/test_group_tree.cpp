@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
+#include "core/scene.h"
 #include "core/visibility/group_tree.h"
+#include "core/visibility/light_cone.h"
+#include "fixtures.h"
 
 using namespace terrell;
 
@@ -60,46 +64,51 @@ TEST(GroupTree, SingleGroupRangeIsExact) {
     EXPECT_GT(met, 100);  // 163 of the 4000 random rays meet their group
 }
 
-// The tree visits every group a ray meets (a traversal against all groups tested one by one),
-// nearest entries first among what it visits.
+// The tree, walked with each implementation this processor runs, visits every group a ray meets
+// (against all groups tested one by one).
 TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<GroupTree::Group> groups;
     for (int i = 0; i < 300; ++i) groups.push_back(randomGroup(rng, 10));
-    const double reference = -12;
-    GroupTree tree(groups, reference);
-    int met = 0;
-    for (int trial = 0; trial < 500; ++trial) {
-        Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.2));
-        double t = 3 * u(rng), limit = 100;
-        std::vector<bool> visited(groups.size());
-        tree.traverse(o, d, t, limit, [&](int g, double) {
-            visited[g] = true;
-            return false;
-        });
-        for (size_t g = 0; g < groups.size(); ++g) {
-            double e, x;
-            bool meets = GroupTree::range(o, d, t - reference, groups[g].lo, groups[g].hi,
-                                          groups[g].beta, groups[g].beta, 0, limit, &e, &x);
-            if (meets) {
-                ++met;
-                EXPECT_TRUE(visited[g]) << "trial " << trial << " group " << g;
+    const auto kinds = GroupTree::fourTests();
+    for (int kind = 0; kind < int(kinds.size()); ++kind) {
+        // The groups' boxes are at time 0, where one group's range is exact; the eye only sets
+        // the nodes' reference times.
+        GroupTree tree(groups, Vec3(0.5, -0.2, 0.1), 12, kind);
+        int met = 0;
+        for (int trial = 0; trial < 500; ++trial) {
+            Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.2));
+            double t = 3 * u(rng), limit = 100;
+            std::vector<bool> visited(groups.size());
+            tree.traverse(o, d, t, limit, [&](int g, double) {
+                visited[g] = true;
+                return false;
+            });
+            for (size_t g = 0; g < groups.size(); ++g) {
+                double e, x;
+                bool meets = GroupTree::range(o, d, t, groups[g].lo, groups[g].hi, groups[g].beta,
+                                              groups[g].beta, 0, limit, &e, &x);
+                if (meets) {
+                    ++met;
+                    EXPECT_TRUE(visited[g]) << kinds[kind].name << " trial " << trial << " group " << g;
+                }
             }
         }
+        EXPECT_GT(met, 1000) << kinds[kind].name;
     }
-    EXPECT_GT(met, 1000);
 }
 
-// The two-lane test the traversal uses gives range()'s answer bit for bit, for single groups and
-// for regions with a spread of velocities, including the rays along which a bound does not move
-// (d_c + β_c = 0, the case of a division by zero).
-TEST(GroupTree, PairTestAgreesWithRangeBitForBit) {
+// The four-lane tests the traversal uses (each this processor runs) give range()'s answer bit
+// for bit, for single groups and for regions with a spread of velocities, each lane with its
+// own reference time, including the rays along which a bound does not move (d_c + β_c = 0, the
+// case of a division by zero).
+TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
     auto region = [&](bool single) {
         GroupTree::Group g = randomGroup(rng, 4);
-        GroupTree::Region r{g.lo, g.hi, g.beta, g.beta};
+        GroupTree::Region r{g.lo, g.hi, g.beta, g.beta, 5 * u(rng)};
         if (!single)
             for (int c = 0; c < 3; ++c) {
                 r.betaLo[c] -= 0.3 * std::abs(u(rng));
@@ -107,30 +116,106 @@ TEST(GroupTree, PairTestAgreesWithRangeBitForBit) {
             }
         return r;
     };
-    int met = 0, zeroDenominators = 0;
-    for (int trial = 0; trial < 20000; ++trial) {
-        GroupTree::Region r[2] = {region(trial % 2 == 0), region(trial % 3 == 0)};
-        Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.5));
-        if (trial % 7 == 0) {  // one bound standing still along the ray on one axis
-            const int c = trial % 3;
-            r[trial % 2].betaLo[c] = -d[c];
-            ++zeroDenominators;
-        }
-        const double w = 5 * u(rng), sHi = trial % 5 == 0 ? INFINITY : 60.0;
-        bool hit[2];
-        double entry[2];
-        GroupTree::rangeOfPair(o, d, w, r[0], r[1], 0, sHi, hit, entry);
-        for (int k = 0; k < 2; ++k) {
-            double e, x;
-            bool expected = GroupTree::range(o, d, w, r[k].lo, r[k].hi, r[k].betaLo, r[k].betaHi,
-                                             0, sHi, &e, &x);
-            ASSERT_EQ(hit[k], expected) << trial << " lane " << k;
-            if (expected) {
-                ++met;
-                ASSERT_EQ(entry[k], e) << trial << " lane " << k;
+    const auto kinds = GroupTree::fourTests();
+    ASSERT_FALSE(kinds.empty());
+    for (const auto& kind : kinds) {
+        int met = 0, zeroDenominators = 0;
+        for (int trial = 0; trial < 20000; ++trial) {
+            GroupTree::Region r[4];
+            GroupTree::Four four;
+            Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.5));
+            const bool oneVelocity = trial % 2 == 0;  // the test for groups, or for any regions
+            for (int k = 0; k < 4; ++k) {
+                r[k] = region(oneVelocity || (trial + k) % 3 == 0);
+                if ((trial + k) % 7 == 0) {  // one bound standing still along the ray on one axis
+                    r[k].betaLo[trial % 3] = -d[trial % 3];
+                    if (oneVelocity) r[k].betaHi[trial % 3] = -d[trial % 3];
+                    ++zeroDenominators;
+                }
+                four.set(k, r[k]);
+            }
+            const double t = 5 * u(rng), sHi = trial % 5 == 0 ? INFINITY : 60.0;
+            double entry[4];
+            const unsigned hit = kind.test(o, d, t, four, oneVelocity, 0, sHi, entry);
+            for (int k = 0; k < 4; ++k) {
+                double e, x;
+                bool expected = GroupTree::range(o, d, t - r[k].reference, r[k].lo, r[k].hi,
+                                                 r[k].betaLo, r[k].betaHi, 0, sHi, &e, &x);
+                ASSERT_EQ((hit >> k & 1) != 0, expected) << kind.name << " " << trial << " lane " << k;
+                if (expected) {
+                    ++met;
+                    ASSERT_EQ(entry[k], e) << kind.name << " " << trial << " lane " << k;
+                }
             }
         }
+        EXPECT_GT(met, 4000) << kind.name;
+        EXPECT_GT(zeroDenominators, 8000) << kind.name;
     }
-    EXPECT_GT(met, 2000);
-    EXPECT_GT(zeroDenominators, 2000);
+}
+
+// End to end: a swarm of bodies, each with its own velocity (one at rest), queried through the
+// group tree, against each body in a scene of its own (one group, which the tree does not
+// cull): the same nearest hit and the same occlusion for rays from anywhere, at any time, in
+// any direction, including rays that start among the bodies.
+TEST(GroupTree, CulledQueryMatchesEveryBodyAlone) {
+    using test::uvSphere;
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<MeshDesc> bodies;
+    for (int i = 0; i < 40; ++i) {
+        MeshDesc m = uvSphere(Vec3(5 * u(rng), 5 * u(rng), -12 + 4 * u(rng)), 0.8, 16, 8, true);
+        Vec3 beta(u(rng), u(rng), u(rng));
+        m.velocity = i == 0 ? Vec3() : normalize(beta) * (0.85 * std::abs(u(rng)));
+        bodies.push_back(std::move(m));
+    }
+    auto sceneOf = [](const std::vector<MeshDesc>& meshes) {
+        SceneDesc d;
+        d.materials.push_back(test::constantMaterial(BsdfKind::Lambert, 0.5));
+        d.meshes = meshes;
+        return d;
+    };
+    Scene swarm(sceneOf(bodies));
+    ASSERT_EQ(swarm.groups().size(), bodies.size());
+    ViewRange view;
+    view.camera = Vec3(0, 0, 0);
+    view.tMin = view.tMax = 12;  // when the camera sees the bodies where they are at t = 0
+    LightConeVisibility tree(swarm, view);
+    const VisibilityStrategy& culled = tree;
+    std::vector<std::unique_ptr<Scene>> alone;
+    std::vector<std::unique_ptr<VisibilityStrategy>> queries;
+    for (const MeshDesc& m : bodies) {
+        alone.push_back(std::make_unique<Scene>(sceneOf({m})));
+        queries.push_back(std::make_unique<LightConeVisibility>(*alone.back(), view));
+    }
+    int hits = 0, blocked = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        // From the camera's neighbourhood about when it sees the bodies where they are at t = 0,
+        // or from among the bodies about then; the times either side of the tree's reference
+        // times.
+        const bool among = trial % 2 == 1;
+        Vec3 o = among ? Vec3(7 * u(rng), 7 * u(rng), -12 + 5 * u(rng))
+                       : Vec3(u(rng), u(rng), 2 + u(rng));
+        Vec3 d = among ? normalize(Vec3(u(rng), u(rng), u(rng)))
+                       : normalize(Vec3(0.6 * u(rng), 0.6 * u(rng), -1));
+        const WorldRay ray{{among ? 3 * u(rng) : 12 + 4 * u(rng), o}, d, -1, {}, 0};
+        ConeHit h;
+        const bool found = culled.intersect(ray, &h);
+        double nearest = INFINITY;
+        for (const auto& q : queries) {
+            ConeHit one;
+            if (q->intersect(ray, &one)) nearest = std::min(nearest, one.s);
+        }
+        ASSERT_EQ(found, nearest < INFINITY) << "trial " << trial;
+        if (found) {
+            ++hits;
+            EXPECT_NEAR(h.s, nearest, 1e-9 * (1 + nearest)) << "trial " << trial;
+        }
+        const double sMax = 30 * std::abs(u(rng));
+        bool any = false;
+        for (const auto& q : queries) any |= q->occluded(ray, sMax);
+        ASSERT_EQ(culled.occluded(ray, sMax), any) << "trial " << trial;
+        blocked += any;
+    }
+    EXPECT_GT(hits, 500);
+    EXPECT_GT(blocked, 300);
 }

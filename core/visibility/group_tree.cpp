@@ -1,9 +1,5 @@
 #include "core/visibility/group_tree.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -62,97 +58,300 @@ bool GroupTree::range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, co
     return true;
 }
 
-void GroupTree::rangeOfPair(const Vec3& o, const Vec3& d, double w, const Region& a,
-                            const Region& b, double sLo, double sHi, bool hit[2],
-                            double entry[2]) {
-#if !defined(__SSE2__)
-    // Without SSE2 (not x86-64): the scalar test twice, the same answer.
-    const Region* r[2] = {&a, &b};
-    for (int k = 0; k < 2; ++k) {
-        double x;
-        hit[k] = range(o, d, w, r[k]->lo, r[k]->hi, r[k]->betaLo, r[k]->betaHi, sLo, sHi,
-                       &entry[k], &x);
-    }
-#else
-    // range() line by line, lane 0 for a and lane 1 for b. _mm_min_pd(s, x) is s < x ? s : x,
-    // which is std::min(x, s); _mm_max_pd(s, e) is std::max(e, s): NaNs fall out alike.
-    auto pair = [](double forA, double forB) { return _mm_set_pd(forB, forA); };
-    const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd(), W = _mm_set1_pd(w);
-    __m128d lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3], O[3];
-    for (int c = 0; c < 3; ++c) {
-        lo[c] = pair(a.lo[c], b.lo[c]);
-        hi[c] = pair(a.hi[c], b.hi[c]);
-        bLo[c] = pair(a.betaLo[c], b.betaLo[c]);
-        bHi[c] = pair(a.betaHi[c], b.betaHi[c]);
-        const __m128d D = _mm_set1_pd(d[c]);
-        invLo[c] = _mm_div_pd(one, _mm_add_pd(D, bLo[c]));
-        invHi[c] = _mm_div_pd(one, _mm_add_pd(D, bHi[c]));
-        O[c] = _mm_set1_pd(o[c]);
-    }
-    // atMost(inv, b, e, x) of range(), both lanes.
-    auto atMost = [&](__m128d inv, __m128d rhs, __m128d& e, __m128d& x) {
-        const __m128d s = _mm_mul_pd(rhs, inv), up = _mm_cmpgt_pd(inv, zero);
-        x = _mm_or_pd(_mm_and_pd(up, _mm_min_pd(s, x)), _mm_andnot_pd(up, x));
-        e = _mm_or_pd(_mm_andnot_pd(up, _mm_max_pd(s, e)), _mm_and_pd(up, e));
-    };
-    const double inf = std::numeric_limits<double>::infinity();
-    __m128d bestEntry = _mm_set1_pd(inf), bestExit = _mm_set1_pd(-inf);
-    for (int side = 0; side < 2; ++side) {
-        const double e0 = side == 0 ? sLo : std::max(sLo, w);
-        const double x0 = side == 0 ? std::min(sHi, w) : sHi;
-        if (!(e0 <= x0)) continue;
-        __m128d e = _mm_set1_pd(e0), x = _mm_set1_pd(x0);
-        for (int c = 0; c < 3; ++c) {
-            const __m128d bMin = side == 0 ? bHi[c] : bLo[c], bMax = side == 0 ? bLo[c] : bHi[c];
-            const __m128d invMin = side == 0 ? invHi[c] : invLo[c];
-            const __m128d invMax = side == 0 ? invLo[c] : invHi[c];
-            atMost(invMin, _mm_add_pd(_mm_sub_pd(hi[c], O[c]), _mm_mul_pd(bMin, W)), e, x);
-            atMost(_mm_sub_pd(zero, invMax),
-                   _mm_sub_pd(_mm_sub_pd(O[c], lo[c]), _mm_mul_pd(bMax, W)), e, x);
-        }
-        const __m128d ok = _mm_cmple_pd(e, x);
-        bestEntry = _mm_or_pd(_mm_and_pd(ok, _mm_min_pd(e, bestEntry)), _mm_andnot_pd(ok, bestEntry));
-        bestExit = _mm_or_pd(_mm_and_pd(ok, _mm_max_pd(x, bestExit)), _mm_andnot_pd(ok, bestExit));
-    }
-    const int met = _mm_movemask_pd(_mm_cmple_pd(bestEntry, bestExit));
-    _mm_storeu_pd(entry, bestEntry);
-    hit[0] = met & 1;
-    hit[1] = (met & 2) != 0;
-#endif
+namespace {
+
+// range() on N lanes at once, written with GCC's vector extensions so that each lane does
+// range()'s own operations in range()'s order (no fused multiply-add: neither target below
+// has FMA), which makes the answer the same bits. `a < b ? a : b` is std::min(b, a) and
+// `a < b ? b : a` is std::max(a, b), NaNs included; a side that range() skips as empty
+// (e > x from the start) stays empty, since atMost only raises e and lowers x.
+template <int N>
+struct Lanes {
+    typedef double V __attribute__((vector_size(8 * N)));
+    typedef long long M __attribute__((vector_size(8 * N)));
+};
+
+template <class V>
+__attribute__((always_inline)) inline void load(V& v, const double* p) {
+    __builtin_memcpy(&v, p, sizeof v);
 }
 
-GroupTree::GroupTree(std::vector<Group> groups, double referenceTime)
-    : groups_(std::move(groups)), reference_(referenceTime) {
+// atMost() of range() on every lane.
+template <class V, class M>
+__attribute__((always_inline)) inline void atMostLanes(const V& inv, const V& rhs, V& e, V& x) {
+    const V s = rhs * inv;
+    const M up = inv > V{} * 0.0;
+    x = up ? (s < x ? s : x) : x;
+    e = up ? e : (e < s ? s : e);
+}
+
+// The lanes' entries, stored, and a bit per lane that is met.
+template <int N, class V, class M>
+__attribute__((always_inline)) inline unsigned lanesMet(const V& e, const M& met, double* entry) {
+    unsigned bits = 0;
+#pragma GCC unroll 4
+    for (int k = 0; k < N; ++k) {
+        entry[k] = e[k];
+        if (met[k]) bits |= 1u << k;
+    }
+    return bits;
+}
+
+template <int N>
+__attribute__((always_inline)) inline unsigned rangeOfLanes(const Vec3& o, const Vec3& d,
+                                                            double t, const GroupTree::Four& f,
+                                                            int lane0, double sLo, double sHi,
+                                                            double* entry) {
+    using V = typename Lanes<N>::V;
+    using M = typename Lanes<N>::M;
+    const V zero = V{} * 0.0, one = zero + 1.0, SLO = zero + sLo, SHI = zero + sHi;
+    V W, lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3], O[3];
+    load(W, f.reference + lane0);
+    W = (zero + t) - W;
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+        load(lo[c], f.lo[c] + lane0);
+        load(hi[c], f.hi[c] + lane0);
+        load(bLo[c], f.betaLo[c] + lane0);
+        load(bHi[c], f.betaHi[c] + lane0);
+        invLo[c] = one / ((zero + d[c]) + bLo[c]);
+        invHi[c] = one / ((zero + d[c]) + bHi[c]);
+        O[c] = zero + o[c];
+    }
+    const double inf = __builtin_inf();
+    V bestEntry = zero + inf, bestExit = zero - inf;
+#pragma GCC unroll 2
+    for (int side = 0; side < 2; ++side) {
+        V e = side == 0 ? SLO : (SLO < W ? W : SLO);
+        V x = side == 0 ? (W < SHI ? W : SHI) : SHI;
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c) {
+            const V bMin = side == 0 ? bHi[c] : bLo[c], bMax = side == 0 ? bLo[c] : bHi[c];
+            const V invMin = side == 0 ? invHi[c] : invLo[c];
+            const V invMax = side == 0 ? invLo[c] : invHi[c];
+            atMostLanes<V, M>(invMin, (hi[c] - O[c]) + bMin * W, e, x);
+            atMostLanes<V, M>(-invMax, (O[c] - lo[c]) - bMax * W, e, x);
+        }
+        const M ok = e <= x;
+        bestEntry = ok ? (e < bestEntry ? e : bestEntry) : bestEntry;
+        bestExit = ok ? (bestExit < x ? x : bestExit) : bestExit;
+    }
+    return lanesMet<N>(bestEntry, bestEntry <= bestExit, entry);
+}
+
+// rangeOfLanes() where every lane holds one velocity (betaLo = betaHi: the children of a node
+// are groups). The two sides of s = w then impose the same bounds, and the union of their two
+// intervals is the one interval over [sLo, sHi] that this computes with half the work: bit for
+// bit range()'s entry, since the bounds are the same products and min and max are exact.
+template <int N>
+__attribute__((always_inline)) inline unsigned rangeOfLanesOneVelocity(
+    const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f, int lane0, double sLo,
+    double sHi, double* entry) {
+    using V = typename Lanes<N>::V;
+    using M = typename Lanes<N>::M;
+    const V zero = V{} * 0.0, one = zero + 1.0;
+    V W, e = zero + sLo, x = zero + sHi;
+    load(W, f.reference + lane0);
+    W = (zero + t) - W;
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+        V lo, hi, beta;
+        load(lo, f.lo[c] + lane0);
+        load(hi, f.hi[c] + lane0);
+        load(beta, f.betaLo[c] + lane0);
+        const V O = zero + o[c], inv = one / ((zero + d[c]) + beta);
+        const V bw = beta * W;
+        atMostLanes<V, M>(inv, (hi - O) + bw, e, x);
+        atMostLanes<V, M>(-inv, (O - lo) - bw, e, x);
+    }
+    return lanesMet<N>(e, e <= x, entry);
+}
+
+}  // namespace
+
+// The traversal, with the four-lane test inlined (one copy per instruction set below).
+template <class Test>
+__attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
+                                                    const GroupTree::Ray& ray,
+                                                    bool (*visitor)(void*, int, double),
+                                                    void* visit, Test test) {
+    struct Entry {
+        int child;  // as Node::child
+        double entry;
+    };
+    Entry stack[64];  // 3 per level of four-way nodes, and the root
+    int top = 0;
+    // The root's own region is not tested: the test of its children is the same cull, at once.
+    stack[top++] = {0, 0.0};
+    while (top > 0) {
+        const Entry cur = stack[--top];
+        const double limit = *ray.limit;  // visit may have lowered it
+        if (cur.entry >= limit) continue;
+        // A group was admitted by its own range (exact for one velocity).
+        if (cur.child < 0) {
+            if (visitor(visit, -1 - cur.child, cur.entry)) return;
+            continue;
+        }
+        const GroupTree::Node& n = tree.nodes_[cur.child];
+        double e[4];
+        unsigned hit = test(ray.o, ray.d, ray.t, n.lanes, n.oneVelocity, 0, limit, e) & n.valid;
+        // Pushed farthest first, so that the nearest is on top and visited first.
+        Entry met[4];
+        int count = 0;
+        for (; hit; hit &= hit - 1) {
+            const int k = __builtin_ctz(hit);
+            Entry x{n.child[k], e[k]};
+            int j = count++;
+            for (; j > 0 && met[j - 1].entry < x.entry; --j) met[j] = met[j - 1];
+            met[j] = x;
+        }
+        for (int j = 0; j < count; ++j) stack[top++] = met[j];
+    }
+}
+
+namespace {
+
+// The baseline: two lanes at a time (SSE2 on x86-64).
+unsigned fourBaseline(const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f,
+                      bool oneVelocity, double sLo, double sHi, double entry[4]) {
+    if (oneVelocity)
+        return rangeOfLanesOneVelocity<2>(o, d, t, f, 0, sLo, sHi, entry) |
+               rangeOfLanesOneVelocity<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+    return rangeOfLanes<2>(o, d, t, f, 0, sLo, sHi, entry) |
+           rangeOfLanes<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+}
+
+void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
+                  bool (*visitor)(void*, int, double), void* visit) {
+    walkWith(tree, ray, visitor, visit, fourBaseline);
+}
+
+#if defined(__x86_64__)
+// All four lanes in one AVX2 register, where the processor has it (fourTests() asks).
+__attribute__((target("avx2"))) unsigned fourAvx2(const Vec3& o, const Vec3& d, double t,
+                                                  const GroupTree::Four& f, bool oneVelocity,
+                                                  double sLo, double sHi, double entry[4]) {
+    return oneVelocity ? rangeOfLanesOneVelocity<4>(o, d, t, f, 0, sLo, sHi, entry)
+                       : rangeOfLanes<4>(o, d, t, f, 0, sLo, sHi, entry);
+}
+
+__attribute__((target("avx2"))) void walkAvx2(const GroupTree& tree, const GroupTree::Ray& ray,
+                                              bool (*visitor)(void*, int, double),
+                                              void* visit) {
+    walkWith(tree, ray, visitor, visit, fourAvx2);
+}
+#endif
+
+}  // namespace
+
+void GroupTree::Four::set(int lane, const Region& r) {
+    for (int c = 0; c < 3; ++c) {
+        lo[c][lane] = r.lo[c];
+        hi[c][lane] = r.hi[c];
+        betaLo[c][lane] = r.betaLo[c];
+        betaHi[c][lane] = r.betaHi[c];
+    }
+    reference[lane] = r.reference;
+}
+
+std::vector<GroupTree::FourTestKind> GroupTree::fourTests() {
+    std::vector<FourTestKind> kinds;
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2")) kinds.push_back({"avx2", fourAvx2, walkAvx2});
+#endif
+    kinds.push_back({"baseline", fourBaseline, walkBaseline});
+    return kinds;
+}
+
+GroupTree::GroupTree(std::vector<Group> groups, const Vec3& eye, double eyeTime, int kind)
+    : groups_(std::move(groups)), walk_(fourTests().at(kind).walk) {
     if (groups_.empty()) return;
     order_.resize(groups_.size());
     std::iota(order_.begin(), order_.end(), 0);
-    nodes_.reserve(2 * groups_.size());
-    build(0, int(groups_.size()));
+    std::vector<Binary> binary;
+    binary.reserve(2 * groups_.size());
+    build(binary, 0, int(groups_.size()), eye, eyeTime);
+    if (groups_.size() == 1) {
+        only_ = binary[0].region;  // tested alone, by range()
+    } else {
+        nodes_.reserve(groups_.size());
+        collapse(binary, 0);
+    }
 }
 
-int GroupTree::build(int first, int count) {
-    int index = int(nodes_.size());
+int GroupTree::collapse(const std::vector<Binary>& binary, int b) {
+    // The children of four: b's two, opened further (the larger first) while there is room.
+    int kids[4] = {binary[b].left, binary[b].right};
+    int count = 2;
+    while (count < 4) {
+        int open = -1;
+        for (int k = 0; k < count; ++k)
+            if (binary[kids[k]].group < 0 &&
+                (open < 0 || binary[kids[k]].count > binary[kids[open]].count))
+                open = k;
+        if (open < 0) break;
+        const Binary& n = binary[kids[open]];
+        kids[open] = n.left;
+        kids[count++] = n.right;
+    }
+    const int index = int(nodes_.size());
     nodes_.push_back({});
-    Node n;
+    Node node{};
+    node.valid = (1u << count) - 1;
+    for (int k = 0; k < 4; ++k) node.lanes.set(k, binary[kids[k < count ? k : 0]].region);
+    node.oneVelocity = true;
+    for (int k = 0; k < count; ++k) {
+        const Binary& n = binary[kids[k]];
+        node.child[k] = n.group >= 0 ? -1 - n.group : collapse(binary, kids[k]);
+        node.oneVelocity &= n.group >= 0;
+    }
+    nodes_[index] = node;
+    return index;
+}
+
+int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Vec3& eye,
+                     double eyeTime) {
+    int index = int(binary.size());
+    binary.push_back({});
+    Binary n;
     Region& r = n.region;
     const double inf = std::numeric_limits<double>::infinity();
+    // The reference: when the eye sees the centre of the groups' boxes moving at their mean
+    // velocity, τ = eyeTime − |c + β̄ τ − eye|, a contraction (|β̄| < 1) iterated from τ = 0.
+    // Empty groups (no triangles: an inverted box) do not count.
+    Vec3 centre, meanBeta;
+    int solid = 0;
+    for (int i = first; i < first + count; ++i) {
+        const Group& g = groups_[order_[i]];
+        if (!(g.lo.x <= g.hi.x)) continue;
+        centre += (g.lo + g.hi) * 0.5;
+        meanBeta += g.beta;
+        ++solid;
+    }
+    double tau = 0;
+    if (solid > 0) {
+        centre = centre / double(solid);
+        meanBeta = meanBeta / double(solid);
+        for (int k = 0; k < 32; ++k) tau = eyeTime - length(centre + meanBeta * tau - eye);
+    }
+    r.reference = tau;
     r.lo = r.betaLo = Vec3(inf, inf, inf);
     r.hi = r.betaHi = Vec3(-inf, -inf, -inf);
     Vec3 cLo(inf, inf, inf), cHi(-inf, -inf, -inf);
     for (int i = first; i < first + count; ++i) {
         const Group& g = groups_[order_[i]];
         for (int c = 0; c < 3; ++c) {
-            r.lo[c] = std::min(r.lo[c], g.lo[c]);
-            r.hi[c] = std::max(r.hi[c], g.hi[c]);
+            r.lo[c] = std::min(r.lo[c], g.lo[c] + g.beta[c] * tau);
+            r.hi[c] = std::max(r.hi[c], g.hi[c] + g.beta[c] * tau);
             r.betaLo[c] = std::min(r.betaLo[c], g.beta[c]);
             r.betaHi[c] = std::max(r.betaHi[c], g.beta[c]);
-            double centre = 0.5 * (g.lo[c] + g.hi[c]);
+            double centre = 0.5 * (g.lo[c] + g.hi[c]) + g.beta[c] * tau;
             cLo[c] = std::min(cLo[c], centre);
             cHi[c] = std::max(cHi[c], centre);
         }
     }
-    n.first = first;
     n.count = count;
+    if (count == 1) n.group = order_[first];
     if (count > 1) {
         // Median split along the widest spread of box centres.
         int axis = 0;
@@ -161,14 +360,14 @@ int GroupTree::build(int first, int count) {
         int half = count / 2;
         std::nth_element(order_.begin() + first, order_.begin() + first + half,
                          order_.begin() + first + count, [&](int a, int b) {
-                             return groups_[a].lo[axis] + groups_[a].hi[axis] <
-                                    groups_[b].lo[axis] + groups_[b].hi[axis];
+                             const Group &ga = groups_[a], &gb = groups_[b];
+                             return ga.lo[axis] + ga.hi[axis] + 2 * ga.beta[axis] * tau <
+                                    gb.lo[axis] + gb.hi[axis] + 2 * gb.beta[axis] * tau;
                          });
-        n.count = 0;
-        n.left = build(first, half);
-        n.right = build(first + half, count - half);
+        n.left = build(binary, first, half, eye, eyeTime);
+        n.right = build(binary, first + half, count - half, eye, eyeTime);
     }
-    nodes_[index] = n;
+    binary[index] = n;
     return index;
 }
 

@@ -7,7 +7,9 @@
 // A node holds the box around its groups' boxes and the box around their velocities; per axis
 // the reachable interval is bounded by the extreme velocities, on each side of s = w, which
 // again makes linear bounds in s. The looser a node's velocity range, the faster its region
-// grows away from τ*, so τ* is chosen near the times the bodies are seen at.
+// grows away from τ*, so each node has a τ* of its own: when the eye sees its centre, the time
+// near which the rays that reach it meet it. Nodes have four children, tested in four SIMD
+// lanes at once (docs/physics.md 4.1).
 #pragma once
 #include <vector>
 
@@ -18,11 +20,12 @@ namespace terrell {
 class GroupTree {
 public:
     struct Group {
-        Vec3 lo, hi;  // world bounds at the reference time
+        Vec3 lo, hi;  // world bounds at time 0
         Vec3 beta;
     };
     GroupTree() = default;
-    GroupTree(std::vector<Group> groups, double referenceTime);
+    // `eye` and `eyeTime` only choose the nodes' reference times; every ray is answered exactly.
+    GroupTree(std::vector<Group> groups, const Vec3& eye, double eyeTime, int kind = 0);
 
     // The look-back interval [entry, exit] within [sLo, sHi] in which the ray (origin o at time
     // t, direction d) can be inside the region of lo, hi and velocities in [betaLo, betaHi];
@@ -30,15 +33,41 @@ public:
     static bool range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, const Vec3& hi,
                       const Vec3& betaLo, const Vec3& betaHi, double sLo, double sHi,
                       double* entry, double* exit);
-    // A box at the reference time and the box of the velocities of what it holds.
+    // A box at the time `reference` and the box of the velocities of what it holds.
     struct Region {
         Vec3 lo, hi, betaLo, betaHi;
+        double reference;
     };
-    // range() for two regions at once (the two children of a node, one per SSE2 lane), with
-    // the same arithmetic in the same order, so the same bits; only entries are returned.
-    static void rangeOfPair(const Vec3& o, const Vec3& d, double w, const Region& a,
-                            const Region& b, double sLo, double sHi, bool hit[2],
-                            double entry[2]);
+    // Four regions, one per SIMD lane (unused lanes repeat lane 0 and are masked off).
+    struct Four {
+        alignas(32) double lo[3][4], hi[3][4], betaLo[3][4], betaHi[3][4], reference[4];
+        void set(int lane, const Region& r);
+    };
+    // range() for the four regions at once, for the ray at time t (w = t − reference of each),
+    // with the same arithmetic in the same order, so the same bits: a bit per lane that can be
+    // met, and the lanes' entries. `oneVelocity` says that every lane holds one velocity
+    // (betaLo = betaHi), which halves the work.
+    using FourTest = unsigned (*)(const Vec3& o, const Vec3& d, double t, const Four& f,
+                                  bool oneVelocity, double sLo, double sHi, double entry[4]);
+    // The ray as traverse() is given it, and the traversal with the four-lane test inlined,
+    // calling visitor(visit, group, entry).
+    struct Ray {
+        const Vec3& o;
+        const Vec3& d;
+        double t;
+        const double* limit;
+    };
+    using Walk = void (*)(const GroupTree& tree, const Ray& ray,
+                          bool (*visitor)(void*, int, double), void* visit);
+    // Every implementation this processor runs, the fastest first (AVX2 where the processor has
+    // it, else the baseline: SSE2 on x86-64), each a test and the walk built with the same
+    // instructions. A tree walks with the `kind`-th, by default the first.
+    struct FourTestKind {
+        const char* name;
+        FourTest test;
+        Walk walk;
+    };
+    static std::vector<FourTestKind> fourTests();
 
     // Calls visit(group, entry) for the groups the ray can meet within [0, limit) — re-reading
     // `limit`, which visit may lower — nearest entry first where the tree can tell; visit
@@ -47,66 +76,47 @@ public:
     void traverse(const Vec3& o, const Vec3& d, double t, const double& limit, Visit visit) const;
 
 private:
-    struct Node {
+    // The binary tree that the build splits; collapsed into nodes of four children.
+    struct Binary {
         Region region;
-        int first, count;  // leaf: the one group order_[first], count = 1; inner: count = 0
-        int left = -1, right = -1;
+        int group = -1;  // a leaf: its group; inner: −1
+        int count = 1, left = -1, right = -1;
     };
-    int build(int first, int count);
+    // Four children: ≥ 0 a node, < 0 the group −1 − child.
+    struct Node {
+        Four lanes;
+        int child[4];
+        unsigned valid;    // a bit per child present
+        bool oneVelocity;  // every child a group
+    };
+    int build(std::vector<Binary>& binary, int first, int count, const Vec3& eye,
+              double eyeTime);
+    int collapse(const std::vector<Binary>& binary, int b);
 
     std::vector<Group> groups_;
     std::vector<int> order_;
-    std::vector<Node> nodes_;
-    double reference_ = 0;
+    std::vector<Node> nodes_;  // empty for a single group, which is `only_`
+    Region only_;
+    Walk walk_ = nullptr;
+    template <class Test>
+    friend void walkWith(const GroupTree& tree, const Ray& ray, bool (*visitor)(void*, int, double),
+                         void* visit, Test test);
 };
 
 template <class Visit>
 void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& limit,
                          Visit visit) const {
-    if (nodes_.empty()) return;
-    const double w = t - reference_;
-    struct Entry {
-        int node;
-        double entry;
-    };
-    Entry stack[64];
-    int top = 0;
-    // An inner root is not tested: the test of its children is the same cull, two at once.
-    if (nodes_[0].count == 1) {
-        const Region& r = nodes_[0].region;
+    if (groups_.size() == 1) {
         double e, x;
-        if (!range(o, d, w, r.lo, r.hi, r.betaLo, r.betaHi, 0, limit, &e, &x)) return;
-        stack[top++] = {0, e};
-    } else {
-        stack[top++] = {0, 0.0};
+        if (range(o, d, t - only_.reference, only_.lo, only_.hi, only_.betaLo, only_.betaHi, 0,
+                  limit, &e, &x))
+            visit(0, e);
+        return;
     }
-    while (top > 0) {
-        Entry cur = stack[--top];
-        if (cur.entry >= limit) continue;
-        const Node& n = nodes_[cur.node];
-        // A leaf was admitted by its group's own range (exact for one velocity).
-        if (n.count == 1) {
-            if (visit(order_[n.first], cur.entry)) return;
-            continue;
-        }
-        bool hit[2];
-        double e[2];
-        rangeOfPair(o, d, w, nodes_[n.left].region, nodes_[n.right].region, 0, limit, hit, e);
-        // The nearer child on top of the stack, so it is visited first.
-        if (hit[0] && hit[1]) {
-            if (e[0] <= e[1]) {
-                stack[top++] = {n.right, e[1]};
-                stack[top++] = {n.left, e[0]};
-            } else {
-                stack[top++] = {n.left, e[0]};
-                stack[top++] = {n.right, e[1]};
-            }
-        } else if (hit[0]) {
-            stack[top++] = {n.left, e[0]};
-        } else if (hit[1]) {
-            stack[top++] = {n.right, e[1]};
-        }
-    }
+    if (nodes_.empty()) return;
+    walk_(*this, Ray{o, d, t, &limit},
+          [](void* v, int group, double entry) { return (*static_cast<Visit*>(v))(group, entry); },
+          &visit);
 }
 
 }  // namespace terrell

@@ -38,21 +38,8 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
         g.hi += Vec3(pad, pad, pad);
         groups.push_back(g);
     }
-    // The reference time: about when the camera sees the bodies, so that the tree's boxes are
-    // tight where rays meet them (the camera time less the median distance to the groups).
-    std::vector<double> distance;
-    for (const auto& g : groups)
-        if (g.lo.x <= g.hi.x) distance.push_back(length((g.lo + g.hi) * 0.5 - view.camera));
-    double reference = 0.5 * (view.tMin + view.tMax);
-    if (!distance.empty()) {
-        std::nth_element(distance.begin(), distance.begin() + distance.size() / 2, distance.end());
-        reference -= distance[distance.size() / 2];
-    }
-    for (auto& g : groups) {
-        g.lo += g.beta * reference;
-        g.hi += g.beta * reference;
-    }
-    tree_ = GroupTree(std::move(groups), reference);
+    // The eye only tunes the tree (each node's reference time); every ray is answered exactly.
+    tree_ = GroupTree(std::move(groups), view.camera, 0.5 * (view.tMin + view.tMax));
     staticWorld_ = scene.groups().size() == 1 && !scene.groups()[0].isMoving();
 }
 

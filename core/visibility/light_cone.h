@@ -16,7 +16,8 @@ namespace terrell {
 
 class LightConeVisibility final : public VisibilityStrategy {
 public:
-    // `view` only tunes the group tree (its reference time); every view is answered exactly.
+    // `view` only tunes the group tree (its nodes' reference times); every view is answered
+    // exactly.
     explicit LightConeVisibility(const Scene& scene, const ViewRange& view = {});
     const char* name() const override { return "exact"; }
     bool intersect(const WorldRay& ray, ConeHit* hit, double sMax, double pathLength,
