@@ -227,18 +227,29 @@ void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
 }
 
 #if defined(__x86_64__)
-// All four lanes in one AVX2 register, where the processor has it (fourTests() asks).
+// All four lanes in one AVX2 register, where the processor has it (fourTests() asks). A type
+// rather than a function pointer, so that the walk, flattened, inlines it.
+struct Avx2Test {
+    __attribute__((target("avx2"))) unsigned operator()(const Vec3& o, const Vec3& d, double t,
+                                                        const GroupTree::Four& f,
+                                                        bool oneVelocity, double sLo, double sHi,
+                                                        double entry[4]) const {
+        return oneVelocity ? rangeOfLanesOneVelocity<4>(o, d, t, f, 0, sLo, sHi, entry)
+                           : rangeOfLanes<4>(o, d, t, f, 0, sLo, sHi, entry);
+    }
+};
+
 __attribute__((target("avx2"))) unsigned fourAvx2(const Vec3& o, const Vec3& d, double t,
                                                   const GroupTree::Four& f, bool oneVelocity,
                                                   double sLo, double sHi, double entry[4]) {
-    return oneVelocity ? rangeOfLanesOneVelocity<4>(o, d, t, f, 0, sLo, sHi, entry)
-                       : rangeOfLanes<4>(o, d, t, f, 0, sLo, sHi, entry);
+    return Avx2Test{}(o, d, t, f, oneVelocity, sLo, sHi, entry);
 }
 
-__attribute__((target("avx2"))) void walkAvx2(const GroupTree& tree, const GroupTree::Ray& ray,
-                                              bool (*visitor)(void*, int, double),
-                                              void* visit) {
-    walkWith(tree, ray, visitor, visit, fourAvx2);
+__attribute__((target("avx2"), flatten)) void walkAvx2(const GroupTree& tree,
+                                                       const GroupTree::Ray& ray,
+                                                       bool (*visitor)(void*, int, double),
+                                                       void* visit) {
+    walkWith(tree, ray, visitor, visit, Avx2Test{});
 }
 #endif
 
