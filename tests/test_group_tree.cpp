@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <random>
 
@@ -71,24 +72,33 @@ TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<GroupTree::Group> groups;
     for (int i = 0; i < 300; ++i) groups.push_back(randomGroup(rng, 10));
+    // Groups without triangles: an inverted box, which no ray meets.
+    const double inf = INFINITY;
+    for (int i : {17, 140, 299}) groups[i] = {Vec3(inf, inf, inf), Vec3(-inf, -inf, -inf), Vec3()};
     const auto kinds = GroupTree::fourTests();
     for (int kind = 0; kind < int(kinds.size()); ++kind) {
         // The groups' boxes are at time 0, where one group's range is exact; the eye only sets
         // the nodes' reference times.
         GroupTree tree(groups, Vec3(0.5, -0.2, 0.1), 12, kind);
-        int met = 0;
-        for (int trial = 0; trial < 500; ++trial) {
+        int met = 0, lowered = 0;
+        for (int trial = 0; trial < 1000; ++trial) {
             Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.2));
             double t = 3 * u(rng), limit = 100;
+            // Every other ray's visits lower the limit, as hits do: a group whose entry is below
+            // the final limit was below it all along and must have been visited.
+            const bool lowering = trial % 2 == 1;
             std::vector<bool> visited(groups.size());
-            tree.traverse(o, d, t, limit, [&](int g, double) {
+            tree.traverse(o, d, t, limit, [&](int g, double entry) {
                 visited[g] = true;
+                if (lowering && u(rng) > 0) limit = std::max(entry, 0.5 * limit);
                 return false;
             });
+            lowered += limit < 100;
             for (size_t g = 0; g < groups.size(); ++g) {
                 double e, x;
                 bool meets = GroupTree::range(o, d, t, groups[g].lo, groups[g].hi, groups[g].beta,
-                                              groups[g].beta, 0, limit, &e, &x);
+                                              groups[g].beta, 0, limit, &e, &x) &&
+                             e < limit;
                 if (meets) {
                     ++met;
                     EXPECT_TRUE(visited[g]) << kinds[kind].name << " trial " << trial << " group " << g;
@@ -96,13 +106,54 @@ TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
             }
         }
         EXPECT_GT(met, 1000) << kinds[kind].name;
+        EXPECT_GT(lowered, 100) << kinds[kind].name;
     }
+}
+
+// A region's range holds the range of every group inside it (box within its box, velocity
+// within its velocity box, at the same reference time), against each group's own exact range.
+TEST(GroupTree, RegionRangeHoldsEveryGroupInside) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int held = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        GroupTree::Group outer = randomGroup(rng, 3);
+        Vec3 betaLo = outer.beta, betaHi = outer.beta;
+        for (int c = 0; c < 3; ++c) {
+            betaLo[c] -= 0.4 * std::abs(u(rng));
+            betaHi[c] += 0.4 * std::abs(u(rng));
+        }
+        // Aimed near the box where it stands at look-back w, so that most rays meet a group.
+        Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng));
+        const double w = 8 * u(rng), sHi = trial % 3 == 0 ? INFINITY : 80.0;
+        Vec3 d = normalize((outer.lo + outer.hi) * 0.5 - o + Vec3(3 * u(rng), 3 * u(rng), 3 * u(rng)));
+        double eR, xR;
+        const bool region = GroupTree::range(o, d, w, outer.lo, outer.hi, betaLo, betaHi, 0, sHi,
+                                             &eR, &xR);
+        for (int k = 0; k < 8; ++k) {
+            Vec3 lo, hi, beta;
+            for (int c = 0; c < 3; ++c) {
+                double a = outer.lo[c] + (outer.hi[c] - outer.lo[c]) * 0.5 * (1 + u(rng));
+                double b = outer.lo[c] + (outer.hi[c] - outer.lo[c]) * 0.5 * (1 + u(rng));
+                lo[c] = std::min(a, b);
+                hi[c] = std::max(a, b);
+                beta[c] = betaLo[c] + (betaHi[c] - betaLo[c]) * 0.5 * (1 + u(rng));
+            }
+            double e, x;
+            if (!GroupTree::range(o, d, w, lo, hi, beta, beta, 0, sHi, &e, &x)) continue;
+            ++held;
+            ASSERT_TRUE(region) << trial;
+            EXPECT_LE(eR, e + 1e-12 * (1 + std::abs(e))) << trial;
+            EXPECT_GE(xR, x - 1e-12 * (1 + std::abs(x))) << trial;
+        }
+    }
+    EXPECT_GT(held, 1000);
 }
 
 // The four-lane tests the traversal uses (each this processor runs) give range()'s answer bit
 // for bit, for single groups and for regions with a spread of velocities, each lane with its
 // own reference time, including the rays along which a bound does not move (d_c + β_c = 0, the
-// case of a division by zero).
+// case of a division by zero, with zeros of either sign) and empty groups.
 TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -124,27 +175,42 @@ TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
             GroupTree::Region r[4];
             GroupTree::Four four;
             Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.5));
+            // Rays along a coordinate plane (a direction component of +0 or −0), whose zero
+            // denominators meet velocity components of ±0 below.
+            if (trial % 11 == 0) d[trial % 2] = trial % 4 < 2 ? 0.0 : -0.0;
             const bool oneVelocity = trial % 2 == 0;  // the test for groups, or for any regions
             for (int k = 0; k < 4; ++k) {
                 r[k] = region(oneVelocity || (trial + k) % 3 == 0);
+                const int c = trial % 3;
                 if ((trial + k) % 7 == 0) {  // one bound standing still along the ray on one axis
-                    r[k].betaLo[trial % 3] = -d[trial % 3];
-                    if (oneVelocity) r[k].betaHi[trial % 3] = -d[trial % 3];
+                    r[k].betaLo[c] = -d[c];
+                    if (oneVelocity) r[k].betaHi[c] = -d[c];
                     ++zeroDenominators;
+                }
+                if ((trial + k) % 13 == 0) {  // a velocity component of ±0
+                    r[k].betaLo[c] = (trial + k) % 2 ? 0.0 : -0.0;
+                    if (oneVelocity || (trial + k) % 3 == 0) r[k].betaHi[c] = r[k].betaLo[c];
+                }
+                if ((trial + k) % 17 == 0) {  // an empty group: an inverted box
+                    r[k].lo = Vec3(INFINITY, INFINITY, INFINITY);
+                    r[k].hi = -r[k].lo;
                 }
                 four.set(k, r[k]);
             }
             const double t = 5 * u(rng), sHi = trial % 5 == 0 ? INFINITY : 60.0;
+            const double sLo = trial % 9 == 0 ? -0.0 : trial % 9 == 1 ? 1.5 : 0.0;
             double entry[4];
-            const unsigned hit = kind.test(o, d, t, four, oneVelocity, 0, sHi, entry);
+            const unsigned hit = kind.test(o, d, t, four, oneVelocity, sLo, sHi, entry);
             for (int k = 0; k < 4; ++k) {
                 double e, x;
                 bool expected = GroupTree::range(o, d, t - r[k].reference, r[k].lo, r[k].hi,
-                                                 r[k].betaLo, r[k].betaHi, 0, sHi, &e, &x);
+                                                 r[k].betaLo, r[k].betaHi, sLo, sHi, &e, &x);
                 ASSERT_EQ((hit >> k & 1) != 0, expected) << kind.name << " " << trial << " lane " << k;
                 if (expected) {
                     ++met;
-                    ASSERT_EQ(entry[k], e) << kind.name << " " << trial << " lane " << k;
+                    // The same bits, the sign of a zero included.
+                    ASSERT_EQ(std::memcmp(&entry[k], &e, sizeof e), 0)
+                        << kind.name << " " << trial << " lane " << k << ": " << entry[k] << " vs " << e;
                 }
             }
         }

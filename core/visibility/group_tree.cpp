@@ -4,6 +4,10 @@
 #include <limits>
 #include <numeric>
 
+// The lane helpers below pass four-double vectors by value. They are always inlined, so the
+// note GCC gives on the ABI of such a call from code built without AVX concerns no call.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace terrell {
 
 namespace {
@@ -61,8 +65,9 @@ bool GroupTree::range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, co
 namespace {
 
 // range() on N lanes at once, written with GCC's vector extensions so that each lane does
-// range()'s own operations in range()'s order (no fused multiply-add: neither target below
-// has FMA), which makes the answer the same bits. `a < b ? a : b` is std::min(b, a) and
+// range()'s own operations in range()'s order (no fused multiply-add: this file is compiled
+// with -ffp-contract=off, and neither target below has FMA), which makes the answer the same
+// bits. `a < b ? a : b` is std::min(b, a) and
 // `a < b ? b : a` is std::max(a, b), NaNs included; a side that range() skips as empty
 // (e > x from the start) stays empty, since atMost only raises e and lowers x.
 template <int N>
@@ -76,11 +81,19 @@ __attribute__((always_inline)) inline void load(V& v, const double* p) {
     __builtin_memcpy(&v, p, sizeof v);
 }
 
+// x in every lane, −0 included: x − (+0) is x exactly, where +0 + x would turn −0 into +0 and
+// with it the sign of an infinite reciprocal.
+template <class V>
+__attribute__((always_inline)) inline V splat(double x) {
+    return x - V{};
+}
+
+
 // atMost() of range() on every lane.
 template <class V, class M>
 __attribute__((always_inline)) inline void atMostLanes(const V& inv, const V& rhs, V& e, V& x) {
     const V s = rhs * inv;
-    const M up = inv > V{} * 0.0;
+    const M up = inv > V{};
     x = up ? (s < x ? s : x) : x;
     e = up ? e : (e < s ? s : e);
 }
@@ -104,22 +117,22 @@ __attribute__((always_inline)) inline unsigned rangeOfLanes(const Vec3& o, const
                                                             double* entry) {
     using V = typename Lanes<N>::V;
     using M = typename Lanes<N>::M;
-    const V zero = V{} * 0.0, one = zero + 1.0, SLO = zero + sLo, SHI = zero + sHi;
+    const V one = splat<V>(1.0), SLO = splat<V>(sLo), SHI = splat<V>(sHi);
     V W, lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3], O[3];
     load(W, f.reference + lane0);
-    W = (zero + t) - W;
+    W = splat<V>(t) - W;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
         load(lo[c], f.lo[c] + lane0);
         load(hi[c], f.hi[c] + lane0);
         load(bLo[c], f.betaLo[c] + lane0);
         load(bHi[c], f.betaHi[c] + lane0);
-        invLo[c] = one / ((zero + d[c]) + bLo[c]);
-        invHi[c] = one / ((zero + d[c]) + bHi[c]);
-        O[c] = zero + o[c];
+        invLo[c] = one / (splat<V>(d[c]) + bLo[c]);
+        invHi[c] = one / (splat<V>(d[c]) + bHi[c]);
+        O[c] = splat<V>(o[c]);
     }
     const double inf = __builtin_inf();
-    V bestEntry = zero + inf, bestExit = zero - inf;
+    V bestEntry = splat<V>(inf), bestExit = splat<V>(-inf);
 #pragma GCC unroll 2
     for (int side = 0; side < 2; ++side) {
         V e = side == 0 ? SLO : (SLO < W ? W : SLO);
@@ -149,17 +162,17 @@ __attribute__((always_inline)) inline unsigned rangeOfLanesOneVelocity(
     double sHi, double* entry) {
     using V = typename Lanes<N>::V;
     using M = typename Lanes<N>::M;
-    const V zero = V{} * 0.0, one = zero + 1.0;
-    V W, e = zero + sLo, x = zero + sHi;
+    const V one = splat<V>(1.0);
+    V W, e = splat<V>(sLo), x = splat<V>(sHi);
     load(W, f.reference + lane0);
-    W = (zero + t) - W;
+    W = splat<V>(t) - W;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
         V lo, hi, beta;
         load(lo, f.lo[c] + lane0);
         load(hi, f.hi[c] + lane0);
         load(beta, f.betaLo[c] + lane0);
-        const V O = zero + o[c], inv = one / ((zero + d[c]) + beta);
+        const V O = splat<V>(o[c]), inv = one / (splat<V>(d[c]) + beta);
         const V bw = beta * W;
         atMostLanes<V, M>(inv, (hi - O) + bw, e, x);
         atMostLanes<V, M>(-inv, (O - lo) - bw, e, x);
@@ -179,7 +192,9 @@ __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
         int child;  // as Node::child
         double entry;
     };
-    Entry stack[64];  // 3 per level of four-way nodes, and the root
+    // 3 per level of four-way nodes, and the root: the median split keeps the binary tree
+    // balanced and each node of four takes two of its levels, so 2³¹ groups need 49.
+    Entry stack[64];
     int top = 0;
     // The root's own region is not tested: the test of its children is the same cull, at once.
     stack[top++] = {0, 0.0};

@@ -109,7 +109,8 @@ void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& l
     if (groups_.size() == 1) {
         double e, x;
         if (range(o, d, t - only_.reference, only_.lo, only_.hi, only_.betaLo, only_.betaHi, 0,
-                  limit, &e, &x))
+                  limit, &e, &x) &&
+            e < limit)
             visit(0, e);
         return;
     }
