@@ -4,6 +4,8 @@
 #include <limits>
 #include <numeric>
 
+#include "core/lorentz.h"
+
 // The lane helpers below pass four-double vectors by value. They are always inlined, so the
 // note GCC gives on the ABI of such a call from code built without AVX concerns no call.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -67,9 +69,9 @@ namespace {
 // range() on N lanes at once, written with GCC's vector extensions so that each lane does
 // range()'s own operations in range()'s order (no fused multiply-add: this file is compiled
 // with -ffp-contract=off, and neither target below has FMA), which makes the answer the same
-// bits. `a < b ? a : b` is std::min(b, a) and
-// `a < b ? b : a` is std::max(a, b), NaNs included; a side that range() skips as empty
-// (e > x from the start) stays empty, since atMost only raises e and lowers x.
+// bits. `a < b ? a : b` is std::min(b, a) and `a < b ? b : a` is std::max(a, b), NaNs
+// included; a side that range() skips as empty (e > x from the start) stays empty, since
+// atMost only raises e and lowers x.
 template <int N>
 struct Lanes {
     typedef double V __attribute__((vector_size(8 * N)));
@@ -87,7 +89,6 @@ template <class V>
 __attribute__((always_inline)) inline V splat(double x) {
     return x - V{};
 }
-
 
 // atMost() of range() on every lane.
 template <class V, class M>
@@ -343,8 +344,8 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
     Region& r = n.region;
     const double inf = std::numeric_limits<double>::infinity();
     // The reference: when the eye sees the centre of the groups' boxes moving at their mean
-    // velocity, τ = eyeTime − |c + β̄ τ − eye|, a contraction (|β̄| < 1) iterated from τ = 0.
-    // Empty groups (no triangles: an inverted box) do not count.
+    // velocity (its retarded position). Empty groups (no triangles: an inverted box) do not
+    // count.
     Vec3 centre, meanBeta;
     int solid = 0;
     for (int i = first; i < first + count; ++i) {
@@ -358,7 +359,7 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
     if (solid > 0) {
         centre = centre / double(solid);
         meanBeta = meanBeta / double(solid);
-        for (int k = 0; k < 32; ++k) tau = eyeTime - length(centre + meanBeta * tau - eye);
+        tau = eyeTime - length(apparentPosition(centre, meanBeta, eye, eyeTime) - eye);
     }
     r.reference = tau;
     r.lo = r.betaLo = Vec3(inf, inf, inf);
@@ -379,17 +380,21 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
     n.count = count;
     if (count == 1) n.group = order_[first];
     if (count > 1) {
-        // Median split along the widest spread of box centres.
+        // Median split along the widest spread of box centres at the reference time. An empty
+        // group's box is not a number (LightConeVisibility pads ±∞); it sorts as 0, so that
+        // the order stays a strict weak one, which nth_element needs.
         int axis = 0;
         for (int c = 1; c < 3; ++c)
             if (cHi[c] - cLo[c] > cHi[axis] - cLo[axis]) axis = c;
+        auto key = [&](int i) {
+            const Group& g = groups_[i];
+            const double k = g.lo[axis] + g.hi[axis] + 2 * g.beta[axis] * tau;
+            return k == k ? k : 0.0;
+        };
         int half = count / 2;
         std::nth_element(order_.begin() + first, order_.begin() + first + half,
-                         order_.begin() + first + count, [&](int a, int b) {
-                             const Group &ga = groups_[a], &gb = groups_[b];
-                             return ga.lo[axis] + ga.hi[axis] + 2 * ga.beta[axis] * tau <
-                                    gb.lo[axis] + gb.hi[axis] + 2 * gb.beta[axis] * tau;
-                         });
+                         order_.begin() + first + count,
+                         [&](int a, int b) { return key(a) < key(b); });
         n.left = build(binary, first, half, eye, eyeTime);
         n.right = build(binary, first + half, count - half, eye, eyeTime);
     }
