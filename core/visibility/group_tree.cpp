@@ -227,24 +227,31 @@ __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
 
 namespace {
 
-// The baseline: two lanes at a time (SSE2 on x86-64).
+// The baseline: two lanes at a time (SSE2 on x86-64). Like Avx2Test below, a type rather than
+// a function pointer, so that the compiler may inline it into the walk.
+struct BaselineTest {
+    unsigned operator()(const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f,
+                        bool oneVelocity, double sLo, double sHi, double entry[4]) const {
+        if (oneVelocity)
+            return rangeOfLanesOneVelocity<2>(o, d, t, f, 0, sLo, sHi, entry) |
+                   rangeOfLanesOneVelocity<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+        return rangeOfLanes<2>(o, d, t, f, 0, sLo, sHi, entry) |
+               rangeOfLanes<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+    }
+};
+
 unsigned fourBaseline(const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f,
                       bool oneVelocity, double sLo, double sHi, double entry[4]) {
-    if (oneVelocity)
-        return rangeOfLanesOneVelocity<2>(o, d, t, f, 0, sLo, sHi, entry) |
-               rangeOfLanesOneVelocity<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
-    return rangeOfLanes<2>(o, d, t, f, 0, sLo, sHi, entry) |
-           rangeOfLanes<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+    return BaselineTest{}(o, d, t, f, oneVelocity, sLo, sHi, entry);
 }
 
-void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
-                  bool (*visitor)(void*, int, double), void* visit) {
-    walkWith(tree, ray, visitor, visit, fourBaseline);
+__attribute__((flatten)) void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
+                                           bool (*visitor)(void*, int, double), void* visit) {
+    walkWith(tree, ray, visitor, visit, BaselineTest{});
 }
 
 #if defined(__x86_64__)
-// All four lanes in one AVX2 register, where the processor has it (fourTests() asks). A type
-// rather than a function pointer, so that the walk, flattened, inlines it.
+// All four lanes in one AVX2 register, where the processor has it (fourTests() asks).
 struct Avx2Test {
     __attribute__((target("avx2"))) unsigned operator()(const Vec3& o, const Vec3& d, double t,
                                                         const GroupTree::Four& f,
@@ -290,19 +297,27 @@ std::vector<GroupTree::FourTestKind> GroupTree::fourTests() {
     return kinds;
 }
 
-GroupTree::GroupTree(std::vector<Group> groups, const Vec3& eye, double eyeTime, int kind)
-    : groups_(std::move(groups)), walk_(fourTests().at(kind).walk) {
-    if (groups_.empty()) return;
-    order_.resize(groups_.size());
-    std::iota(order_.begin(), order_.end(), 0);
+struct GroupTree::Build {
+    const std::vector<Group>& groups;
+    const Vec3& eye;
+    double eyeTime;
+    std::vector<int> order;  // of the groups, split in place
     std::vector<Binary> binary;
-    binary.reserve(2 * groups_.size());
-    build(binary, 0, int(groups_.size()), eye, eyeTime);
-    if (groups_.size() == 1) {
-        only_ = binary[0].region;  // tested alone, by range()
+};
+
+GroupTree::GroupTree(std::vector<Group> groups, const Vec3& eye, double eyeTime, int kind)
+    : walk_(fourTests().at(kind).walk) {
+    if (groups.empty()) return;
+    Build b{groups, eye, eyeTime, std::vector<int>(groups.size()), {}};
+    std::iota(b.order.begin(), b.order.end(), 0);
+    b.binary.reserve(2 * groups.size());
+    build(b, 0, int(groups.size()));
+    single_ = groups.size() == 1;
+    if (single_) {
+        only_ = b.binary[0].region;  // tested alone, by range()
     } else {
-        nodes_.reserve(groups_.size());
-        collapse(binary, 0);
+        nodes_.reserve(groups.size());
+        collapse(b.binary, 0);
     }
 }
 
@@ -336,10 +351,9 @@ int GroupTree::collapse(const std::vector<Binary>& binary, int b) {
     return index;
 }
 
-int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Vec3& eye,
-                     double eyeTime) {
-    int index = int(binary.size());
-    binary.push_back({});
+int GroupTree::build(Build& b, int first, int count) {
+    int index = int(b.binary.size());
+    b.binary.push_back({});
     Binary n;
     Region& r = n.region;
     const double inf = std::numeric_limits<double>::infinity();
@@ -349,7 +363,7 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
     Vec3 centre, meanBeta;
     int solid = 0;
     for (int i = first; i < first + count; ++i) {
-        const Group& g = groups_[order_[i]];
+        const Group& g = b.groups[b.order[i]];
         if (!(g.lo.x <= g.hi.x)) continue;
         centre += (g.lo + g.hi) * 0.5;
         meanBeta += g.beta;
@@ -359,14 +373,14 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
     if (solid > 0) {
         centre = centre / double(solid);
         meanBeta = meanBeta / double(solid);
-        tau = eyeTime - length(apparentPosition(centre, meanBeta, eye, eyeTime) - eye);
+        tau = b.eyeTime - length(apparentPosition(centre, meanBeta, b.eye, b.eyeTime) - b.eye);
     }
     r.reference = tau;
     r.lo = r.betaLo = Vec3(inf, inf, inf);
     r.hi = r.betaHi = Vec3(-inf, -inf, -inf);
     Vec3 cLo(inf, inf, inf), cHi(-inf, -inf, -inf);
     for (int i = first; i < first + count; ++i) {
-        const Group& g = groups_[order_[i]];
+        const Group& g = b.groups[b.order[i]];
         for (int c = 0; c < 3; ++c) {
             r.lo[c] = std::min(r.lo[c], g.lo[c] + g.beta[c] * tau);
             r.hi[c] = std::max(r.hi[c], g.hi[c] + g.beta[c] * tau);
@@ -378,7 +392,7 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
         }
     }
     n.count = count;
-    if (count == 1) n.group = order_[first];
+    if (count == 1) n.group = b.order[first];
     if (count > 1) {
         // Median split along the widest spread of box centres at the reference time. An empty
         // group's box is not a number (LightConeVisibility pads ±∞); it sorts as 0, so that
@@ -387,18 +401,18 @@ int GroupTree::build(std::vector<Binary>& binary, int first, int count, const Ve
         for (int c = 1; c < 3; ++c)
             if (cHi[c] - cLo[c] > cHi[axis] - cLo[axis]) axis = c;
         auto key = [&](int i) {
-            const Group& g = groups_[i];
+            const Group& g = b.groups[i];
             const double k = g.lo[axis] + g.hi[axis] + 2 * g.beta[axis] * tau;
             return k == k ? k : 0.0;
         };
         int half = count / 2;
-        std::nth_element(order_.begin() + first, order_.begin() + first + half,
-                         order_.begin() + first + count,
-                         [&](int a, int b) { return key(a) < key(b); });
-        n.left = build(binary, first, half, eye, eyeTime);
-        n.right = build(binary, first + half, count - half, eye, eyeTime);
+        std::nth_element(b.order.begin() + first, b.order.begin() + first + half,
+                         b.order.begin() + first + count,
+                         [&](int i, int j) { return key(i) < key(j); });
+        n.left = build(b, first, half);
+        n.right = build(b, first + half, count - half);
     }
-    binary[index] = n;
+    b.binary[index] = n;
     return index;
 }
 

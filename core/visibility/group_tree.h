@@ -89,13 +89,12 @@ private:
         unsigned valid;    // a bit per child present
         bool oneVelocity;  // every child a group
     };
-    int build(std::vector<Binary>& binary, int first, int count, const Vec3& eye,
-              double eyeTime);
+    struct Build;  // what the build needs and makes, gone once the tree is built
+    static int build(Build& b, int first, int count);
     int collapse(const std::vector<Binary>& binary, int b);
 
-    std::vector<Group> groups_;
-    std::vector<int> order_;
     std::vector<Node> nodes_;  // empty for a single group, which is `only_`
+    bool single_ = false;
     Region only_;
     Walk walk_ = nullptr;
     template <class Test>
@@ -106,7 +105,7 @@ private:
 template <class Visit>
 void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& limit,
                          Visit visit) const {
-    if (groups_.size() == 1) {
+    if (single_) {
         double e, x;
         if (range(o, d, t - only_.reference, only_.lo, only_.hi, only_.betaLo, only_.betaHi, 0,
                   limit, &e, &x) &&
