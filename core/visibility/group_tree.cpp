@@ -111,26 +111,40 @@ __attribute__((always_inline)) inline unsigned lanesMet(const V& e, const M& met
     return bits;
 }
 
+// The ray in every lane, once per traversal rather than once per node.
 template <int N>
-__attribute__((always_inline)) inline unsigned rangeOfLanes(const Vec3& o, const Vec3& d,
-                                                            double t, const GroupTree::Four& f,
+struct RayLanes {
+    using V = typename Lanes<N>::V;
+    V o[3], d[3], t;
+    __attribute__((always_inline)) RayLanes(const Vec3& origin, const Vec3& direction,
+                                            double time) {
+        for (int c = 0; c < 3; ++c) {
+            o[c] = splat<V>(origin[c]);
+            d[c] = splat<V>(direction[c]);
+        }
+        t = splat<V>(time);
+    }
+};
+
+template <int N>
+__attribute__((always_inline)) inline unsigned rangeOfLanes(const RayLanes<N>& ray,
+                                                            const GroupTree::Four& f,
                                                             int lane0, double sLo, double sHi,
                                                             double* entry) {
     using V = typename Lanes<N>::V;
     using M = typename Lanes<N>::M;
     const V one = splat<V>(1.0), SLO = splat<V>(sLo), SHI = splat<V>(sHi);
-    V W, lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3], O[3];
+    V W, lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3];
     load(W, f.reference + lane0);
-    W = splat<V>(t) - W;
+    W = ray.t - W;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
         load(lo[c], f.lo[c] + lane0);
         load(hi[c], f.hi[c] + lane0);
         load(bLo[c], f.betaLo[c] + lane0);
         load(bHi[c], f.betaHi[c] + lane0);
-        invLo[c] = one / (splat<V>(d[c]) + bLo[c]);
-        invHi[c] = one / (splat<V>(d[c]) + bHi[c]);
-        O[c] = splat<V>(o[c]);
+        invLo[c] = one / (ray.d[c] + bLo[c]);
+        invHi[c] = one / (ray.d[c] + bHi[c]);
     }
     const double inf = __builtin_inf();
     V bestEntry = splat<V>(inf), bestExit = splat<V>(-inf);
@@ -143,8 +157,8 @@ __attribute__((always_inline)) inline unsigned rangeOfLanes(const Vec3& o, const
             const V bMin = side == 0 ? bHi[c] : bLo[c], bMax = side == 0 ? bLo[c] : bHi[c];
             const V invMin = side == 0 ? invHi[c] : invLo[c];
             const V invMax = side == 0 ? invLo[c] : invHi[c];
-            atMostLanes<V, M>(invMin, (hi[c] - O[c]) + bMin * W, e, x);
-            atMostLanes<V, M>(-invMax, (O[c] - lo[c]) - bMax * W, e, x);
+            atMostLanes<V, M>(invMin, (hi[c] - ray.o[c]) + bMin * W, e, x);
+            atMostLanes<V, M>(-invMax, (ray.o[c] - lo[c]) - bMax * W, e, x);
         }
         const M ok = e <= x;
         bestEntry = ok ? (e < bestEntry ? e : bestEntry) : bestEntry;
@@ -159,36 +173,38 @@ __attribute__((always_inline)) inline unsigned rangeOfLanes(const Vec3& o, const
 // bit range()'s entry, since the bounds are the same products and min and max are exact.
 template <int N>
 __attribute__((always_inline)) inline unsigned rangeOfLanesOneVelocity(
-    const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f, int lane0, double sLo,
-    double sHi, double* entry) {
+    const RayLanes<N>& ray, const GroupTree::Four& f, int lane0, double sLo, double sHi,
+    double* entry) {
     using V = typename Lanes<N>::V;
     using M = typename Lanes<N>::M;
     const V one = splat<V>(1.0);
     V W, e = splat<V>(sLo), x = splat<V>(sHi);
     load(W, f.reference + lane0);
-    W = splat<V>(t) - W;
+    W = ray.t - W;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
         V lo, hi, beta;
         load(lo, f.lo[c] + lane0);
         load(hi, f.hi[c] + lane0);
         load(beta, f.betaLo[c] + lane0);
-        const V O = splat<V>(o[c]), inv = one / (splat<V>(d[c]) + beta);
+        const V inv = one / (ray.d[c] + beta);
         const V bw = beta * W;
-        atMostLanes<V, M>(inv, (hi - O) + bw, e, x);
-        atMostLanes<V, M>(-inv, (O - lo) - bw, e, x);
+        atMostLanes<V, M>(inv, (hi - ray.o[c]) + bw, e, x);
+        atMostLanes<V, M>(-inv, (ray.o[c] - lo) - bw, e, x);
     }
     return lanesMet<N>(e, e <= x, entry);
 }
 
 }  // namespace
 
-// The traversal, with the four-lane test inlined (one copy per instruction set below).
+// The traversal, with the four-lane test inlined (one copy per instruction set below). The
+// test is made for the ray once, so what it needs of the ray is in registers once per walk.
 template <class Test>
 __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
                                                     const GroupTree::Ray& ray,
                                                     bool (*visitor)(void*, int, double),
-                                                    void* visit, Test test) {
+                                                    void* visit) {
+    const Test test(ray.o, ray.d, ray.t);
     struct Entry {
         int child;  // as Node::child
         double entry;
@@ -210,7 +226,7 @@ __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
         }
         const GroupTree::Node& n = tree.nodes_[cur.child];
         double e[4];
-        unsigned hit = test(ray.o, ray.d, ray.t, n.lanes, n.oneVelocity, 0, limit, e) & n.valid;
+        unsigned hit = test(n.lanes, n.oneVelocity, 0, limit, e) & n.valid;
         // Pushed farthest first, so that the nearest is on top and visited first.
         Entry met[4];
         int count = 0;
@@ -227,52 +243,58 @@ __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
 
 namespace {
 
-// The baseline: two lanes at a time (SSE2 on x86-64). Like Avx2Test below, a type rather than
-// a function pointer, so that the compiler may inline it into the walk.
+// The baseline: two lanes at a time (SSE2 on x86-64).
 struct BaselineTest {
-    unsigned operator()(const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f,
-                        bool oneVelocity, double sLo, double sHi, double entry[4]) const {
+    RayLanes<2> ray;
+    __attribute__((always_inline)) BaselineTest(const Vec3& o, const Vec3& d, double t)
+        : ray(o, d, t) {}
+    __attribute__((always_inline)) unsigned operator()(const GroupTree::Four& f, bool oneVelocity,
+                                                       double sLo, double sHi,
+                                                       double entry[4]) const {
         if (oneVelocity)
-            return rangeOfLanesOneVelocity<2>(o, d, t, f, 0, sLo, sHi, entry) |
-                   rangeOfLanesOneVelocity<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
-        return rangeOfLanes<2>(o, d, t, f, 0, sLo, sHi, entry) |
-               rangeOfLanes<2>(o, d, t, f, 2, sLo, sHi, entry + 2) << 2;
+            return rangeOfLanesOneVelocity<2>(ray, f, 0, sLo, sHi, entry) |
+                   rangeOfLanesOneVelocity<2>(ray, f, 2, sLo, sHi, entry + 2) << 2;
+        return rangeOfLanes<2>(ray, f, 0, sLo, sHi, entry) |
+               rangeOfLanes<2>(ray, f, 2, sLo, sHi, entry + 2) << 2;
     }
 };
 
 unsigned fourBaseline(const Vec3& o, const Vec3& d, double t, const GroupTree::Four& f,
                       bool oneVelocity, double sLo, double sHi, double entry[4]) {
-    return BaselineTest{}(o, d, t, f, oneVelocity, sLo, sHi, entry);
+    return BaselineTest(o, d, t)(f, oneVelocity, sLo, sHi, entry);
 }
 
-__attribute__((flatten)) void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
-                                           bool (*visitor)(void*, int, double), void* visit) {
-    walkWith(tree, ray, visitor, visit, BaselineTest{});
+void walkBaseline(const GroupTree& tree, const GroupTree::Ray& ray,
+                  bool (*visitor)(void*, int, double), void* visit) {
+    walkWith<BaselineTest>(tree, ray, visitor, visit);
 }
 
 #if defined(__x86_64__)
-// All four lanes in one AVX2 register, where the processor has it (fourTests() asks).
+// All four lanes in one AVX2 register, where the processor has it (fourTests() asks). Its
+// members carry no target of their own: always inlined, they take the instructions of the
+// function built for AVX2 that they are inlined into (GCC refuses to inline a function built
+// for AVX2 into one that is not, such as walkWith before it is inlined in turn).
 struct Avx2Test {
-    __attribute__((target("avx2"))) unsigned operator()(const Vec3& o, const Vec3& d, double t,
-                                                        const GroupTree::Four& f,
-                                                        bool oneVelocity, double sLo, double sHi,
-                                                        double entry[4]) const {
-        return oneVelocity ? rangeOfLanesOneVelocity<4>(o, d, t, f, 0, sLo, sHi, entry)
-                           : rangeOfLanes<4>(o, d, t, f, 0, sLo, sHi, entry);
+    RayLanes<4> ray;
+    __attribute__((always_inline)) Avx2Test(const Vec3& o, const Vec3& d, double t)
+        : ray(o, d, t) {}
+    __attribute__((always_inline)) unsigned operator()(
+        const GroupTree::Four& f, bool oneVelocity, double sLo, double sHi,
+        double entry[4]) const {
+        return oneVelocity ? rangeOfLanesOneVelocity<4>(ray, f, 0, sLo, sHi, entry)
+                           : rangeOfLanes<4>(ray, f, 0, sLo, sHi, entry);
     }
 };
 
 __attribute__((target("avx2"))) unsigned fourAvx2(const Vec3& o, const Vec3& d, double t,
                                                   const GroupTree::Four& f, bool oneVelocity,
                                                   double sLo, double sHi, double entry[4]) {
-    return Avx2Test{}(o, d, t, f, oneVelocity, sLo, sHi, entry);
+    return Avx2Test(o, d, t)(f, oneVelocity, sLo, sHi, entry);
 }
 
-__attribute__((target("avx2"), flatten)) void walkAvx2(const GroupTree& tree,
-                                                       const GroupTree::Ray& ray,
-                                                       bool (*visitor)(void*, int, double),
-                                                       void* visit) {
-    walkWith(tree, ray, visitor, visit, Avx2Test{});
+__attribute__((target("avx2"))) void walkAvx2(const GroupTree& tree, const GroupTree::Ray& ray,
+                                              bool (*visitor)(void*, int, double), void* visit) {
+    walkWith<Avx2Test>(tree, ray, visitor, visit);
 }
 #endif
 

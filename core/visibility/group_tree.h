@@ -99,7 +99,7 @@ private:
     Walk walk_ = nullptr;
     template <class Test>
     friend void walkWith(const GroupTree& tree, const Ray& ray, bool (*visitor)(void*, int, double),
-                         void* visit, Test test);
+                         void* visit);
 };
 
 template <class Visit>
