@@ -17,6 +17,9 @@ namespace terrell::cli {
 std::vector<WorldRay> primaryRays(const Camera& camera, int width, int height, int spp, uint64_t seed);
 std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldRay>& primary);
 void printRaysHeader(int repeat);
+// Bare rtcIntersect8 in packets of eight consecutive rays against bare rtcIntersect1 (the
+// table's "bare" and "query" columns are single rays and packets here).
+nlohmann::json benchPackets(const Model& model, const std::vector<WorldRay>& rays, int repeat);
 // Bare rtcIntersect1 on every group's BVH against the model's visibility query, same rays.
 nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
                          int repeat);

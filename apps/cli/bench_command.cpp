@@ -278,6 +278,7 @@ int benchCommand(const std::vector<std::string>& argv) {
                             "scene at rest, spawned by the visibility strategy (not recorded from the "
                             "path tracer)"}};
     rays["primary_at_rest"] = benchRays("primary rays, at rest", stillExact, primary, repeat);
+    rays["primary_packets_at_rest"] = benchPackets(stillExact, primary, repeat);
     rays["secondary_at_rest"] = benchRays("secondary rays (diffuse), at rest", stillExact, secondary, repeat);
     if (moving.hasMotion())
         rays["primary_moving"] = benchRays("primary rays, moving", movingExact, primary, repeat);

@@ -76,6 +76,48 @@ size_t bareTrace(const Model& model, const std::vector<WorldRay>& rays) {
         std::plus<size_t>());
 }
 
+// The same rays as bareTrace, eight at a time in the order given (consecutive samples of
+// neighbouring pixels for the primary rays), in one rtcIntersect8 per group and packet, with the
+// context marked coherent: what packets of camera rays would buy the render.
+size_t bareTracePackets(const Model& model, const std::vector<WorldRay>& rays) {
+    const size_t packets = (rays.size() + 7) / 8;
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, packets, 128), size_t(0),
+        [&](const tbb::blocked_range<size_t>& r, size_t hits) {
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+            for (size_t p = r.begin(); p != r.end(); ++p)
+                for (const GroupBvh& g : model.visibility->bvhs()) {
+                    alignas(32) int valid[8];
+                    alignas(32) RTCRayHit8 rh;
+                    for (int k = 0; k < 8; ++k) {
+                        const size_t i = 8 * p + k;
+                        valid[k] = i < rays.size() ? -1 : 0;
+                        const RTCRayHit one = embreeRay(rays[i < rays.size() ? i : 8 * p]);
+                        rh.ray.org_x[k] = one.ray.org_x;
+                        rh.ray.org_y[k] = one.ray.org_y;
+                        rh.ray.org_z[k] = one.ray.org_z;
+                        rh.ray.dir_x[k] = one.ray.dir_x;
+                        rh.ray.dir_y[k] = one.ray.dir_y;
+                        rh.ray.dir_z[k] = one.ray.dir_z;
+                        rh.ray.tnear[k] = one.ray.tnear;
+                        rh.ray.tfar[k] = one.ray.tfar;
+                        rh.ray.mask[k] = one.ray.mask;
+                        rh.ray.flags[k] = one.ray.flags;
+                        rh.ray.time[k] = one.ray.time;
+                        rh.ray.id[k] = unsigned(k);
+                        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                    }
+                    rtcIntersect8(valid, g.rtc(), &ctx, &rh);
+                    for (int k = 0; k < 8; ++k)
+                        hits += valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+                }
+            return hits;
+        },
+        std::plus<size_t>());
+}
+
 size_t queryTrace(const Model& model, const std::vector<WorldRay>& rays) {
     const VisibilityStrategy& query = *model.visibility;
     return tbb::parallel_reduce(
@@ -151,6 +193,27 @@ nlohmann::json benchRays(const std::string& what, const Model& model, const std:
             {"bare_mqueries_per_s", queries / tBare / 1e6},
             {"query_mqueries_per_s", queries / tQuery / 1e6},
             {"query_vs_bare_time", tQuery / tBare}};
+}
+
+nlohmann::json benchPackets(const Model& model, const std::vector<WorldRay>& rays, int repeat) {
+    Interleaved runs;
+    size_t singleHits = 0, packetHits = 0;
+    const int single = runs.add([&] { singleHits = bareTrace(model, rays); });
+    const int packet = runs.add([&] { packetHits = bareTracePackets(model, rays); });
+    runs.run(repeat);
+    const double queries = double(rays.size()) * double(model.visibility->bvhs().size());
+    const double tSingle = runs.median(single), tPacket = runs.median(packet);
+    std::printf("  %-34s %10zu %9.4f %9.4f %9.2f %9.2f %7.2f\n", "primary, at rest: 8-ray packets",
+                rays.size(), tSingle, tPacket, queries / tSingle / 1e6, queries / tPacket / 1e6,
+                tPacket / tSingle);
+    return {{"rays", rays.size()},
+            {"single_hits", singleHits},
+            {"packet_hits", packetHits},
+            {"single_seconds", tSingle},
+            {"packet_seconds", tPacket},
+            {"single_mqueries_per_s", queries / tSingle / 1e6},
+            {"packet_mqueries_per_s", queries / tPacket / 1e6},
+            {"packet_vs_single_time", tPacket / tSingle}};
 }
 
 void printRaysHeader(int repeat) {
