@@ -23,12 +23,19 @@ need = {
                 "before_first_sample_seconds", "exr_write_seconds"],
     "threads": ["render_loop_seconds", "render_loop_speedup", "process_seconds", "process_speedup"],
     "memory": ["triangles", "peak_rss_growth_bytes_per_triangle", "embree_bytes_per_triangle"],
-    "rays": ["primary_at_rest", "secondary_at_rest", "primary_moving", "secondary_rays_source"],
+    "rays": ["primary_at_rest", "primary_packets_at_rest", "secondary_at_rest", "primary_moving",
+             "secondary_rays_source"],
 }
 missing = [f"{s}.{k}" if s else k for s, keys in need.items() for k in keys if k not in (j[s] if s else j)]
 for name in ("primary_at_rest", "secondary_at_rest", "primary_moving"):
     missing += [f"rays.{name}.{k}" for k in ("rays", "bare_seconds", "query_seconds", "query_vs_bare_time")
                 if k not in j["rays"].get(name, {})]
+packets = j["rays"].get("primary_packets_at_rest", {})
+missing += [f"rays.primary_packets_at_rest.{k}" for k in ("single_seconds", "packet_seconds",
+            "packet_vs_single_time") if k not in packets]
+# The same rays, eight at a time: the same hits.
+if packets.get("packet_hits", -1) != packets.get("single_hits", -2) or packets.get("single_hits", 0) <= 0:
+    missing.append("rays.primary_packets_at_rest: packets and single rays hit the same")
 if j["rays"]["secondary_at_rest"].get("rays", 0) <= 0: missing.append("secondary rays: none generated")
 if len(j["paths"]) != 3: missing.append("paths: 3 rows")
 if not j["swarm"]["rows"] or j["swarm"]["rows"][0]["k"] != 1: missing.append("swarm.rows[k=1]")
