@@ -1,9 +1,14 @@
 // Runtime lookup of the rgb2spec coefficient table (layout in rgb2spec.h).
 #include "spectral/rgb2spec.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <vector>
 
@@ -13,10 +18,13 @@
 namespace terrell {
 namespace {
 
+// The table is mapped, not read: reading copied its 9.4 MB into freshly zeroed memory, about
+// 60 ms of the 0.14 s a tiny render took (BENCHMARKS.md 2), where a mapping shares the page
+// cache.
 struct Rgb2SpecTable {
     int res = 0;
-    std::vector<float> z;       // res
-    std::vector<float> coeffs;  // 3 * res³ * 3
+    std::vector<float> z;             // res
+    const float* coeffs = nullptr;    // 3 * res³ * 3, in the mapping, kept for the process
 };
 
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
@@ -27,33 +35,53 @@ struct Rgb2SpecTable {
 
 Rgb2SpecTable load() {
     const std::string path = rgb2specTablePath();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, "is missing");
-    char magic[8];
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail(path, "is missing");
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+        ::close(fd);
+        fail(path, "cannot be read");
+    }
+    const std::size_t size = std::size_t(st.st_size);
+    // MAP_POPULATE maps every page now, from the page cache, rather than one fault at a time
+    // in the coefficient check below.
+    void* map = size >= 16 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0)
+                           : MAP_FAILED;
+    ::close(fd);
+    if (map == MAP_FAILED) fail(path, size < 16 ? "is corrupt (truncated)" : "cannot be mapped");
+    const char* bytes = static_cast<const char*>(map);
+    // Unmapped on every failure below; on success the mapping lives as long as the process.
+    struct Unmap {
+        void* map;
+        std::size_t size;
+        ~Unmap() {
+            if (map) ::munmap(map, size);
+        }
+    } unmap{map, size};
     std::uint32_t version = 0, res = 0;
-    in.read(magic, 8);
-    in.read(reinterpret_cast<char*>(&version), 4);
-    in.read(reinterpret_cast<char*>(&res), 4);
-    if (!in || std::memcmp(magic, kRgb2SpecMagic, 8) != 0) fail(path, "is corrupt (bad magic)");
+    std::memcpy(&version, bytes + 8, 4);
+    std::memcpy(&res, bytes + 12, 4);
+    if (std::memcmp(bytes, kRgb2SpecMagic, 8) != 0) fail(path, "is corrupt (bad magic)");
     if (version != kRgb2SpecVersion)
         fail(path, "has version " + std::to_string(version) + ", expected " +
                        std::to_string(kRgb2SpecVersion));
     if (res < 2 || res > 1024) fail(path, "is corrupt (resolution " + std::to_string(res) + ")");
+    const std::size_t count = std::size_t(9) * res * res * res;
+    const std::size_t expected = 16 + sizeof(float) * (res + count);
+    if (size < expected) fail(path, "is corrupt (truncated)");
+    if (size > expected) fail(path, "is corrupt (trailing bytes)");
     Rgb2SpecTable t;
     t.res = int(res);
     t.z.resize(res);
-    t.coeffs.resize(std::size_t(9) * res * res * res);
-    in.read(reinterpret_cast<char*>(t.z.data()), std::streamsize(t.z.size() * sizeof(float)));
-    in.read(reinterpret_cast<char*>(t.coeffs.data()),
-            std::streamsize(t.coeffs.size() * sizeof(float)));
-    if (!in) fail(path, "is corrupt (truncated)");
-    in.peek();
-    if (!in.eof()) fail(path, "is corrupt (trailing bytes)");
+    std::memcpy(t.z.data(), bytes + 16, sizeof(float) * res);
+    // 16 + 4 res bytes in: float-aligned, as the mapping starts on a page.
+    t.coeffs = reinterpret_cast<const float*>(bytes + 16 + sizeof(float) * res);
     if (t.z.front() != 0.0f || t.z.back() != 1.0f) fail(path, "is corrupt (z grid)");
     for (std::size_t k = 1; k < t.z.size(); ++k)
         if (!(t.z[k] > t.z[k - 1])) fail(path, "is corrupt (z grid not ascending)");
-    for (float c : t.coeffs)
-        if (!std::isfinite(c)) fail(path, "is corrupt (non-finite coefficient)");
+    for (std::size_t k = 0; k < count; ++k)
+        if (!std::isfinite(t.coeffs[k])) fail(path, "is corrupt (non-finite coefficient)");
+    unmap.map = nullptr;  // kept
     return t;
 }
 

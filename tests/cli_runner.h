@@ -33,12 +33,20 @@ inline std::string describe(const std::vector<std::string>& args) {
 
 // fork/exec with stdout and stderr captured, in TERRELL_TEST_OUT/cli, without $OCIO (so the shipped config is
 // the default); killed after timeoutSeconds.
-// With interruptAfterMs >= 0, `interruptSignal` is sent that long after the start.
+// With interruptAfterMs >= 0, `interruptSignal` is sent that long after the start. `setEnv`
+// ("NAME=value" each) replaces or adds variables.
 inline RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
-                        int interruptAfterMs = -1, int interruptSignal = SIGINT) {
+                        int interruptAfterMs = -1, int interruptSignal = SIGINT,
+                        const std::vector<std::string>& setEnv = {}) {
     std::vector<std::string> env;
+    auto replaced = [&](const char* e) {
+        for (const auto& s : setEnv)
+            if (std::strncmp(e, s.c_str(), s.find('=') + 1) == 0) return true;
+        return false;
+    };
     for (char** e = environ; *e; ++e)
-        if (std::strncmp(*e, "OCIO=", 5) != 0) env.emplace_back(*e);
+        if (std::strncmp(*e, "OCIO=", 5) != 0 && !replaced(*e)) env.emplace_back(*e);
+    env.insert(env.end(), setEnv.begin(), setEnv.end());
     const std::string cli = TERRELL_CLI, workDir = std::string(TERRELL_TEST_OUT) + "/cli";
     std::filesystem::create_directories(workDir);
     std::vector<char*> argv{const_cast<char*>(cli.c_str())}, envp;

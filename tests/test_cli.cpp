@@ -17,6 +17,7 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,70 @@ class CliBadSceneFile : public ::testing::TestWithParam<BadInvocation> {};
 TEST_P(CliBadSceneFile, ExitsOneWithOneLineNamingTheFile) { checkBadInvocation(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(Cli, CliBadSceneFile, ::testing::ValuesIn(badSceneFiles()),
                          [](const auto& info) { return safeName(info.param.name); });
+
+// The RGB-to-spectrum table (spectral/rgb2spec.h) as TERRELL_GENERATED_DIR finds it: a table of
+// broken files, each refused with one line naming the file and what is wrong with it, and the
+// smallest valid table (res = 2), which renders.
+TEST(CliBadTable, EachBrokenRgb2SpecTableIsRefusedNamingTheFile) {
+    struct Table {
+        std::string name, fault;  // fault empty: the table is valid
+        std::string bytes;
+    };
+    auto put = [](std::string& b, const void* p, size_t n) { b.append(static_cast<const char*>(p), n); };
+    auto table = [&](const char* magic, uint32_t version, uint32_t res, float z0, float coeff) {
+        std::string b(magic, 8);
+        put(b, &version, 4);
+        put(b, &res, 4);
+        for (uint32_t k = 0; k < res; ++k) {
+            const float z = k == 0 ? z0 : float(k) / float(res - 1);
+            put(b, &z, 4);
+        }
+        for (size_t k = 0; k < size_t(9) * res * res * res; ++k) {
+            const float c = k == 5 ? coeff : 0.0f;
+            put(b, &c, 4);
+        }
+        return b;
+    };
+    const std::string good = table("TRLR2SPC", 1, 2, 0.0f, 0.0f);
+    const std::vector<Table> tables = {
+        {"valid", "", good},
+        {"missing", "is missing", ""},
+        {"eight_bytes", "truncated", good.substr(0, 8)},
+        {"bad_magic", "bad magic", table("TRLR2SPX", 1, 2, 0.0f, 0.0f)},
+        {"version_2", "has version 2", table("TRLR2SPC", 2, 2, 0.0f, 0.0f)},
+        {"resolution_1", "resolution 1", table("TRLR2SPC", 1, 1, 0.0f, 0.0f)},
+        {"cut_short", "truncated", good.substr(0, good.size() - 4)},
+        {"trailing", "trailing bytes", good + "xxxx"},
+        {"z_grid", "z grid", table("TRLR2SPC", 1, 2, 0.5f, 0.0f)},
+        {"not_finite", "non-finite", table("TRLR2SPC", 1, 2, 0.0f, std::nanf(""))},
+    };
+    for (const Table& t : tables) {
+        SCOPED_TRACE(t.name);
+        const std::string dir = outFile("rgb2spec_" + t.name);
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const std::string file = dir + "/rgb2spec_srgb.bin";
+        if (t.name != "missing") writeAtomically(file, t.bytes.data(), t.bytes.size());
+        const std::string exr = outFile("rgb2spec_" + t.name + ".exr");
+        fs::remove(exr);
+        std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr};
+        args.insert(args.end(), kTiny.begin(), kTiny.end());
+        RunResult r = runCli(args, 30, -1, SIGINT, {"TERRELL_GENERATED_DIR=" + dir});
+        SCOPED_TRACE(describe(args) + "\nstderr: " + r.err);
+        ASSERT_FALSE(r.timedOut);
+        if (t.fault.empty()) {
+            EXPECT_EQ(r.exitCode, 0);
+            EXPECT_TRUE(fs::exists(exr));
+            continue;
+        }
+        EXPECT_EQ(r.exitCode, 1);
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr is not one line";
+        EXPECT_EQ(r.err.rfind("terrell: error: ", 0), 0u);
+        EXPECT_NE(r.err.find(file), std::string::npos) << "the message does not name the file";
+        EXPECT_NE(r.err.find(t.fault), std::string::npos) << "expected \"" << t.fault << "\"";
+        EXPECT_FALSE(fs::exists(exr));
+    }
+}
 
 // ---------------------------------------------------------------------------------------
 // Good invocations
