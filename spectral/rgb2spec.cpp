@@ -79,8 +79,15 @@ Rgb2SpecTable load() {
     if (t.z.front() != 0.0f || t.z.back() != 1.0f) fail(path, "is corrupt (z grid)");
     for (std::size_t k = 1; k < t.z.size(); ++k)
         if (!(t.z[k] > t.z[k - 1])) fail(path, "is corrupt (z grid not ascending)");
-    for (std::size_t k = 0; k < count; ++k)
-        if (!std::isfinite(t.coeffs[k])) fail(path, "is corrupt (non-finite coefficient)");
+    // Without an early exit, on the bits (a float is not finite when its exponent is all ones),
+    // so that the compiler vectorises the loop over the table's 2.4 million floats.
+    std::uint32_t notFinite = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+        std::uint32_t bits;
+        std::memcpy(&bits, t.coeffs + k, 4);
+        notFinite |= (bits & 0x7f800000u) == 0x7f800000u;
+    }
+    if (notFinite) fail(path, "is corrupt (non-finite coefficient)");
     unmap.map = nullptr;  // kept
     return t;
 }
