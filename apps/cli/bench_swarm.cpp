@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "apps/cli/bench.h"
 #include "apps/cli/bench_timing.h"
@@ -79,46 +80,61 @@ SceneDesc swarm(int k, bool moving) {
 
 nlohmann::json benchSwarm(int repeat, int maxBodies) {
     std::printf("many velocity groups: k spheres of 1056 triangles, each its own group, 160 x 160, "
-                "8 spp, max depth 3, median of %d, interleaved\n\n", repeat);
-    std::printf("  %6s %10s %12s %14s %16s\n", "k", "seconds", "M samples/s", "time vs k = 1",
-                "time vs at rest");
+                "8 spp, max depth 3, median of %d, every k and both kinds interleaved\n\n", repeat);
     CameraDesc cam;
     cam.name = "swarm";
     cam.yfov = 0.75;
-    double first = 0;
-    nlohmann::json rows = nlohmann::json::array();
+    const Camera camera(cam, 160, 160, 0.0);
+    RenderSettings s;
+    s.spp = 8;
+    s.integrator.maxDepth = 3;
+    // Every k's scenes are built first and all renders run in one interleaved set, so that the
+    // ratio to k = 1 compares renders made in the same round, as the ratio to the bodies at
+    // rest does.
+    struct Swarm {
+        int k;
+        std::unique_ptr<Scene> moving, still;
+        std::unique_ptr<Model> movingModel, stillModel;
+        RenderStats stats;
+        int inMotion = 0, atRest = 0;
+    };
+    std::vector<Swarm> swarms;
     for (int k = 1; k <= maxBodies; k *= 4) {
-        Scene moving(swarm(k, true)), still(swarm(k, false));
-        Camera camera(cam, 160, 160, 0.0);
-        Model movingModel(moving, ModelSettings{}, viewOf(camera));
-        Model stillModel(still, ModelSettings{}, viewOf(camera));
-        RenderSettings s;
-        s.spp = 8;
-        s.integrator.maxDepth = 3;
-        RenderStats st;
-        Interleaved runs;
-        const int inMotion = runs.addTimed([&] {
+        Swarm w{k, std::make_unique<Scene>(swarm(k, true)), std::make_unique<Scene>(swarm(k, false)),
+                nullptr, nullptr, {}};
+        w.movingModel = std::make_unique<Model>(*w.moving, ModelSettings{}, viewOf(camera));
+        w.stillModel = std::make_unique<Model>(*w.still, ModelSettings{}, viewOf(camera));
+        swarms.push_back(std::move(w));
+    }
+    Interleaved runs;
+    for (Swarm& w : swarms) {
+        w.inMotion = runs.addTimed([&] {
             Film film(160, 160, AovSet{});
-            st = render(moving, movingModel, camera, s, film);
-            return st.seconds;
+            w.stats = render(*w.moving, *w.movingModel, camera, s, film);
+            return w.stats.seconds;
         });
-        const int atRest = runs.addTimed([&] {
+        w.atRest = runs.addTimed([&] {
             Film film(160, 160, AovSet{});
-            return render(still, stillModel, camera, s, film).seconds;
+            return render(*w.still, *w.stillModel, camera, s, film).seconds;
         });
-        runs.run(repeat);
-        const double t = runs.median(inMotion), tStill = runs.median(atRest);
-        if (first == 0) first = t;
-        std::printf("  %6d %10.4f %12.3f %14.2f %16.2f\n", k, t, st.cameraSamples / t / 1e6, t / first,
-                    t / tStill);
-        std::fflush(stdout);
-        rows.push_back({{"k", k},
-                        {"triangles", moving.triangleCount()},
+    }
+    runs.run(repeat);
+    std::printf("  %6s %10s %12s %14s %16s\n", "k", "seconds", "M samples/s", "time vs k = 1",
+                "time vs at rest");
+    nlohmann::json rows = nlohmann::json::array();
+    for (const Swarm& w : swarms) {
+        const double t = runs.median(w.inMotion), tStill = runs.median(w.atRest);
+        const double vsFirst = runs.medianRatio(w.inMotion, swarms[0].inMotion);
+        const double vsRest = runs.medianRatio(w.inMotion, w.atRest);
+        const double rate = w.stats.cameraSamples / t / 1e6;
+        std::printf("  %6d %10.4f %12.3f %14.2f %16.2f\n", w.k, t, rate, vsFirst, vsRest);
+        rows.push_back({{"k", w.k},
+                        {"triangles", w.moving->triangleCount()},
                         {"seconds", t},
                         {"at_rest_seconds", tStill},
-                        {"m_samples_per_s", st.cameraSamples / t / 1e6},
-                        {"vs_k1", t / first},
-                        {"vs_at_rest", t / tStill}});
+                        {"m_samples_per_s", rate},
+                        {"vs_k1", vsFirst},
+                        {"vs_at_rest", vsRest}});
     }
     std::printf("\n");
     return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles_per_body", 1056}, {"rows", rows}};

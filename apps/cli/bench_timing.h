@@ -43,6 +43,15 @@ public:
             for (size_t k = 0; k < kinds_.size(); ++k) seconds_[k].push_back(kinds_[k]());
     }
     double median(int kind) const { return cli::median(seconds_[kind]); }
+    // The median over rounds of kind a's time over kind b's in the same round: a ratio of runs
+    // made moments apart, which a load that changes between rounds moves less than the ratio
+    // of the two medians.
+    double medianRatio(int a, int b) const {
+        std::vector<double> r;
+        for (size_t i = 0; i < seconds_[a].size() && i < seconds_[b].size(); ++i)
+            r.push_back(seconds_[a][i] / seconds_[b][i]);
+        return cli::median(r);
+    }
 
 private:
     std::vector<std::function<double()>> kinds_;
