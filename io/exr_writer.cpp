@@ -13,8 +13,10 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <half.h>
 #include <png.h>
+#include <tbb/global_control.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -218,7 +220,14 @@ void writeExr(const std::string& path, const ExrImage& image) {
         }
 
         {
-            Imf::OutputFile file(tmp.c_str(), header);
+            // The ZIP blocks are compressed on OpenEXR's own threads, idle while the render
+            // runs, as many as the render may use. Each block is compressed alone whatever the
+            // count, so the file's bytes do not depend on it.
+            const int threads = int(tbb::global_control::active_value(
+                tbb::global_control::max_allowed_parallelism));
+            const int helpers = threads > 1 ? threads : 0;  // 0: in this thread
+            if (Imf::globalThreadCount() != helpers) Imf::setGlobalThreadCount(helpers);
+            Imf::OutputFile file(tmp.c_str(), header, helpers);
             file.setFrameBuffer(fb);
             file.writePixels(image.height);
         }  // closed (and flushed) here
