@@ -7,8 +7,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <limits>
 #include <vector>
 
@@ -18,14 +22,29 @@
 namespace terrell {
 namespace {
 
-// The table is mapped, not read: reading copied its 9.4 MB into freshly zeroed memory, about
-// 60 ms of the 0.14 s a tiny render took (BENCHMARKS.md 2), where a mapping shares the page
-// cache.
+// Reading the table's 9.4 MB into a std::vector took about 60 ms of the 0.14 s a tiny render
+// took (BENCHMARKS.md 3), nearly all of it 2,300 page faults, one per 4 KB page of new memory:
+// reading into memory not zeroed first saved almost nothing, pages of 2 MB (below) the 60 ms.
+// Mapping the file would do as well, but a process holding the mapping dies of SIGBUS when the
+// file is truncated under it (a `cp` over the table).
 struct Rgb2SpecTable {
     int res = 0;
     std::vector<float> z;             // res
-    const float* coeffs = nullptr;    // 3 * res³ * 3, in the mapping, kept for the process
+    std::unique_ptr<float[], void (*)(float*)> coeffs{nullptr, [](float* p) { std::free(p); }};
 };
+
+// Room for n floats, not zeroed, in pages of 2 MB where the kernel gives them (transparent huge
+// pages on request, Debian's default): a few page faults for the table instead of 2,300.
+float* tableMemory(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
+    const std::size_t bytes = (n * sizeof(float) + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, bytes);
+    if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    ::madvise(p, bytes, MADV_HUGEPAGE);  // advice: without it, ordinary pages
+#endif
+    return static_cast<float*>(p);
+}
 
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
     throw InputError("rgb2spec table '" + path + "' " + why +
@@ -33,35 +52,39 @@ struct Rgb2SpecTable {
                      "rgb2spec_table) or set TERRELL_GENERATED_DIR");
 }
 
+// Reads `size` bytes at `offset`; false if the file ends first.
+bool readAt(int fd, void* to, std::size_t size, off_t offset) {
+    char* p = static_cast<char*>(to);
+    while (size > 0) {
+        const ssize_t n = ::pread(fd, p, size, offset);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        p += n;
+        size -= std::size_t(n);
+        offset += n;
+    }
+    return true;
+}
+
 Rgb2SpecTable load() {
     const std::string path = rgb2specTablePath();
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: a FIFO at the path is refused below instead of waiting for a writer.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) fail(path, "is missing");
+    struct Close {
+        int fd;
+        ~Close() { ::close(fd); }
+    } closer{fd};
     struct stat st {};
-    if (::fstat(fd, &st) != 0) {
-        ::close(fd);
-        fail(path, "cannot be read");
-    }
+    if (::fstat(fd, &st) != 0) fail(path, "cannot be read");
+    if (!S_ISREG(st.st_mode)) fail(path, "is not a regular file");
     const std::size_t size = std::size_t(st.st_size);
-    // MAP_POPULATE maps every page now, from the page cache, rather than one fault at a time
-    // in the coefficient check below.
-    void* map = size >= 16 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0)
-                           : MAP_FAILED;
-    ::close(fd);
-    if (map == MAP_FAILED) fail(path, size < 16 ? "is corrupt (truncated)" : "cannot be mapped");
-    const char* bytes = static_cast<const char*>(map);
-    // Unmapped on every failure below; on success the mapping lives as long as the process.
-    struct Unmap {
-        void* map;
-        std::size_t size;
-        ~Unmap() {
-            if (map) ::munmap(map, size);
-        }
-    } unmap{map, size};
+    char header[16];
+    if (!readAt(fd, header, 16, 0)) fail(path, "is corrupt (truncated)");
     std::uint32_t version = 0, res = 0;
-    std::memcpy(&version, bytes + 8, 4);
-    std::memcpy(&res, bytes + 12, 4);
-    if (std::memcmp(bytes, kRgb2SpecMagic, 8) != 0) fail(path, "is corrupt (bad magic)");
+    std::memcpy(&version, header + 8, 4);
+    std::memcpy(&res, header + 12, 4);
+    if (std::memcmp(header, kRgb2SpecMagic, 8) != 0) fail(path, "is corrupt (bad magic)");
     if (version != kRgb2SpecVersion)
         fail(path, "has version " + std::to_string(version) + ", expected " +
                        std::to_string(kRgb2SpecVersion));
@@ -73,9 +96,10 @@ Rgb2SpecTable load() {
     Rgb2SpecTable t;
     t.res = int(res);
     t.z.resize(res);
-    std::memcpy(t.z.data(), bytes + 16, sizeof(float) * res);
-    // 16 + 4 res bytes in: float-aligned, as the mapping starts on a page.
-    t.coeffs = reinterpret_cast<const float*>(bytes + 16 + sizeof(float) * res);
+    t.coeffs.reset(tableMemory(count));  // every float is read into it
+    if (!readAt(fd, t.z.data(), sizeof(float) * res, 16) ||
+        !readAt(fd, t.coeffs.get(), sizeof(float) * count, off_t(16 + sizeof(float) * res)))
+        fail(path, "is corrupt (truncated)");  // it shrank since fstat
     if (t.z.front() != 0.0f || t.z.back() != 1.0f) fail(path, "is corrupt (z grid)");
     for (std::size_t k = 1; k < t.z.size(); ++k)
         if (!(t.z[k] > t.z[k - 1])) fail(path, "is corrupt (z grid not ascending)");
@@ -84,11 +108,10 @@ Rgb2SpecTable load() {
     std::uint32_t notFinite = 0;
     for (std::size_t k = 0; k < count; ++k) {
         std::uint32_t bits;
-        std::memcpy(&bits, t.coeffs + k, 4);
+        std::memcpy(&bits, &t.coeffs[k], 4);
         notFinite |= (bits & 0x7f800000u) == 0x7f800000u;
     }
     if (notFinite) fail(path, "is corrupt (non-finite coefficient)");
-    unmap.map = nullptr;  // kept
     return t;
 }
 

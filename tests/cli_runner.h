@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -38,6 +39,7 @@ inline std::string describe(const std::vector<std::string>& args) {
 inline RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
                         int interruptAfterMs = -1, int interruptSignal = SIGINT,
                         const std::vector<std::string>& setEnv = {}) {
+    for (const auto& s : setEnv) assert(s.find('=') != std::string::npos && "setEnv: NAME=value");
     std::vector<std::string> env;
     auto replaced = [&](const char* e) {
         for (const auto& s : setEnv)

@@ -11,6 +11,7 @@
 #include <ImfIntAttribute.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -211,32 +213,37 @@ TEST(CliBadTable, EachBrokenRgb2SpecTableIsRefusedNamingTheFile) {
         std::string bytes;
     };
     auto put = [](std::string& b, const void* p, size_t n) { b.append(static_cast<const char*>(p), n); };
-    auto table = [&](const char* magic, uint32_t version, uint32_t res, float z0, float coeff) {
+    // A table of resolution z.size() whose coefficient 5 is `coeff`, the others 0.
+    auto table = [&](const char* magic, uint32_t version, std::vector<float> z, float coeff,
+                     uint32_t res = 0) {
+        res = res ? res : uint32_t(z.size());
         std::string b(magic, 8);
         put(b, &version, 4);
         put(b, &res, 4);
-        for (uint32_t k = 0; k < res; ++k) {
-            const float z = k == 0 ? z0 : float(k) / float(res - 1);
-            put(b, &z, 4);
-        }
+        for (float v : z) put(b, &v, 4);
         for (size_t k = 0; k < size_t(9) * res * res * res; ++k) {
             const float c = k == 5 ? coeff : 0.0f;
             put(b, &c, 4);
         }
         return b;
     };
-    const std::string good = table("TRLR2SPC", 1, 2, 0.0f, 0.0f);
+    const std::string good = table("TRLR2SPC", 1, {0, 1}, 0);
+    const float inf = std::numeric_limits<float>::infinity();
     const std::vector<Table> tables = {
         {"valid", "", good},
         {"missing", "is missing", ""},
+        {"a_directory", "is not a regular file", ""},
+        {"a_fifo", "is not a regular file", ""},
         {"eight_bytes", "truncated", good.substr(0, 8)},
-        {"bad_magic", "bad magic", table("TRLR2SPX", 1, 2, 0.0f, 0.0f)},
-        {"version_2", "has version 2", table("TRLR2SPC", 2, 2, 0.0f, 0.0f)},
-        {"resolution_1", "resolution 1", table("TRLR2SPC", 1, 1, 0.0f, 0.0f)},
+        {"bad_magic", "bad magic", table("TRLR2SPX", 1, {0, 1}, 0)},
+        {"version_2", "has version 2", table("TRLR2SPC", 2, {0, 1}, 0)},
+        {"resolution_1", "resolution 1", table("TRLR2SPC", 1, {0}, 0)},
         {"cut_short", "truncated", good.substr(0, good.size() - 4)},
         {"trailing", "trailing bytes", good + "xxxx"},
-        {"z_grid", "z grid", table("TRLR2SPC", 1, 2, 0.5f, 0.0f)},
-        {"not_finite", "non-finite", table("TRLR2SPC", 1, 2, 0.0f, std::nanf(""))},
+        {"z_grid_ends", "(z grid)", table("TRLR2SPC", 1, {0.5f, 1}, 0)},
+        {"z_grid_not_ascending", "z grid not ascending", table("TRLR2SPC", 1, {0, 1, 1}, 0)},
+        {"a_nan", "non-finite", table("TRLR2SPC", 1, {0, 1}, std::nanf(""))},
+        {"an_infinity", "non-finite", table("TRLR2SPC", 1, {0, 1}, -inf)},
     };
     for (const Table& t : tables) {
         SCOPED_TRACE(t.name);
@@ -244,7 +251,9 @@ TEST(CliBadTable, EachBrokenRgb2SpecTableIsRefusedNamingTheFile) {
         fs::remove_all(dir);
         fs::create_directories(dir);
         const std::string file = dir + "/rgb2spec_srgb.bin";
-        if (t.name != "missing") writeAtomically(file, t.bytes.data(), t.bytes.size());
+        if (t.name == "a_directory") fs::create_directory(file);
+        else if (t.name == "a_fifo") ASSERT_EQ(mkfifo(file.c_str(), 0600), 0);
+        else if (t.name != "missing") writeAtomically(file, t.bytes.data(), t.bytes.size());
         const std::string exr = outFile("rgb2spec_" + t.name + ".exr");
         fs::remove(exr);
         std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr};

@@ -9,7 +9,7 @@ terrell=${1:?usage: $0 TERRELL SOURCE_DIR}
 src=${2:?usage: $0 TERRELL SOURCE_DIR}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$terrell" bench "$src/tests/data/cornell.gltf" --velocity TallBox=0.5,0,0 --width 16 --height 12 --spp 1 \
+"$terrell" bench "$src/tests/data/cornell.gltf" --velocity TallBox=0.5,0,0 --width 15 --height 11 --spp 1 \
   --repeat 1 --swarm-max 1 --embree-tutorial "$src/data/scenes/cornell-embree.gltf" \
   --embree-pathtracer "$tmp/no-such-pathtracer" --json "$tmp/bench.json" >"$tmp/out" 2>&1 \
   || { cat "$tmp/out"; exit 1; }
@@ -33,12 +33,15 @@ for name in ("primary_at_rest", "secondary_at_rest", "primary_moving"):
 packets = j["rays"].get("primary_packets_at_rest", {})
 missing += [f"rays.primary_packets_at_rest.{k}" for k in ("single_seconds", "packet_seconds",
             "packet_vs_single_time") if k not in packets]
-# The same rays, eight at a time: the same hits.
+# The same rays, eight at a time: the same hits (15 x 11 = 165 rays, so the last packet is
+# padded).
 if packets.get("packet_hits", -1) != packets.get("single_hits", -2) or packets.get("single_hits", 0) <= 0:
     missing.append("rays.primary_packets_at_rest: packets and single rays hit the same")
 if j["rays"]["secondary_at_rest"].get("rays", 0) <= 0: missing.append("secondary rays: none generated")
 if len(j["paths"]) != 3: missing.append("paths: 3 rows")
 if not j["swarm"]["rows"] or j["swarm"]["rows"][0]["k"] != 1: missing.append("swarm.rows[k=1]")
+elif j["swarm"]["rows"][0]["triangles"] != j["swarm"]["triangles_per_body"]:
+    missing.append("swarm: one body's triangles as triangles_per_body says")
 if j["embree_tutorial"].get("status") != "not installed": missing.append("embree_tutorial.status")
 if "median" not in j["statistic"]: missing.append("statistic: median")
 if missing: sys.exit("bench.json lacks: " + ", ".join(missing))

@@ -1,7 +1,8 @@
 // terrell bench --swarm: many bodies, each with its own velocity (a swarm, traffic, an asteroid
-// field): k spheres of about 1k triangles in front of the camera, every one a velocity group of
-// its own, rendered at 160 x 160. Reports samples per second (medians) against k = 1 and against the same
-// k bodies at rest (one group, one BVH): the second ratio is what the groups cost.
+// field): k spheres of 960 triangles (the "1k") in front of the camera, every one a
+// velocity group of its own, rendered at 160 x 160. Reports each k's median time and samples per
+// second, and two ratios, each the median over rounds of the ratio within a round: against k = 1,
+// and against the same k bodies at rest (one group, one BVH), which is what the groups cost.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,9 @@
 namespace terrell::cli {
 
 namespace {
+
+constexpr int kSegments = 32;
+constexpr int kTrianglesPerBody = 2 * kSegments * (kSegments / 2 - 1);  // 960
 
 // A UV sphere of 2·seg·(seg/2 − 1) triangles, rest shape at `centre`.
 MeshDesc sphere(const Vec3& centre, double radius, int seg) {
@@ -69,7 +73,7 @@ SceneDesc swarm(int k, bool moving) {
         beta = normalize(beta) * (0.1 + 0.5 * hash(11 * i + 1));
         // Moving, each is placed so that the camera sees it at q; at rest it stands at q.
         Vec3 pivot = moving ? pivotSeenAt(q, beta, Vec3(), 0.0) : q;
-        MeshDesc m = sphere(pivot, 0.35 * spacing, 24);  // 24 x 22 = 1056 triangles
+        MeshDesc m = sphere(pivot, 0.35 * spacing, kSegments);
         m.velocity = moving ? beta : Vec3();
         d.meshes.push_back(std::move(m));
     }
@@ -79,8 +83,9 @@ SceneDesc swarm(int k, bool moving) {
 }  // namespace
 
 nlohmann::json benchSwarm(int repeat, int maxBodies) {
-    std::printf("many velocity groups: k spheres of 1056 triangles, each its own group, 160 x 160, "
-                "8 spp, max depth 3, median of %d, every k and both kinds interleaved\n\n", repeat);
+    std::printf("many velocity groups: k spheres of %d triangles, each its own group, 160 x 160, "
+                "8 spp, max depth 3, median of %d, every k and both kinds interleaved; ratios are "
+                "medians of same-round ratios\n\n", kTrianglesPerBody, repeat);
     CameraDesc cam;
     cam.name = "swarm";
     cam.yfov = 0.75;
@@ -137,7 +142,7 @@ nlohmann::json benchSwarm(int repeat, int maxBodies) {
                         {"vs_at_rest", vsRest}});
     }
     std::printf("\n");
-    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles_per_body", 1056}, {"rows", rows}};
+    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles_per_body", kTrianglesPerBody}, {"rows", rows}};
 }
 
 }  // namespace terrell::cli
