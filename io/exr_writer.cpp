@@ -221,8 +221,8 @@ void writeExr(const std::string& path, const ExrImage& image) {
 
         {
             // The ZIP blocks are compressed on OpenEXR's own threads, idle while the render
-            // runs, as many as the render may use. Each block is compressed alone whatever the
-            // count, so the file's bytes do not depend on it.
+            // runs, as many as the render may use. Each block is compressed alone and written in
+            // order whatever the count, so the file does not depend on it.
             const int threads = int(tbb::global_control::active_value(
                 tbb::global_control::max_allowed_parallelism));
             const int helpers = threads > 1 ? threads : 0;  // 0: in this thread

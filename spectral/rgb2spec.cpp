@@ -11,9 +11,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <new>
-#include <limits>
 #include <vector>
 
 #include "core/data_path.h"

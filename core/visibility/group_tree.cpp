@@ -198,7 +198,8 @@ __attribute__((always_inline)) inline unsigned rangeOfLanesOneVelocity(
 }  // namespace
 
 // The traversal, with the four-lane test inlined (one copy per instruction set below). The
-// test is made for the ray once, so what it needs of the ray is in registers once per walk.
+// test is made for the ray once, so that the ray is broadcast to the lanes once per walk, not
+// once per node.
 template <class Test>
 __attribute__((always_inline)) inline void walkWith(const GroupTree& tree,
                                                     const GroupTree::Ray& ray,
