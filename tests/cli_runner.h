@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cassert>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -39,7 +38,12 @@ inline std::string describe(const std::vector<std::string>& args) {
 inline RunResult runCli(const std::vector<std::string>& args, int timeoutSeconds = 30,
                         int interruptAfterMs = -1, int interruptSignal = SIGINT,
                         const std::vector<std::string>& setEnv = {}) {
-    for (const auto& s : setEnv) assert(s.find('=') != std::string::npos && "setEnv: NAME=value");
+    for (const auto& s : setEnv)
+        if (s.find('=') == std::string::npos) {
+            RunResult bad;
+            bad.err = "runCli: setEnv entry '" + s + "' is not NAME=value";
+            return bad;
+        }
     std::vector<std::string> env;
     auto replaced = [&](const char* e) {
         for (const auto& s : setEnv)

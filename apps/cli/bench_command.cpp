@@ -93,10 +93,10 @@ nlohmann::json benchPaths(const Scene& still, const Model& stillExact, const Sce
         RenderStats stats;
         int run = 0;
     };
-    std::vector<Kind> kinds = {{"at rest, lorentz", &still, &stillExact}};
+    std::vector<Kind> kinds = {{"at rest, lorentz", &still, &stillExact, {}}};
     if (moving.hasMotion()) {
-        kinds.push_back({"moving, lorentz", &moving, &movingExact});
-        kinds.push_back({"moving, sfarti2009 (snapshot)", &moving, snapshot});
+        kinds.push_back({"moving, lorentz", &moving, &movingExact, {}});
+        kinds.push_back({"moving, sfarti2009 (snapshot)", &moving, snapshot, {}});
     }
     Interleaved runs;
     for (Kind& k : kinds)
@@ -151,7 +151,7 @@ nlohmann::json benchSnapshots(const Scene& moving, const Model& movingExact, con
         ModelSettings m = paper;
         m.doppler = DopplerModel::None;
         m.sliceDt = defaultDelta * f;
-        kinds.push_back({std::make_unique<Model>(moving, m, viewOf(camera))});
+        kinds.push_back({std::make_unique<Model>(moving, m, viewOf(camera)), 0, {}});
     }
     for (Kind& k : kinds)
         k.run = runs.addTimed([&] {
