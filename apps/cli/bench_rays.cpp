@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "apps/cli/bench.h"
@@ -173,47 +174,46 @@ std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldR
     return rays;
 }
 
-nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
-                         int repeat) {
+namespace {
+
+// Two ways, `a` and `b`, of tracing the same rays, timed interleaved: a row of the traversal
+// table, and each way's fields under its name (a_hits, a_seconds, ..., b_vs_a_time).
+nlohmann::json compareTraces(const std::string& what, const Model& model,
+                             const std::vector<WorldRay>& rays, int repeat, const std::string& a,
+                             const std::function<size_t()>& traceA, const std::string& b,
+                             const std::function<size_t()>& traceB) {
     Interleaved runs;
-    size_t bareHits = 0, queryHits = 0;
-    const int bare = runs.add([&] { bareHits = bareTrace(model, rays); });
-    const int query = runs.add([&] { queryHits = queryTrace(model, rays); });
+    size_t hitsA = 0, hitsB = 0;
+    const int runA = runs.add([&] { hitsA = traceA(); });
+    const int runB = runs.add([&] { hitsB = traceB(); });
     runs.run(repeat);
     const double queries = double(rays.size()) * double(model.visibility->bvhs().size());
-    const double tBare = runs.median(bare), tQuery = runs.median(query);
-    std::printf("  %-34s %10zu %9.4f %9.4f %9.2f %9.2f %7.2f\n", what.c_str(), rays.size(), tBare, tQuery,
-                queries / tBare / 1e6, queries / tQuery / 1e6, tQuery / tBare);
+    const double tA = runs.median(runA), tB = runs.median(runB);
+    std::printf("  %-34s %10zu %9.4f %9.4f %9.2f %9.2f %7.2f\n", what.c_str(), rays.size(), tA, tB,
+                queries / tA / 1e6, queries / tB / 1e6, tB / tA);
     return {{"rays", rays.size()},
             {"bvh_queries", queries},
-            {"bare_hits", bareHits},
-            {"query_hits", queryHits},
-            {"bare_seconds", tBare},
-            {"query_seconds", tQuery},
-            {"bare_mqueries_per_s", queries / tBare / 1e6},
-            {"query_mqueries_per_s", queries / tQuery / 1e6},
-            {"query_vs_bare_time", tQuery / tBare}};
+            {a + "_hits", hitsA},
+            {b + "_hits", hitsB},
+            {a + "_seconds", tA},
+            {b + "_seconds", tB},
+            {a + "_mqueries_per_s", queries / tA / 1e6},
+            {b + "_mqueries_per_s", queries / tB / 1e6},
+            {b + "_vs_" + a + "_time", tB / tA}};
+}
+
+}  // namespace
+
+nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
+                         int repeat) {
+    return compareTraces(what, model, rays, repeat, "bare", [&] { return bareTrace(model, rays); },
+                         "query", [&] { return queryTrace(model, rays); });
 }
 
 nlohmann::json benchPackets(const Model& model, const std::vector<WorldRay>& rays, int repeat) {
-    Interleaved runs;
-    size_t singleHits = 0, packetHits = 0;
-    const int single = runs.add([&] { singleHits = bareTrace(model, rays); });
-    const int packet = runs.add([&] { packetHits = bareTracePackets(model, rays); });
-    runs.run(repeat);
-    const double queries = double(rays.size()) * double(model.visibility->bvhs().size());
-    const double tSingle = runs.median(single), tPacket = runs.median(packet);
-    std::printf("  %-34s %10zu %9.4f %9.4f %9.2f %9.2f %7.2f\n", "primary, at rest: 8-ray packets",
-                rays.size(), tSingle, tPacket, queries / tSingle / 1e6, queries / tPacket / 1e6,
-                tPacket / tSingle);
-    return {{"rays", rays.size()},
-            {"single_hits", singleHits},
-            {"packet_hits", packetHits},
-            {"single_seconds", tSingle},
-            {"packet_seconds", tPacket},
-            {"single_mqueries_per_s", queries / tSingle / 1e6},
-            {"packet_mqueries_per_s", queries / tPacket / 1e6},
-            {"packet_vs_single_time", tPacket / tSingle}};
+    return compareTraces("primary, at rest: 8-ray packets", model, rays, repeat, "single",
+                         [&] { return bareTrace(model, rays); }, "packet",
+                         [&] { return bareTracePackets(model, rays); });
 }
 
 void printRaysHeader(int repeat) {
