@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/bvh_pool.h"
+#include "core/watertight_triangle.h"
 #include "core/scene.h"
 
 namespace terrell {
@@ -28,8 +29,89 @@ void setRay(RTCRay& r, const Vec3& o, const Vec3& d, double tnear, double tfar) 
 }
 }  // namespace
 
+struct BvhTriangles {
+    RTCBuffer positions = nullptr, indices = nullptr;
+    size_t vertices = 0, count = 0;
+    const float* vertex(uint32_t i) const {
+        return static_cast<const float*>(rtcGetBufferData(positions)) + 3 * size_t(i);
+    }
+    const uint32_t* triangle(unsigned prim) const {
+        return static_cast<const uint32_t*>(rtcGetBufferData(indices)) + 3 * size_t(prim);
+    }
+    ~BvhTriangles() {
+        if (positions) rtcReleaseBuffer(positions);
+        if (indices) rtcReleaseBuffer(indices);
+    }
+};
+
+namespace {
+
+using Triangles = BvhTriangles;
+
+// A triangle's box, grown by a few of its coordinates' ulps: Embree's traversal of boxes around
+// user geometry rounds its slab distances, and a ray that meets a box exactly at its boundary
+// (a triangle in a coordinate plane is a flat box; a ray through a shared vertex meets the
+// boxes of its fan at their corners) would otherwise be culled before the triangle is tested.
+void triangleBounds(const RTCBoundsFunctionArguments* args) {
+    const auto* m = static_cast<const Triangles*>(args->geometryUserPtr);
+    const uint32_t* t = m->triangle(args->primID);
+    const float *a = m->vertex(t[0]), *b = m->vertex(t[1]), *c = m->vertex(t[2]);
+    float lo[3], hi[3], size = 0;
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min({a[k], b[k], c[k]});
+        hi[k] = std::max({a[k], b[k], c[k]});
+        size = std::max({size, std::fabs(lo[k]), std::fabs(hi[k])});
+    }
+    const float pad = size * 0x1p-20f + std::numeric_limits<float>::min();
+    RTCBounds& box = *args->bounds_o;
+    box.lower_x = lo[0] - pad;
+    box.lower_y = lo[1] - pad;
+    box.lower_z = lo[2] - pad;
+    box.upper_x = hi[0] + pad;
+    box.upper_y = hi[1] + pad;
+    box.upper_z = hi[2] + pad;
+}
+
+// Ray i of an Embree ray array of width N against triangle `prim`.
+bool hitTriangle(const Triangles& m, unsigned prim, RTCRayN* ray, unsigned N, unsigned i,
+                 TriangleHit* hit) {
+    const float o[3] = {RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)};
+    const float d[3] = {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)};
+    const uint32_t* t = m.triangle(prim);
+    return intersectWatertight(RayShear(o, d), m.vertex(t[0]), m.vertex(t[1]), m.vertex(t[2]),
+                               RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), hit);
+}
+
+void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
+    const auto& m = *static_cast<const Triangles*>(args->geometryUserPtr);
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* h = RTCRayHitN_HitN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        TriangleHit hit;
+        if (args->valid[i] != -1 || !hitTriangle(m, args->primID, ray, args->N, i, &hit)) continue;
+        RTCRayN_tfar(ray, args->N, i) = hit.t;
+        RTCHitN_u(h, args->N, i) = hit.b1;
+        RTCHitN_v(h, args->N, i) = hit.b2;
+        RTCHitN_primID(h, args->N, i) = args->primID;
+        RTCHitN_geomID(h, args->N, i) = args->geomID;
+        RTCHitN_instID(h, args->N, i, 0) = args->context->instID[0];
+    }
+}
+
+void occludedTriangle(const RTCOccludedFunctionNArguments* args) {
+    const auto& m = *static_cast<const Triangles*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        TriangleHit hit;
+        if (args->valid[i] == -1 && hitTriangle(m, args->primID, args->ray, args->N, i, &hit))
+            RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
+    }
+}
+
+}  // namespace
+
 GroupBvh::GroupBvh(std::shared_ptr<EmbreeDevice> device) : device_(std::move(device)) {
     scene_ = rtcNewScene(device_->handle);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 }
 
@@ -56,40 +138,41 @@ GroupBvh GroupBvh::shared(const std::vector<int>& meshIndices) const {
 
 bool GroupBvh::holds(size_t k, const std::vector<float>& positions,
                      const std::vector<uint32_t>& indices) const {
-    if (k >= meshes_.size() || meshes_[k].vertices * 3 != positions.size() ||
-        meshes_[k].triangles * 3 != indices.size())
-        return false;
-    RTCGeometry geom = rtcGetGeometry(scene_, unsigned(k));
-    const void* v = rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_VERTEX, 0);
-    const void* idx = rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_INDEX, 0);
-    return std::memcmp(v, positions.data(), positions.size() * sizeof(float)) == 0 &&
-           std::memcmp(idx, indices.data(), indices.size() * sizeof(uint32_t)) == 0;
+    if (k >= meshes_.size() || !meshes_[k].triangles) return false;
+    const BvhTriangles& t = *meshes_[k].triangles;
+    if (t.vertices * 3 != positions.size() || t.count * 3 != indices.size()) return false;
+    return std::memcmp(rtcGetBufferData(t.positions), positions.data(), positions.size() * sizeof(float)) == 0 &&
+           std::memcmp(rtcGetBufferData(t.indices), indices.data(), indices.size() * sizeof(uint32_t)) == 0;
 }
 
 void GroupBvh::addMesh(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
                        int meshIndex) {
-    RTCGeometry geom = rtcNewGeometry(device_->handle, RTC_GEOMETRY_TYPE_TRIANGLE);
-    size_t nv = positions.size() / 3, nt = indices.size() / 3;
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), nt));
-    if (!v || !idx) {
-        rtcReleaseGeometry(geom);
+    auto t = std::make_shared<BvhTriangles>();
+    t->vertices = positions.size() / 3;
+    t->count = indices.size() / 3;
+    // Buffers of at least one element: Embree refuses an empty one.
+    t->positions = rtcNewBuffer(device_->handle, std::max<size_t>(1, positions.size()) * sizeof(float));
+    t->indices = rtcNewBuffer(device_->handle, std::max<size_t>(1, indices.size()) * sizeof(uint32_t));
+    if (!t->positions || !t->indices || !rtcGetBufferData(t->positions) || !rtcGetBufferData(t->indices))
         throw std::runtime_error("Embree could not allocate a geometry buffer");
-    }
-    std::memcpy(v, positions.data(), nv * 3 * sizeof(float));
-    std::memcpy(idx, indices.data(), nt * 3 * sizeof(uint32_t));
-    for (size_t k = 0; k < nv; ++k)
+    std::memcpy(rtcGetBufferData(t->positions), positions.data(), positions.size() * sizeof(float));
+    std::memcpy(rtcGetBufferData(t->indices), indices.data(), indices.size() * sizeof(uint32_t));
+    for (size_t k = 0; k < t->vertices; ++k)
         for (int c = 0; c < 3; ++c) {
             lo_[c] = std::min(lo_[c], double(positions[3 * k + c]));
             hi_[c] = std::max(hi_[c], double(positions[3 * k + c]));
         }
+    RTCGeometry geom = rtcNewGeometry(device_->handle, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geom, unsigned(t->count));
+    rtcSetGeometryUserData(geom, const_cast<BvhTriangles*>(t.get()));
+    rtcSetGeometryBoundsFunction(geom, triangleBounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, intersectTriangle);
+    rtcSetGeometryOccludedFunction(geom, occludedTriangle);
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
     if (id >= meshes_.size()) meshes_.resize(id + 1);
-    meshes_[id] = {meshIndex, nv, nt};
+    meshes_[id] = {meshIndex, std::move(t)};
 }
 
 void GroupBvh::commit() { rtcCommitScene(scene_); }

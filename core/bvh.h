@@ -1,6 +1,9 @@
 // One Embree scene holding a velocity group's meshes as one visibility strategy places them
 // (rest shapes, contracted world shapes or authored ones, core/visibility.h). Queries take
-// double-precision rays and a [tnear, tfar) range in the BVH's own frame.
+// double-precision rays and a (tnear, tfar] range in the BVH's own frame. Embree builds and
+// traverses the BVH (robust mode: its box tests never cull a box the ray touches); the
+// triangles are its user geometry, tested by our watertight test, since Embree's own lets
+// rays through the shared edges and vertices of closed meshes (core/watertight_triangle.h).
 #pragma once
 #include <embree3/rtcore.h>
 
@@ -16,6 +19,10 @@ namespace terrell {
 class Scene;
 struct EmbreeDevice;
 struct RestMesh;
+// A mesh's triangles as a BVH holds them, in buffers Embree allocates (so that its memory
+// monitor counts them) and the watertight test reads; shared by every GroupBvh that shares the
+// Embree scene (core/bvh.cpp).
+struct BvhTriangles;
 
 // A closest hit in a BVH's frame.
 struct BvhHit {
@@ -59,7 +66,7 @@ private:
         : device_(std::move(device)), scene_(scene) {}
     struct Mesh {
         int index = -1;  // what hits report
-        size_t vertices = 0, triangles = 0;
+        std::shared_ptr<const BvhTriangles> triangles;
     };
     std::shared_ptr<EmbreeDevice> device_;  // its callbacks run until the scene is released
     RTCScene scene_ = nullptr;

@@ -2,14 +2,26 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "core/scene.h"
 
 namespace terrell {
 
+LightSampling LightSampling::named(const std::string& option, const std::string& value) {
+    if (value == "mis") return {1, 1};
+    if (value == "bsdf") return {0, 1};
+    if (value == "light") return {1, 0};
+    throw InputError(option + ": '" + value + "': expected mis, bsdf or light");
+}
+
+const char* LightSampling::name() const {
+    return lightSamples == 0 ? "bsdf" : bsdfSamples == 0 ? "light" : "mis";
+}
+
 PathIntegrator::PathIntegrator(const Scene& scene, const Model& model,
                                const IntegratorSettings& settings)
     : scene_(scene), visibility_(*model.visibility), doppler_(*model.doppler),
-      lights_(model.lights), settings_(settings), eps_(rayEpsilon(scene)) {}
+      lights_(model.lights), settings_(settings) {}
 
 Vec3 PathIntegrator::viewerSideNormal(const ShadingPoint& p) {
     const Vec3& ns = p.geometry.ns;
@@ -26,7 +38,7 @@ SampledSpectrum PathIntegrator::environmentRadiance(const SampledWavelengths& l)
 }
 
 WorldRay PathIntegrator::leaving(const RestFrameHit& h, const Vec3& worldLook) const {
-    return visibility_.spawn(h, worldLook, visibility_.bvhLook(h.group, worldLook), eps_);
+    return visibility_.spawn(h, worldLook, visibility_.bvhLook(h.group, worldLook));
 }
 
 PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths& cameraLambda,
@@ -46,9 +58,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         ++out.rays;
         if (!visibility_.intersect(ray, &found, std::numeric_limits<double>::infinity(),
                                    pathLength, depth == 0 ? coverage : nullptr)) {
-            double w = prev.specular || !settings_.lightSampling
-                           ? 1.0
-                           : powerHeuristic(prev.pdf, prev.environmentPdf);
+            double w = prev.specular ? 1.0 : settings_.lightSampling.ofBsdfSample(prev.pdf, prev.environmentPdf);
             L += beta * environmentRadiance(lambda) * w;
             break;
         }
@@ -74,7 +84,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         // Step 5: next-event estimation. The light choice here also serves the sky's pdf and
         // the MIS weight of the emitter the bounce may hit; a delta lobe needs neither.
-        const bool nee = settings_.lightSampling && !bsdf.isDelta();
+        const bool nee = !bsdf.isDelta();
         const LightSampler::AtReceiver here =
             nee ? lights_.at({h.event, p.frame}) : LightSampler::AtReceiver{};
         if (nee)
@@ -103,7 +113,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
                                      : environmentDirectionPdf(lights_.probability(size_t(sky), here),
                                                                wi, viewerSideNormal(p)),
                 here};
-        ray = visibility_.spawn(h, leave.direction, outBvh, eps_);
+        ray = visibility_.spawn(h, leave.direction, outBvh);
 
         if (depth + 1 >= settings_.rouletteDepth) {
             double q = std::max(0.05, 1 - beta.maxValue());
@@ -121,7 +131,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     const Material& mat = scene_.materialOf(mesh);
     if (!h.arrivedOnFront() && !mat.emitsFromBack()) return SampledSpectrum(p.lambda.size(), 0.0);
     SampledSpectrum Le = mat.emitted(h.rest.uv, p.lambda) * p.reemission;
-    if (prev.specular || !settings_.lightSampling || mesh.firstLight < 0) return Le;
+    if (prev.specular || !settings_.lightSampling.samplesLights() || mesh.firstLight < 0) return Le;
     size_t light = size_t(mesh.firstLight + h.prim);
     double pick = lights_.probability(light, prev.lights);
     if (pick == 0) return Le;  // a light the model cannot sample: found by BSDF sampling alone
@@ -133,7 +143,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     double pdfEmitter = pick * sigma * sigma / (tl.area * cosL);
     // ν_prev/ν_emitter = 1 / (ν_world/ν_prev · ν_emitter/ν_world).
     FrameChange emitterToPrev{-h.look, 1.0 / (prev.rhoToWorld * h.toBvh.rho)};
-    return Le * powerHeuristic(prev.pdf, pdfEmitter * emitterToPrev.pdfFactor());
+    return Le * settings_.lightSampling.ofBsdfSample(prev.pdf, pdfEmitter * emitterToPrev.pdfFactor());
 }
 
 SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v,
@@ -147,6 +157,9 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v,
     const double pick = choice.probability;
     if (pick == 0) return SampledSpectrum(v.shading.lambda.size(), 0.0);
     const LightRef& ref = scene_.lights()[choice.light];
+    // Under `bsdf` BSDF sampling finds every emitter and the sky, but no delta light.
+    if (ref.type != LightType::Punctual && !settings_.lightSampling.samplesLights())
+        return SampledSpectrum(v.shading.lambda.size(), 0.0);
     switch (ref.type) {
     case LightType::Punctual:
         return directFromPunctual(v, scene_.punctualLights()[ref.index], bsdf, frame, rays) *
@@ -230,15 +243,23 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
-    // Visible when nothing lies between: an occlusion query up to the sampled point, stopped
-    // short of it by the offsets at both ends — the origin pushed off its surface and the float
-    // vertices of the triangle, each within eps_ of the emitter-frame distance σ (the query
-    // starts from the exact event in every group but the shading point's own) — and converted
-    // to the world look-back distance s = σ · ν_world/ν_emitter (physics.md 4.1).
-    if (dist <= 2 * eps_) return zero;
-    double sMax = (dist - 2 * eps_) * toWorld.rho;
+    // Visible when nothing lies between: an occlusion query from where the shadow ray starts
+    // in the emitter's frame (the origin pushed off the receiver's surface in the shading
+    // point's own group, the exact event in every other) to the triangle's plane, stopped
+    // short of that plane by the surface offset, and converted to the world look-back distance
+    // s = σ · ν_world/ν_emitter (physics.md 4.1, 4.4 step 5). The stop is measured across the
+    // plane, not along the ray: the offset origin's ray meets the plane ε (n_x·n_y)/cos θ_y
+    // from the sampled point, which at grazing incidence is far more than any fixed length
+    // along the ray.
+    WorldRay shadow = leaving(h, toWorld.direction);
+    Vec3 from = m.group == h.group ? shadow.originBvh : x;
+    double extent = std::max(maxAbs(m.vertex(i1) - m.vertex(i0)), maxAbs(m.vertex(i2) - m.vertex(i0)));
+    double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y) + extent));
+    double across = dot(lookLight, ny);  // cos θ_y, signed
+    double sigmaMax = (dot(y - from, ny) - std::copysign(stop, across)) / across;
+    if (sigmaMax <= 0) return zero;  // the receiver touches the plane: no segment to test
     ++rays;
-    if (visibility_.occluded(leaving(h, toWorld.direction), sMax, h.pathLength)) return zero;
+    if (visibility_.occluded(shadow, sigmaMax * toWorld.rho, h.pathLength)) return zero;
 
     Vec2 uv;
     if (!m.uvs.empty())
@@ -248,7 +269,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     SampledSpectrum Le = mat.emitted(uv, r.lambda) * r.factor;
     double lightPdf = pick * dist2 / (tl.area * cosY) * then(toWorld, incident).pdfFactor();
     double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
-    return f * Le * (powerHeuristic(lightPdf, bsdfPdf) / lightPdf);
+    return f * Le * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }
 
 SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pick, const Bsdf& bsdf,
@@ -274,7 +295,7 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
     SampledSpectrum Lenv = environmentRadiance(inDestination(p.lambda, leave)) * leave.radianceFactor();
     double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
-    return f * Lenv * (powerHeuristic(lightPdf, bsdfPdf) / lightPdf);
+    return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }
 
 }  // namespace terrell

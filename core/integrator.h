@@ -5,6 +5,8 @@
 // every combination of the model's switches; for a scene at rest every frame change is the
 // identity and it is a plain path tracer.
 #pragma once
+#include <string>
+
 #include "core/camera.h"
 #include "core/doppler_rule.h"
 #include "core/model.h"
@@ -13,13 +15,40 @@
 
 namespace terrell {
 
+// How a vertex's light from emitters and the sky is estimated (--light-sampling): next-event
+// estimation and BSDF sampling combined by MIS (`mis`, the default), BSDF sampling alone
+// (`bsdf`; point, spot and directional lights, which no BSDF sample can find, are still
+// sampled), or next-event estimation alone wherever it can sample the emitter (`light`; BSDF
+// sampling still finds what light sampling cannot: moving emitters off the light cone, and
+// whatever a delta lobe sees). Three unbiased estimators of one integral, which the tests hold against each other
+// and against closed forms to check every pdf and frame conversion; users can do the same on
+// their own scenes. One rule serves all three: Veach's multi-sample power heuristic,
+// (n_i p_i)² / Σ_j (n_j p_j)², with each strategy's sample count n ∈ {0, 1}.
+struct LightSampling {
+    double lightSamples = 1, bsdfSamples = 1;
+
+    // "mis", "bsdf" or "light"; InputError naming the option otherwise.
+    static LightSampling named(const std::string& option, const std::string& value);
+    const char* name() const;
+    bool samplesLights() const { return lightSamples > 0; }
+    // The MIS weight of a light sample (pdfs in one frame), and of a BSDF-sampled direction
+    // that finds an emitter or the sky. A strategy the other cannot match (its pdf 0) has
+    // weight 1.
+    double ofLightSample(double lightPdf, double bsdfPdf) const {
+        return weight(lightSamples * lightPdf, bsdfSamples * bsdfPdf);
+    }
+    double ofBsdfSample(double bsdfPdf, double lightPdf) const {
+        return weight(bsdfSamples * bsdfPdf, lightSamples * lightPdf);
+    }
+
+private:
+    static double weight(double mine, double other);
+};
+
 struct IntegratorSettings {
     int maxDepth = 8;          // bounces; 1 = direct lighting only
     int rouletteDepth = 3;     // Russian roulette from this depth on
-    // Next-event estimation with MIS (default). Off, emitters are found by BSDF sampling
-    // alone: a second, independent estimator of the same integral, which the tests compare
-    // against the first to check every light-sampling pdf and frame conversion.
-    bool lightSampling = true;
+    LightSampling lightSampling;
 };
 
 // What the first visible surface tells the AOVs.
@@ -87,13 +116,12 @@ private:
     const DopplerRule& doppler_;
     const LightSampler& lights_;
     IntegratorSettings settings_;
-    double eps_;
 };
 
-inline double powerHeuristic(double a, double b) {
-    if (std::isinf(a)) return 1;
-    double a2 = a * a, b2 = b * b;
-    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0;
+inline double LightSampling::weight(double mine, double other) {
+    if (other == 0 || std::isinf(mine)) return 1;
+    double a2 = mine * mine, b2 = other * other;
+    return a2 / (a2 + b2);
 }
 
 }  // namespace terrell

@@ -22,6 +22,7 @@ struct RestFrameHit {
     FrameChange toBvh;        // d in the BVH's frame, ρ = ν_BVH/ν_world (1 outside the light cone)
     Vec3 pBvh;                // position in the BVH's frame (the rest frame on the light cone)
     Vec3 ngBvh;               // geometric normal in the BVH's frame
+    double offset = 0;        // how far a ray leaving here starts off the surface (surfaceOffset)
     ShadingGeometry rest;     // rest-frame normals (normal map applied), uv, tangent
 
     // The ray arrived on the side the geometric normal points to.

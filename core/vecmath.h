@@ -34,6 +34,7 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 inline double lengthSquared(const Vec3& a) { return dot(a, a); }
 inline double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline double maxAbs(const Vec3& a) { return std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}); }
 inline Vec3 normalize(const Vec3& a) { return a / length(a); }
 inline double maxComponent(const Vec3& a) { return std::max(a.x, std::max(a.y, a.z)); }
 inline bool isFinite(const Vec3& a) {

@@ -10,10 +10,6 @@
 
 namespace terrell {
 
-double rayEpsilon(const Scene& scene) {
-    return 1e-5 * std::max(1.0, scene.boundsRadius() + length(scene.boundsCenter()));
-}
-
 RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit& hit,
                                               double pathLength) const {
     const RestMesh& m = scene_.meshes()[hit.mesh];
@@ -30,12 +26,18 @@ RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit
     h.rest = restGeometry(scene_, m, hit.prim, hit.u, hit.v);
     h.pBvh = bvhPoint(m, restPoint(m, hit.prim, hit.u, hit.v));
     h.ngBvh = bvhNormal(hit.group, h.rest.ng);
+    // The triangle's vertices lie within its extent of the hit point (a BVH shape is the rest
+    // shape or a contraction of it, never larger).
+    const Vec3 a = m.vertex(m.indices[3 * size_t(hit.prim)]);
+    double extent = 0;
+    for (int k = 1; k < 3; ++k) extent = std::max(extent, maxAbs(m.vertex(m.indices[3 * size_t(hit.prim) + k]) - a));
+    h.offset = surfaceOffset(maxAbs(h.pBvh) + extent);
     return h;
 }
 
 WorldRay VisibilityStrategy::spawn(const RestFrameHit& h, const Vec3& worldLook,
-                                   const Vec3& bvhLook, double eps) const {
-    Vec3 origin = h.pBvh + h.ngBvh * (dot(bvhLook, h.ngBvh) > 0 ? eps : -eps);
+                                   const Vec3& bvhLook) const {
+    Vec3 origin = h.pBvh + h.ngBvh * (dot(bvhLook, h.ngBvh) > 0 ? h.offset : -h.offset);
     return {h.event, worldLook, h.group, origin, h.placement};
 }
 

@@ -89,9 +89,8 @@ public:
     // A world look direction seen in the BVH frame of hit h's group.
     virtual Vec3 bvhLook(int group, const Vec3& worldLook) const = 0;
     // A ray leaving h along world direction worldLook (bvhLook its direction in h's BVH),
-    // pushed off the surface on the side it leaves by.
-    WorldRay spawn(const RestFrameHit& h, const Vec3& worldLook, const Vec3& bvhLook,
-                   double eps) const;
+    // pushed off the surface by h.offset on the side it leaves by.
+    WorldRay spawn(const RestFrameHit& h, const Vec3& worldLook, const Vec3& bvhLook) const;
 
     const Scene& scene() const { return scene_; }
     // One BVH per velocity group, indexed like Scene::groups().
@@ -117,7 +116,13 @@ protected:
 std::unique_ptr<VisibilityStrategy> makeVisibility(const Scene& scene, const ModelSettings& model,
                                                    const ViewRange& view);
 
-// Offset for rays leaving a surface, relative to the scene size (float BVH precision).
-double rayEpsilon(const Scene& scene);
+// How far off a surface a ray leaving it starts, and how far short of a surface a shadow
+// segment towards it stops, where `largest` is the largest coordinate magnitude involved (of
+// the surface's triangle and the ray's origin, in the BVH's frame): 2⁻¹⁸ of it, 32 float ulps.
+// The watertight test (core/watertight_triangle.h) rounds each vertex relative to the ray's
+// origin once, in float, so a plane it tests is misplaced by at most a few ulps of the
+// coordinates; the offset is local, since one scaled to the whole scene (as it once was)
+// is centimetres in a kilometre scene and moves a receiver near a large emitter.
+inline double surfaceOffset(double largest) { return 0x1p-18 * largest + 1e-30; }
 
 }  // namespace terrell

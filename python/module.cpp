@@ -21,7 +21,7 @@ py::tuple tupleOf(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
 const char* const kRenderDoc = R"(render(scene, *, progress=None, **options) -> Image
 
 Renders `scene` as `terrell render` would, with the same options as keywords (None: the
-default): spp, width, height, wavelengths, max_depth, seed, samples=(A, B),
+default): spp, width, height, wavelengths, max_depth, light_sampling, seed, samples=(A, B),
 crop=(x0, y0, x1, y1), camera, time, model, geometry, doppler, slice_dt, epsilon, max_slices,
 tolerance, spectral=(start, end, step), aovs=[...] (alpha, depth, normal, object, doppler,
 time), colorspace, ocio_config, exposure, view, half, threads, time_limit, max_memory.

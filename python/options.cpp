@@ -11,6 +11,7 @@ const std::vector<KeywordOption>& renderKeywords() {
         {"height", "--height", ""},
         {"wavelengths", "--wavelengths", ""},
         {"max_depth", "--max-depth", ""},
+        {"light_sampling", "--light-sampling", ""},
         {"seed", "--seed", ""},
         {"samples", "--samples", ":"},
         {"crop", "--crop", ","},

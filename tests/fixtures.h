@@ -103,7 +103,7 @@ inline Rendered renderScene(SceneDesc desc, const CameraDesc& cam, int w, int h,
     s.spp = spp;
     s.seed = seed;
     s.integrator.maxDepth = maxDepth;
-    s.integrator.lightSampling = lightSampling;
+    s.integrator.lightSampling = LightSampling::named("lightSampling", lightSampling ? "mis" : "bsdf");
     return renderScene(std::move(desc), cam, w, h, s, modelSettings);
 }
 

@@ -128,6 +128,7 @@ std::vector<BadInvocation> badInvocations() {
         row("model_unknown", {"--model", "newton"}, {"--model", "newton"}),
         row("geometry_unknown", {"--geometry", "warped"}, {"--geometry", "warped"}),
         row("doppler_unknown", {"--doppler", "half"}, {"--doppler", "half"}),
+        row("light_sampling_unknown", {"--light-sampling", "nee"}, {"--light-sampling", "nee"}),
         row("slice_dt_without_snapshot", {"--slice-dt", "0.1"}, {"--slice-dt", "snapshot"}),
         row("slice_dt_negative", {"--model", "sfarti2009", "--slice-dt", "-1"}, {"--slice-dt", "-1"}),
         row("frames_zero", {"--frames", "0"}, {"--frames", "0"}),

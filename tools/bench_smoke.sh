@@ -24,7 +24,7 @@ need = {
     "threads": ["render_loop_seconds", "render_loop_speedup", "process_seconds", "process_speedup"],
     "memory": ["triangles", "peak_rss_growth_bytes_per_triangle", "embree_bytes_per_triangle"],
     "rays": ["primary_at_rest", "primary_packets_at_rest", "secondary_at_rest", "primary_moving",
-             "secondary_rays_source"],
+             "primary_watertight", "secondary_watertight", "secondary_rays_source"],
 }
 missing = [f"{s}.{k}" if s else k for s, keys in need.items() for k in keys if k not in (j[s] if s else j)]
 for name in ("primary_at_rest", "secondary_at_rest", "primary_moving"):
@@ -38,6 +38,15 @@ missing += [f"rays.primary_packets_at_rest.{k}" for k in ("single_seconds", "pac
 if packets.get("packet_hits", -1) != packets.get("single_hits", -2) or packets.get("single_hits", 0) <= 0:
     missing.append("rays.primary_packets_at_rest: packets and single rays hit the same")
 if j["rays"]["secondary_at_rest"].get("rays", 0) <= 0: missing.append("secondary rays: none generated")
+# Embree's own triangles and the watertight ones: the same camera rays hit the same (a leak
+# through an edge is far rarer than one in 165 rays).
+for name in ("primary_watertight", "secondary_watertight"):
+    w = j["rays"].get(name, {})
+    missing += [f"rays.{name}.{k}" for k in ("embree_triangles_seconds", "watertight_seconds",
+                "watertight_vs_embree_triangles_time") if k not in w]
+w = j["rays"].get("primary_watertight", {})
+if w.get("watertight_hits", -1) != w.get("embree_triangles_hits", -2) or w.get("watertight_hits", 0) <= 0:
+    missing.append("rays.primary_watertight: Embree's triangles and the watertight ones hit the same")
 if len(j["paths"]) != 3: missing.append("paths: 3 rows")
 if not j["swarm"]["rows"] or j["swarm"]["rows"][0]["k"] != 1: missing.append("swarm.rows[k=1]")
 elif j["swarm"]["rows"][0]["triangles"] != j["swarm"]["triangles_per_body"]:

@@ -20,6 +20,9 @@ void printRaysHeader(int repeat);
 // Bare rtcIntersect8 in packets of eight consecutive rays against bare rtcIntersect1 (the
 // table's "bare" and "query" columns are single rays and packets here).
 nlohmann::json benchPackets(const Model& model, const std::vector<WorldRay>& rays, int repeat);
+// The same rays through Embree's own triangles and through terrell's watertight ones.
+nlohmann::json benchWatertight(const std::string& what, const Model& still, const std::vector<WorldRay>& rays,
+                               int repeat);
 // Bare rtcIntersect1 on every group's BVH against the model's visibility query, same rays.
 nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
                          int repeat);

@@ -280,6 +280,8 @@ int benchCommand(const std::vector<std::string>& argv) {
     rays["primary_at_rest"] = benchRays("primary rays, at rest", stillExact, primary, repeat);
     rays["primary_packets_at_rest"] = benchPackets(stillExact, primary, repeat);
     rays["secondary_at_rest"] = benchRays("secondary rays (diffuse), at rest", stillExact, secondary, repeat);
+    rays["primary_watertight"] = benchWatertight("primary, at rest: watertight vs Embree's", stillExact, primary, repeat);
+    rays["secondary_watertight"] = benchWatertight("secondary, at rest: watertight vs Embree's", stillExact, secondary, repeat);
     if (moving.hasMotion())
         rays["primary_moving"] = benchRays("primary rays, moving", movingExact, primary, repeat);
     out["rays"] = rays;

@@ -22,6 +22,7 @@
 #include "core/bsdf/common.h"
 #include "core/sampler.h"
 #include "core/scene.h"
+#include "core/velocity_group.h"
 #include "core/visibility.h"
 
 namespace terrell::cli {
@@ -60,21 +61,28 @@ RTCRayHit embreeRay(const WorldRay& w) {
     return rh;
 }
 
-size_t bareTrace(const Model& model, const std::vector<WorldRay>& rays) {
+// Every ray against every one of the Embree scenes by bare rtcIntersect1; the hits.
+size_t traceEach(const std::vector<RTCScene>& scenes, const std::vector<WorldRay>& rays) {
     return tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, rays.size(), 1024), size_t(0),
         [&](const tbb::blocked_range<size_t>& r, size_t hits) {
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
             for (size_t i = r.begin(); i != r.end(); ++i)
-                for (const GroupBvh& g : model.visibility->bvhs()) {
+                for (RTCScene s : scenes) {
                     RTCRayHit rh = embreeRay(rays[i]);
-                    rtcIntersect1(g.rtc(), &ctx, &rh);
+                    rtcIntersect1(s, &ctx, &rh);
                     hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                 }
             return hits;
         },
         std::plus<size_t>());
+}
+
+size_t bareTrace(const Model& model, const std::vector<WorldRay>& rays) {
+    std::vector<RTCScene> scenes;
+    for (const GroupBvh& g : model.visibility->bvhs()) scenes.push_back(g.rtc());
+    return traceEach(scenes, rays);
 }
 
 // The same rays as bareTrace, eight at a time in the order given (consecutive samples of
@@ -150,7 +158,6 @@ std::vector<WorldRay> primaryRays(const Camera& camera, int width, int height, i
 
 std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldRay>& primary) {
     const VisibilityStrategy& query = *still.visibility;
-    const double eps = rayEpsilon(query.scene());
     // Each primary ray's bounces are written to its own kBounces slots; escaped paths leave
     // their slots empty (direction zero), dropped after.
     std::vector<WorldRay> slots(primary.size() * kBounces);
@@ -163,7 +170,7 @@ std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldR
             const Vec3 n = h.arrivedOnFront() ? h.ngBvh : -h.ngBvh;
             const uint64_t key = (uint64_t(i) * kBounces + b) * 2;
             const Vec3 d = Frame(n).toWorld(sampleCosineHemisphere(hashUniform(key), hashUniform(key + 1)));
-            ray = query.spawn(h, d, query.bvhLook(h.group, d), eps);
+            ray = query.spawn(h, d, query.bvhLook(h.group, d));
             slots[i * kBounces + b] = ray;
         }
     });
@@ -214,6 +221,41 @@ nlohmann::json benchPackets(const Model& model, const std::vector<WorldRay>& ray
     return compareTraces("primary, at rest: 8-ray packets", model, rays, repeat, "single",
                          [&] { return bareTrace(model, rays); }, "packet",
                          [&] { return bareTracePackets(model, rays); });
+}
+
+// What watertightness costs (core/watertight_triangle.h): the same rays against the same
+// triangles as Embree's own triangle geometry (its default, non-robust mode, as terrell used
+// before) and as terrell's BVHs hold them (robust traversal, the watertight test as user
+// geometry), each by bare rtcIntersect1. `still`'s groups rest, so its BVHs hold the rest
+// shapes, which the Embree scenes here copy.
+nlohmann::json benchWatertight(const std::string& what, const Model& still, const std::vector<WorldRay>& rays,
+                               int repeat) {
+    const Scene& scene = still.visibility->scene();
+    RTCDevice device = rtcNewDevice(nullptr);
+    std::vector<RTCScene> native;
+    for (const VelocityGroup& group : scene.groups()) {
+        RTCScene s = rtcNewScene(device);
+        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+        for (int mesh : group.meshes()) {
+            const RestMesh& m = scene.meshes()[size_t(mesh)];
+            RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, m.positions.data(), 0,
+                                       3 * sizeof(float), m.positions.size() / 3);
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(), 0,
+                                       3 * sizeof(uint32_t), m.indices.size() / 3);
+            rtcCommitGeometry(g);
+            rtcAttachGeometry(s, g);
+            rtcReleaseGeometry(g);
+        }
+        rtcCommitScene(s);
+        native.push_back(s);
+    }
+    nlohmann::json row = compareTraces(what, still, rays, repeat, "embree_triangles",
+                                       [&] { return traceEach(native, rays); },
+                                       "watertight", [&] { return bareTrace(still, rays); });
+    for (RTCScene s : native) rtcReleaseScene(s);
+    rtcReleaseDevice(device);
+    return row;
 }
 
 void printRaysHeader(int repeat) {

@@ -207,6 +207,7 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
     out.ints["terrell:spp"] = stats.sppCompleted;
     out.ints["terrell:wavelengths"] = r_.settings.wavelengths;
     out.ints["terrell:maxDepth"] = r_.settings.integrator.maxDepth;
+    out.strings["terrell:lightSampling"] = r_.settings.integrator.lightSampling.name();
     out.ints["terrell:nonFiniteSamples"] = int(std::min<uint64_t>(stats.nonFiniteSamples, INT32_MAX));
     out.ints["terrell:frame"] = frame.index;
     out.ints["terrell:sppRequested"] = r_.settings.spp;

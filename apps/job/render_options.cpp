@@ -25,7 +25,7 @@ const std::set<std::string> kValueOptions = {
     "--view", "--width", "--height", "--spp", "--samples", "--crop", "--resume", "--checkpoint",
     "--wavelengths", "--max-depth", "--seed", "--threads", "--camera", "--time", "--frames",
     "--frame-range", "--model", "--geometry", "--doppler", "--slice-dt", "--epsilon", "--max-slices",
-    "--frame-dt", "--tolerance", "--velocity", "--time-limit", "--max-memory"};
+    "--frame-dt", "--tolerance", "--light-sampling", "--velocity", "--time-limit", "--max-memory"};
 const std::set<std::string> kFlags = {"--half", "--allow-external-files"};
 
 }  // namespace
@@ -82,6 +82,7 @@ void RenderRequestBuilder::set(const std::string& arg, const std::string& v) {
         if (!(r.checkpointSeconds > 0)) throw InputError(arg + ": must be > 0 seconds");
     } else if (arg == "--wavelengths") r.settings.wavelengths = parseInt(arg, v, 1, kMaxWavelengths);
     else if (arg == "--max-depth") r.settings.integrator.maxDepth = parseInt(arg, v, 1, 1000);
+    else if (arg == "--light-sampling") r.settings.integrator.lightSampling = LightSampling::named(arg, v);
     else if (arg == "--seed") r.settings.seed = parseSeed(arg, v);
     else if (arg == "--threads") threads_ = parseInt(arg, v, 1, 1024);
     else if (arg == "--camera") r.camera = v;
