@@ -29,18 +29,21 @@ void setRay(RTCRay& r, const Vec3& o, const Vec3& d, double tnear, double tfar) 
 }
 }  // namespace
 
+// The triangles in packets of four consecutive ones (a mesh's neighbours, mostly), one Embree
+// user primitive each: one callback and one SIMD test per four triangles
+// (core/watertight_triangle.h), each packet's corners side by side, so the test reads one
+// place instead of an index and three vertices each (the vertex loads were the scalar test's
+// hottest instructions).
 struct BvhTriangles {
-    RTCBuffer positions = nullptr, indices = nullptr;
+    RTCBuffer buffer = nullptr;
     size_t vertices = 0, count = 0;
-    const float* vertex(uint32_t i) const {
-        return static_cast<const float*>(rtcGetBufferData(positions)) + 3 * size_t(i);
+    size_t packets() const { return (count + 3) / 4; }
+    const TrianglePacket& packet(unsigned k) const {
+        return static_cast<const TrianglePacket*>(rtcGetBufferData(buffer))[k];
     }
-    const uint32_t* triangle(unsigned prim) const {
-        return static_cast<const uint32_t*>(rtcGetBufferData(indices)) + 3 * size_t(prim);
-    }
+    int lanes(unsigned k) const { return int(std::min<size_t>(4, count - 4 * size_t(k))); }
     ~BvhTriangles() {
-        if (positions) rtcReleaseBuffer(positions);
-        if (indices) rtcReleaseBuffer(indices);
+        if (buffer) rtcReleaseBuffer(buffer);
     }
 };
 
@@ -48,19 +51,23 @@ namespace {
 
 using Triangles = BvhTriangles;
 
-// A triangle's box, grown by a few of its coordinates' ulps: Embree's traversal of boxes around
+// A packet's box, grown by a few of its coordinates' ulps: Embree's traversal of boxes around
 // user geometry rounds its slab distances, and a ray that meets a box exactly at its boundary
 // (a triangle in a coordinate plane is a flat box; a ray through a shared vertex meets the
 // boxes of its fan at their corners) would otherwise be culled before the triangle is tested.
 void triangleBounds(const RTCBoundsFunctionArguments* args) {
     const auto* m = static_cast<const Triangles*>(args->geometryUserPtr);
-    const uint32_t* t = m->triangle(args->primID);
-    const float *a = m->vertex(t[0]), *b = m->vertex(t[1]), *c = m->vertex(t[2]);
+    const TrianglePacket& p = m->packet(args->primID);
+    const int lanes = m->lanes(args->primID);
     float lo[3], hi[3], size = 0;
-    for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min({a[k], b[k], c[k]});
-        hi[k] = std::max({a[k], b[k], c[k]});
-        size = std::max({size, std::fabs(lo[k]), std::fabs(hi[k])});
+    for (int c = 0; c < 3; ++c) {
+        lo[c] = hi[c] = p.v[c][0];
+        for (int j = 0; j < lanes; ++j)
+            for (int k = 0; k < 3; ++k) {
+                lo[c] = std::min(lo[c], p.v[3 * k + c][j]);
+                hi[c] = std::max(hi[c], p.v[3 * k + c][j]);
+            }
+        size = std::max({size, std::fabs(lo[c]), std::fabs(hi[c])});
     }
     const float pad = size * 0x1p-20f + std::numeric_limits<float>::min();
     RTCBounds& box = *args->bounds_o;
@@ -72,14 +79,12 @@ void triangleBounds(const RTCBoundsFunctionArguments* args) {
     box.upper_z = hi[2] + pad;
 }
 
-// Ray i of an Embree ray array of width N against triangle `prim`.
-bool hitTriangle(const Triangles& m, unsigned prim, RTCRayN* ray, unsigned N, unsigned i,
-                 TriangleHit* hit) {
+// Ray i of an Embree ray array of width N against packet `k`: the lane it meets nearest, or −1.
+int hitPacket(const Triangles& m, unsigned k, RTCRayN* ray, unsigned N, unsigned i, TriangleHit* hit) {
     const float o[3] = {RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)};
     const float d[3] = {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)};
-    const uint32_t* t = m.triangle(prim);
-    return intersectWatertight(RayShear(o, d), m.vertex(t[0]), m.vertex(t[1]), m.vertex(t[2]),
-                               RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), hit);
+    return intersectWatertight4(RayShear(o, d), m.packet(k), m.lanes(k), RTCRayN_tnear(ray, N, i),
+                                RTCRayN_tfar(ray, N, i), hit);
 }
 
 void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
@@ -88,11 +93,13 @@ void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* h = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
         TriangleHit hit;
-        if (args->valid[i] != -1 || !hitTriangle(m, args->primID, ray, args->N, i, &hit)) continue;
+        if (args->valid[i] != -1) continue;
+        const int lane = hitPacket(m, args->primID, ray, args->N, i, &hit);
+        if (lane < 0) continue;
         RTCRayN_tfar(ray, args->N, i) = hit.t;
         RTCHitN_u(h, args->N, i) = hit.b1;
         RTCHitN_v(h, args->N, i) = hit.b2;
-        RTCHitN_primID(h, args->N, i) = args->primID;
+        RTCHitN_primID(h, args->N, i) = 4 * args->primID + unsigned(lane);
         RTCHitN_geomID(h, args->N, i) = args->geomID;
         RTCHitN_instID(h, args->N, i, 0) = args->context->instID[0];
     }
@@ -102,7 +109,7 @@ void occludedTriangle(const RTCOccludedFunctionNArguments* args) {
     const auto& m = *static_cast<const Triangles*>(args->geometryUserPtr);
     for (unsigned i = 0; i < args->N; ++i) {
         TriangleHit hit;
-        if (args->valid[i] == -1 && hitTriangle(m, args->primID, args->ray, args->N, i, &hit))
+        if (args->valid[i] == -1 && hitPacket(m, args->primID, args->ray, args->N, i, &hit) >= 0)
             RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
     }
 }
@@ -141,8 +148,14 @@ bool GroupBvh::holds(size_t k, const std::vector<float>& positions,
     if (k >= meshes_.size() || !meshes_[k].triangles) return false;
     const BvhTriangles& t = *meshes_[k].triangles;
     if (t.vertices * 3 != positions.size() || t.count * 3 != indices.size()) return false;
-    return std::memcmp(rtcGetBufferData(t.positions), positions.data(), positions.size() * sizeof(float)) == 0 &&
-           std::memcmp(rtcGetBufferData(t.indices), indices.data(), indices.size() * sizeof(uint32_t)) == 0;
+    for (size_t i = 0; i < t.count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            if (indices[3 * i + k] >= t.vertices) return false;
+            float corner[3];
+            t.packet(unsigned(i / 4)).corner(int(i % 4), k, corner);
+            if (std::memcmp(corner, &positions[3 * size_t(indices[3 * i + k])], sizeof corner) != 0) return false;
+        }
+    return true;
 }
 
 void GroupBvh::addMesh(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
@@ -150,20 +163,27 @@ void GroupBvh::addMesh(const std::vector<float>& positions, const std::vector<ui
     auto t = std::make_shared<BvhTriangles>();
     t->vertices = positions.size() / 3;
     t->count = indices.size() / 3;
-    // Buffers of at least one element: Embree refuses an empty one.
-    t->positions = rtcNewBuffer(device_->handle, std::max<size_t>(1, positions.size()) * sizeof(float));
-    t->indices = rtcNewBuffer(device_->handle, std::max<size_t>(1, indices.size()) * sizeof(uint32_t));
-    if (!t->positions || !t->indices || !rtcGetBufferData(t->positions) || !rtcGetBufferData(t->indices))
+    // A buffer of at least one packet (Embree refuses an empty one), 16-byte aligned as
+    // Embree allocates; unused lanes repeat the packet's first triangle.
+    t->buffer = rtcNewBuffer(device_->handle, std::max<size_t>(1, t->packets()) * sizeof(TrianglePacket));
+    if (!t->buffer || !rtcGetBufferData(t->buffer))
         throw std::runtime_error("Embree could not allocate a geometry buffer");
-    std::memcpy(rtcGetBufferData(t->positions), positions.data(), positions.size() * sizeof(float));
-    std::memcpy(rtcGetBufferData(t->indices), indices.data(), indices.size() * sizeof(uint32_t));
+    auto* packets = static_cast<TrianglePacket*>(rtcGetBufferData(t->buffer));
+    for (size_t i = 0; i < 4 * t->packets(); ++i) {
+        const size_t tri = i < t->count ? i : 4 * (i / 4);
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = indices[3 * tri + k];
+            if (v >= t->vertices) throw std::runtime_error("a triangle index past the mesh's vertices");
+            for (int c = 0; c < 3; ++c) packets[i / 4].v[3 * k + c][i % 4] = positions[3 * size_t(v) + c];
+        }
+    }
     for (size_t k = 0; k < t->vertices; ++k)
         for (int c = 0; c < 3; ++c) {
             lo_[c] = std::min(lo_[c], double(positions[3 * k + c]));
             hi_[c] = std::max(hi_[c], double(positions[3 * k + c]));
         }
     RTCGeometry geom = rtcNewGeometry(device_->handle, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(geom, unsigned(t->count));
+    rtcSetGeometryUserPrimitiveCount(geom, unsigned(t->packets()));
     rtcSetGeometryUserData(geom, const_cast<BvhTriangles*>(t.get()));
     rtcSetGeometryBoundsFunction(geom, triangleBounds, nullptr);
     rtcSetGeometryIntersectFunction(geom, intersectTriangle);

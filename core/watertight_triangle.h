@@ -15,6 +15,9 @@
 #pragma once
 #include <cmath>
 #include <utility>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace terrell {
 
@@ -49,9 +52,10 @@ struct TriangleHit {
     float b1 = 0, b2 = 0;  // barycentrics of the second and third vertex
 };
 
-// Whether the ray meets triangle (a, b, c) at t in (tnear, tfar].
-inline bool intersectWatertight(const RayShear& r, const float a[3], const float b[3],
-                                const float c[3], float tnear, float tfar, TriangleHit* hit) {
+// The sheared edge functions (U, V, W) of triangle (a, b, c): the weights of a, b and c times
+// twice the triangle's area as the ray sees it, each with its exact sign or zero.
+inline void edgeFunctions(const RayShear& r, const float a[3], const float b[3], const float c[3],
+                          float uvw[3]) {
     const float o[3] = {r.ox, r.oy, r.oz};
     const float A[3] = {a[0] - o[0], a[1] - o[1], a[2] - o[2]};
     const float B[3] = {b[0] - o[0], b[1] - o[1], b[2] - o[2]};
@@ -59,14 +63,20 @@ inline bool intersectWatertight(const RayShear& r, const float a[3], const float
     const float Ax = A[r.kx] - r.sx * A[r.kz], Ay = A[r.ky] - r.sy * A[r.kz];
     const float Bx = B[r.kx] - r.sx * B[r.kz], By = B[r.ky] - r.sy * B[r.kz];
     const float Cx = C[r.kx] - r.sx * C[r.kz], Cy = C[r.ky] - r.sy * C[r.kz];
-    float U = Cx * By - Cy * Bx;
-    float V = Ax * Cy - Ay * Cx;
-    float W = Bx * Ay - By * Ax;
-    if (U == 0 || V == 0 || W == 0) {
-        U = float(double(Cx) * By - double(Cy) * Bx);
-        V = float(double(Ax) * Cy - double(Ay) * Cx);
-        W = float(double(Bx) * Ay - double(By) * Ax);
+    uvw[0] = Cx * By - Cy * Bx;
+    uvw[1] = Ax * Cy - Ay * Cx;
+    uvw[2] = Bx * Ay - By * Ax;
+    if (uvw[0] == 0 || uvw[1] == 0 || uvw[2] == 0) {
+        uvw[0] = float(double(Cx) * By - double(Cy) * Bx);
+        uvw[1] = float(double(Ax) * Cy - double(Ay) * Cx);
+        uvw[2] = float(double(Bx) * Ay - double(By) * Ax);
     }
+}
+
+// The rest of the test, given the edge functions: inside, and at t in (tnear, tfar].
+inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], const float c[3],
+                         const float uvw[3], float tnear, float tfar, TriangleHit* hit) {
+    const float U = uvw[0], V = uvw[1], W = uvw[2];
     if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return false;
     const float det = U + V + W;
     if (det == 0) return false;
@@ -74,6 +84,7 @@ inline bool intersectWatertight(const RayShear& r, const float a[3], const float
     // Σ U z / det cancels terms as large as the triangle, which for a large triangle seen from
     // near its middle loses digits the hit point needs (10⁻⁵ of the distance on a plane 300×
     // the distance across).
+    const double o[3] = {r.ox, r.oy, r.oz};
     const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
     const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
     const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
@@ -81,9 +92,10 @@ inline bool intersectWatertight(const RayShear& r, const float a[3], const float
     const double dn = double(r.dx) * n[0] + double(r.dy) * n[1] + double(r.dz) * n[2];
     double t;
     if (dn != 0) {
-        t = ((double(a[0]) - o[0]) * n[0] + (double(a[1]) - o[1]) * n[1] + (double(a[2]) - o[2]) * n[2]) / dn;
+        t = ((a[0] - o[0]) * n[0] + (a[1] - o[1]) * n[1] + (a[2] - o[2]) * n[2]) / dn;
     } else {  // the ray in the triangle's plane: the sheared depth is all there is
-        const float T = U * (r.sz * A[r.kz]) + V * (r.sz * B[r.kz]) + W * (r.sz * C[r.kz]);
+        const float oz = r.kz == 0 ? r.ox : r.kz == 1 ? r.oy : r.oz;
+        const float T = U * (r.sz * (a[r.kz] - oz)) + V * (r.sz * (b[r.kz] - oz)) + W * (r.sz * (c[r.kz] - oz));
         t = double(T) / det;
     }
     if (!(t > tnear && t <= tfar)) return false;
@@ -92,6 +104,78 @@ inline bool intersectWatertight(const RayShear& r, const float a[3], const float
     hit->b1 = V * inv;
     hit->b2 = W * inv;
     return true;
+}
+
+// Whether the ray meets triangle (a, b, c) at t in (tnear, tfar].
+inline bool intersectWatertight(const RayShear& r, const float a[3], const float b[3],
+                                const float c[3], float tnear, float tfar, TriangleHit* hit) {
+    float uvw[3];
+    edgeFunctions(r, a, b, c, uvw);
+    return hitFromEdges(r, a, b, c, uvw, tnear, tfar, hit);
+}
+
+// Four triangles side by side, as a BVH leaf holds them: corner k's axis c of lane j is
+// v[3k + c][j]. Lanes past `lanes` are ignored.
+struct TrianglePacket {
+    alignas(16) float v[9][4];
+    void corner(int lane, int k, float out[3]) const {
+        for (int c = 0; c < 3; ++c) out[c] = v[3 * k + c][lane];
+    }
+};
+
+// The nearest of the packet's first `lanes` triangles that the ray meets in (tnear, tfar]:
+// its lane, or −1. The edge functions of the four are computed at once in SSE lanes by the
+// scalar test's operations in its order (so each lane has the scalar test's bits, and the same
+// watertightness); a lane with a zero, and every lane that may hit, finish in the scalar test.
+inline int intersectWatertight4(const RayShear& r, const TrianglePacket& p, int lanes, float tnear,
+                                float tfar, TriangleHit* hit) {
+    float U[4], V[4], W[4];
+#if defined(__SSE2__)
+    const __m128 o[3] = {_mm_set1_ps(r.ox), _mm_set1_ps(r.oy), _mm_set1_ps(r.oz)};
+    __m128 A[3], B[3], C[3];
+    for (int c = 0; c < 3; ++c) {
+        A[c] = _mm_sub_ps(_mm_loadu_ps(p.v[c]), o[c]);
+        B[c] = _mm_sub_ps(_mm_loadu_ps(p.v[3 + c]), o[c]);
+        C[c] = _mm_sub_ps(_mm_loadu_ps(p.v[6 + c]), o[c]);
+    }
+    const __m128 sx = _mm_set1_ps(r.sx), sy = _mm_set1_ps(r.sy);
+    const __m128 Ax = _mm_sub_ps(A[r.kx], _mm_mul_ps(sx, A[r.kz])), Ay = _mm_sub_ps(A[r.ky], _mm_mul_ps(sy, A[r.kz]));
+    const __m128 Bx = _mm_sub_ps(B[r.kx], _mm_mul_ps(sx, B[r.kz])), By = _mm_sub_ps(B[r.ky], _mm_mul_ps(sy, B[r.kz]));
+    const __m128 Cx = _mm_sub_ps(C[r.kx], _mm_mul_ps(sx, C[r.kz])), Cy = _mm_sub_ps(C[r.ky], _mm_mul_ps(sy, C[r.kz]));
+    const __m128 u = _mm_sub_ps(_mm_mul_ps(Cx, By), _mm_mul_ps(Cy, Bx));
+    const __m128 v = _mm_sub_ps(_mm_mul_ps(Ax, Cy), _mm_mul_ps(Ay, Cx));
+    const __m128 w = _mm_sub_ps(_mm_mul_ps(Bx, Ay), _mm_mul_ps(By, Ax));
+    // Lanes whose signs differ (a miss) are done; the others go on below.
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 anyNeg = _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(u, zero), _mm_cmplt_ps(v, zero)), _mm_cmplt_ps(w, zero));
+    const __m128 anyPos = _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(u, zero), _mm_cmpgt_ps(v, zero)), _mm_cmpgt_ps(w, zero));
+    const __m128 anyZero = _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(u, zero), _mm_cmpeq_ps(v, zero)), _mm_cmpeq_ps(w, zero));
+    const int open = ~_mm_movemask_ps(_mm_and_ps(anyNeg, anyPos)) | _mm_movemask_ps(anyZero);
+    if ((open & ((1 << lanes) - 1)) == 0) return -1;
+    _mm_storeu_ps(U, u);
+    _mm_storeu_ps(V, v);
+    _mm_storeu_ps(W, w);
+#else
+    const int open = 0xF;
+    for (int j = 0; j < lanes; ++j) {
+        float a[3], b[3], c[3], uvw[3];
+        p.corner(j, 0, a), p.corner(j, 1, b), p.corner(j, 2, c);
+        edgeFunctions(r, a, b, c, uvw);
+        U[j] = uvw[0], V[j] = uvw[1], W[j] = uvw[2];
+    }
+#endif
+    int nearest = -1;
+    for (int j = 0; j < lanes; ++j) {
+        if (!(open >> j & 1)) continue;
+        float a[3], b[3], c[3], uvw[3] = {U[j], V[j], W[j]};
+        p.corner(j, 0, a), p.corner(j, 1, b), p.corner(j, 2, c);
+        if (U[j] == 0 || V[j] == 0 || W[j] == 0) edgeFunctions(r, a, b, c, uvw);
+        if (hitFromEdges(r, a, b, c, uvw, tnear, tfar, hit)) {
+            nearest = j;
+            tfar = hit->t;
+        }
+    }
+    return nearest;
 }
 
 }  // namespace terrell

@@ -92,7 +92,11 @@ std::vector<Vec3> outlineSeenFrom(const Emitter& e, const Vec3& x) {
     return out;
 }
 
-SceneDesc sceneOf(const std::vector<Vec3>& outline, const Vec3& n, const Vec3& emitterBeta) {
+// The receiver is a square of half-size `receiverHalfSize` at the origin normal to n: a small
+// patch, or a floor that reaches past the emitter (its surface offset is then as large as the
+// scene's, which is what a shadow ray's margin must cope with).
+SceneDesc sceneOf(const std::vector<Vec3>& outline, const Vec3& n, const Vec3& emitterBeta,
+                  double receiverHalfSize) {
     SceneDesc d;
     d.materials.push_back(constantMaterial(BsdfKind::Lambert, kAlbedo));
     d.materials.push_back(emitterMaterial(Spectrum::constant(1.0)));
@@ -108,11 +112,10 @@ SceneDesc sceneOf(const std::vector<Vec3>& outline, const Vec3& n, const Vec3& e
     for (const Vec3& p : outline) lamp.positions.insert(lamp.positions.end(), {float(p.x), float(p.y), float(p.z)});
     for (uint32_t i = 0; i < k; ++i) lamp.indices.insert(lamp.indices.end(), {0, 1 + i, 1 + uint32_t((i + 1) % k)});
     d.meshes.push_back(lamp);
-    // The receiver: a patch 10⁻³ across at the origin, normal to n.
     MeshDesc patch;
     patch.material = 0;
     const Vec3 t = normalize(cross(Vec3(0, 1, 0), n)), b = cross(n, t);
-    const double h = 5e-4;
+    const double h = receiverHalfSize;
     for (Vec3 p : {-t * h - b * h, t * h - b * h, t * h + b * h, -t * h + b * h})
         patch.positions.insert(patch.positions.end(), {float(p.x), float(p.y), float(p.z)});
     patch.indices = {0, 1, 2, 0, 2, 3};
@@ -157,18 +160,24 @@ TEST(LightTransport, AreaEmitterIrradianceTableAgainstLambertsPolygonFormula) {
     for (double size : {0.1, 10.0}) emitters.push_back(disc(size * kHeight));
     const Receiver receivers[] = {{"beneath the centre", 0, 0}, {"beneath an edge", 1, 0}, {"far outside", 3, 2}};
     const double tilt = 80 * kPi / 180;
-    const std::pair<const char*, Vec3> facings[] = {{"head-on", Vec3(0, 0, 1)},
-                                                   {"grazing (tilted 80 deg away)", Vec3(std::sin(tilt), 0, std::cos(tilt))}};
+    struct Facing {
+        const char* name;
+        Vec3 normal;
+        bool floor;  // the receiver a floor reaching past the emitter, else a small patch
+    };
+    const Facing facings[] = {{"head-on patch", Vec3(0, 0, 1), false},
+                              {"head-on, on a floor", Vec3(0, 0, 1), true},
+                              {"grazing patch (tilted 80 deg away)", Vec3(std::sin(tilt), 0, std::cos(tilt)), false}};
     int compared = 0;
     for (const Emitter& e : emitters)
         for (const Receiver& rc : receivers)
-            for (const auto& [facing, n] : facings) {
+            for (const auto& [facing, n, floor] : facings) {
                 const Vec3 x(rc.offset * e.halfSize + rc.offsetHeights * kHeight, 0, 0);
                 const std::vector<Vec3> outline = outlineSeenFrom(e, x);
                 const double E = irradiance(outline, Vec3(), n);
                 const double expected = kAlbedo * E / kPi;
                 const double distance = std::max(kHeight, length(x - Vec3(0, 0, kHeight)) - e.halfSize);
-                const SceneDesc d = sceneOf(outline, n, Vec3());
+                const SceneDesc d = sceneOf(outline, n, Vec3(), floor ? 2 * (e.halfSize + x.x) + kHeight : 5e-4);
                 for (const char* strategy : {"mis", "bsdf", "light"}) {
                     if (std::string(strategy) == "bsdf" && E / kPi < 2e-3) continue;
                     if (std::string(strategy) == "light" && e.halfSize > 5 * distance) continue;
@@ -226,7 +235,7 @@ TEST(LightTransport, MovingAreaEmitterStrategiesAgreeAndMatchTheInfinitePlane) {
                     const Emitter e = square(size * kHeight);
                     const Vec3 x(rc.offset * e.halfSize + rc.offsetHeights * kHeight, 0, 0);
                     const double distance = std::max(kHeight, length(x - Vec3(0, 0, kHeight)) - e.halfSize);
-                    const SceneDesc d = sceneOf(outlineSeenFrom(e, x), n, motion.velocity);
+                    const SceneDesc d = sceneOf(outlineSeenFrom(e, x), n, motion.velocity, 5e-4);
                     const std::string what = e.name + " moving " + motion.name + ", receiver " + rc.name + ", " + facing;
                     // The emitter is seen where it was (and contracted), often below a grazing
                     // receiver's horizon: the strategies are picked by what MIS finds, E = π Y / ρ.

@@ -12,10 +12,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <random>
 
 #include "core/model.h"
+#include "core/watertight_triangle.h"
 #include "io/gltf_loader.h"
 #include "tests/fixtures.h"
 
@@ -204,6 +206,43 @@ TEST(Watertight, RaysAtSharedEdgesAndVerticesNeverGetInside) {
             EXPECT_EQ(l.shadow, 0) << what << ": shadow rays through";
         }
     EXPECT_GT(total, 3000000);
+}
+
+// The four-lane test is the scalar test in each lane, bit for bit: the same hits, distances and
+// barycentrics, on random triangles (many nearly degenerate or edge-on) and rays.
+TEST(Watertight, FourLaneTestIsTheScalarTestInEachLane) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    int hits = 0;
+    for (int n = 0; n < 200000; ++n) {
+        TrianglePacket p;
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 9; ++k) p.v[k][j] = u(rng);
+        if (n % 7 == 0) p.v[6][1] = p.v[0][1], p.v[7][1] = p.v[1][1];  // degenerate lanes
+        if (n % 5 == 0) p.v[2][2] = p.v[5][2] = p.v[8][2];              // a triangle in a plane z = c
+        const float o[3] = {2 * u(rng), 2 * u(rng), 2 * u(rng)};
+        float d[3] = {u(rng), u(rng), u(rng)};
+        if (n % 3 == 0) d[n % 9 / 3] = 0;
+        const int lanes = 1 + n % 4;
+        const RayShear r(o, d);
+        TriangleHit four;
+        const int lane = intersectWatertight4(r, p, lanes, 0.0f, 1e30f, &four);
+        int nearest = -1;
+        TriangleHit best;
+        float tfar = 1e30f;
+        for (int j = 0; j < lanes; ++j) {
+            float a[3], b[3], c[3];
+            p.corner(j, 0, a), p.corner(j, 1, b), p.corner(j, 2, c);
+            TriangleHit one;
+            if (intersectWatertight(r, a, b, c, 0.0f, tfar, &one)) nearest = j, best = one, tfar = one.t;
+        }
+        ASSERT_EQ(lane, nearest) << n;
+        if (lane >= 0) {
+            ++hits;
+            EXPECT_EQ(std::memcmp(&four, &best, sizeof four), 0) << n;
+        }
+    }
+    EXPECT_GT(hits, 3000);
 }
 
 }  // namespace
