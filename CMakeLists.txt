@@ -50,7 +50,8 @@ add_library(terrell_lib STATIC ${TERRELL_SOURCES})
 # GCC forms wherever the target has FMA, e.g. -march=native) in one but not the other breaks it.
 # The watertight triangle test (core/watertight_triangle.h, in core/bvh.cpp) needs each edge
 # function rounded the same way in both triangles of an edge, which a contraction breaks too.
-set_source_files_properties(core/visibility/group_tree.cpp core/bvh.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(core/visibility/group_tree.cpp core/bvh.cpp tests/test_watertight.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(terrell_lib PUBLIC terrell_cie
   embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PNG::PNG PkgConfig::OCIO PkgConfig::LCMS2)
 

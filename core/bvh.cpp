@@ -100,6 +100,15 @@ void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
         RTCHitN_u(h, args->N, i) = hit.b1;
         RTCHitN_v(h, args->N, i) = hit.b2;
         RTCHitN_primID(h, args->N, i) = 4 * args->primID + unsigned(lane);
+        // Embree's contract: the unnormalised geometric normal (v1 − v0) × (v2 − v0).
+        float v0[3], v1[3], v2[3];
+        const TrianglePacket& p = m.packet(args->primID);
+        p.corner(lane, 0, v0), p.corner(lane, 1, v1), p.corner(lane, 2, v2);
+        const float e1[3] = {v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]};
+        const float e2[3] = {v2[0] - v0[0], v2[1] - v0[1], v2[2] - v0[2]};
+        RTCHitN_Ng_x(h, args->N, i) = e1[1] * e2[2] - e1[2] * e2[1];
+        RTCHitN_Ng_y(h, args->N, i) = e1[2] * e2[0] - e1[0] * e2[2];
+        RTCHitN_Ng_z(h, args->N, i) = e1[0] * e2[1] - e1[1] * e2[0];
         RTCHitN_geomID(h, args->N, i) = args->geomID;
         RTCHitN_instID(h, args->N, i, 0) = args->context->instID[0];
     }

@@ -76,7 +76,7 @@ public:
     virtual bool intersect(const WorldRay& ray, ConeHit* hit,
                            double sMax = std::numeric_limits<double>::infinity(),
                            double pathLength = 0, SnapshotCoverage* coverage = nullptr) const = 0;
-    // Any hit with s < sMax (shadow rays).
+    // Any hit with s ≤ sMax, to the BVH's float rounding (shadow rays).
     virtual bool occluded(const WorldRay& ray, double sMax, double pathLength = 0) const = 0;
     // Whether a moving emitter can be sampled in its rest frame: only on the light cone, where
     // the emitter's rest frame is where its BVH is; the other strategies leave moving emitters

@@ -13,6 +13,7 @@
 // The file that compiles this must not contract a − b·c into a fused multiply-add (which rounds
 // differently in the two triangles of an edge): core/bvh.cpp is built with -ffp-contract=off.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #if defined(__SSE2__)
@@ -20,6 +21,9 @@
 #endif
 
 namespace terrell {
+// Internal to each file that includes it, so that no copy compiled with other floating-point
+// options (a test built for a target with FMA, say) can stand in for core/bvh.cpp's at link time.
+namespace {
 
 // The ray in the frame where it is the +z axis: the permutation that makes the largest
 // direction component z (keeping the winding), and the shear.
@@ -83,7 +87,9 @@ inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], 
     // The distance, once the edges say hit, from the plane in double: the sheared depth
     // Σ U z / det cancels terms as large as the triangle, which for a large triangle seen from
     // near its middle loses digits the hit point needs (10⁻⁵ of the distance on a plane 300×
-    // the distance across).
+    // the distance across). A ray nearly in the plane is accepted by edges a rounding step
+    // apart while it crosses the plane anywhere: there the distance is kept within the
+    // triangle's own depths along the ray, where the barycentrics put the point.
     const double o[3] = {r.ox, r.oy, r.oz};
     const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
     const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
@@ -93,6 +99,12 @@ inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], 
     double t;
     if (dn != 0) {
         t = ((a[0] - o[0]) * n[0] + (a[1] - o[1]) * n[1] + (a[2] - o[2]) * n[2]) / dn;
+        const double d[3] = {r.dx, r.dy, r.dz}, dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        auto depth = [&](const float* v) {
+            return ((v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1] + (v[2] - o[2]) * d[2]) / dd;
+        };
+        const double da = depth(a), db = depth(b), dc = depth(c);
+        t = std::clamp(t, std::min({da, db, dc}), std::max({da, db, dc}));
     } else {  // the ray in the triangle's plane: the sheared depth is all there is
         const float oz = r.kz == 0 ? r.ox : r.kz == 1 ? r.oy : r.oz;
         const float T = U * (r.sz * (a[r.kz] - oz)) + V * (r.sz * (b[r.kz] - oz)) + W * (r.sz * (c[r.kz] - oz));
@@ -131,17 +143,18 @@ inline int intersectWatertight4(const RayShear& r, const TrianglePacket& p, int 
                                 float tfar, TriangleHit* hit) {
     float U[4], V[4], W[4];
 #if defined(__SSE2__)
-    const __m128 o[3] = {_mm_set1_ps(r.ox), _mm_set1_ps(r.oy), _mm_set1_ps(r.oz)};
-    __m128 A[3], B[3], C[3];
-    for (int c = 0; c < 3; ++c) {
-        A[c] = _mm_sub_ps(_mm_loadu_ps(p.v[c]), o[c]);
-        B[c] = _mm_sub_ps(_mm_loadu_ps(p.v[3 + c]), o[c]);
-        C[c] = _mm_sub_ps(_mm_loadu_ps(p.v[6 + c]), o[c]);
-    }
+    // Only the permuted axes are loaded (no arrays indexed at run time, which live in memory).
+    const float o[3] = {r.ox, r.oy, r.oz};
+    const __m128 ox = _mm_set1_ps(o[r.kx]), oy = _mm_set1_ps(o[r.ky]), oz = _mm_set1_ps(o[r.kz]);
+    auto relative = [&](int k, int axis, __m128 origin) { return _mm_sub_ps(_mm_loadu_ps(p.v[3 * k + axis]), origin); };
     const __m128 sx = _mm_set1_ps(r.sx), sy = _mm_set1_ps(r.sy);
-    const __m128 Ax = _mm_sub_ps(A[r.kx], _mm_mul_ps(sx, A[r.kz])), Ay = _mm_sub_ps(A[r.ky], _mm_mul_ps(sy, A[r.kz]));
-    const __m128 Bx = _mm_sub_ps(B[r.kx], _mm_mul_ps(sx, B[r.kz])), By = _mm_sub_ps(B[r.ky], _mm_mul_ps(sy, B[r.kz]));
-    const __m128 Cx = _mm_sub_ps(C[r.kx], _mm_mul_ps(sx, C[r.kz])), Cy = _mm_sub_ps(C[r.ky], _mm_mul_ps(sy, C[r.kz]));
+    const __m128 Az = relative(0, r.kz, oz), Bz = relative(1, r.kz, oz), Cz = relative(2, r.kz, oz);
+    const __m128 Ax = _mm_sub_ps(relative(0, r.kx, ox), _mm_mul_ps(sx, Az));
+    const __m128 Ay = _mm_sub_ps(relative(0, r.ky, oy), _mm_mul_ps(sy, Az));
+    const __m128 Bx = _mm_sub_ps(relative(1, r.kx, ox), _mm_mul_ps(sx, Bz));
+    const __m128 By = _mm_sub_ps(relative(1, r.ky, oy), _mm_mul_ps(sy, Bz));
+    const __m128 Cx = _mm_sub_ps(relative(2, r.kx, ox), _mm_mul_ps(sx, Cz));
+    const __m128 Cy = _mm_sub_ps(relative(2, r.ky, oy), _mm_mul_ps(sy, Cz));
     const __m128 u = _mm_sub_ps(_mm_mul_ps(Cx, By), _mm_mul_ps(Cy, Bx));
     const __m128 v = _mm_sub_ps(_mm_mul_ps(Ax, Cy), _mm_mul_ps(Ay, Cx));
     const __m128 w = _mm_sub_ps(_mm_mul_ps(Bx, Ay), _mm_mul_ps(By, Ax));
@@ -178,4 +191,5 @@ inline int intersectWatertight4(const RayShear& r, const TrianglePacket& p, int 
     return nearest;
 }
 
+}  // namespace
 }  // namespace terrell

@@ -245,5 +245,39 @@ TEST(Watertight, FourLaneTestIsTheScalarTestInEachLane) {
     EXPECT_GT(hits, 3000);
 }
 
+// A ray nearly in a triangle's plane is accepted by edges a rounding step apart, while it
+// crosses the plane anywhere along its length: the distance must still name a point of the
+// triangle, as the barycentrics do (it was the plane's, up to 10⁴ units away).
+TEST(Watertight, GrazingHitsStayOnTheirTriangle) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long hits = 0;
+    double worst = 0;
+    for (int n = 0; n < 300000; ++n) {
+        const Vec3 base(300 * u(rng), 300 * u(rng), 300 * u(rng));
+        const Vec3 e1(10 * u(rng), 10 * u(rng), 0), e2(-10 * u(rng), 10 * u(rng), 0.001 * u(rng));
+        float a[3], b[3], c[3];
+        for (int k = 0; k < 3; ++k) a[k] = float(base[k]), b[k] = float(base[k] + e1[k]), c[k] = float(base[k] + e2[k]);
+        // A point inside, and a direction 10⁻⁸…10⁻⁵ rad off the plane, from 50 units away.
+        const double w1 = u(rng) * 0.5, w2 = u(rng) * 0.5;
+        const Vec3 A(a[0], a[1], a[2]), B(b[0], b[1], b[2]), C(c[0], c[1], c[2]);
+        const Vec3 target = A + (B - A) * w1 + (C - A) * w2;
+        const Vec3 normal = normalize(cross(B - A, C - A));
+        const Vec3 along = normalize(cross(normal, Vec3(u(rng) - 0.5, u(rng) - 0.5, 0.0)));
+        const double angle = std::pow(10.0, -8 + 3 * u(rng));
+        const Vec3 d = normalize(along * std::cos(angle) - normal * std::sin(angle));
+        const Vec3 o = target - d * 50.0;
+        const float of[3] = {float(o.x), float(o.y), float(o.z)}, df[3] = {float(d.x), float(d.y), float(d.z)};
+        TriangleHit hit;
+        if (!intersectWatertight(RayShear(of, df), a, b, c, 0.0f, 1e30f, &hit)) continue;
+        ++hits;
+        const Vec3 at = Vec3(of[0], of[1], of[2]) + Vec3(df[0], df[1], df[2]) * double(hit.t);
+        const Vec3 named = A + (B - A) * double(hit.b1) + (C - A) * double(hit.b2);
+        worst = std::max(worst, length(at - named));
+    }
+    EXPECT_GT(hits, 10000);
+    EXPECT_LT(worst, 2 * 15.0) << "a hit's distance and its barycentrics name points this far apart";
+}
+
 }  // namespace
 }  // namespace terrell

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 
@@ -238,11 +239,14 @@ nlohmann::json benchWatertight(const std::string& what, const Model& still, cons
         rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
         for (int mesh : group.meshes()) {
             const RestMesh& m = scene.meshes()[size_t(mesh)];
+            // Buffers Embree allocates, which it pads for its 16-byte vertex loads.
             RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, m.positions.data(), 0,
-                                       3 * sizeof(float), m.positions.size() / 3);
-            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(), 0,
-                                       3 * sizeof(uint32_t), m.indices.size() / 3);
+            void* v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                              m.positions.size() / 3);
+            void* t = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
+                                              m.indices.size() / 3);
+            std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(float));
+            std::memcpy(t, m.indices.data(), m.indices.size() * sizeof(uint32_t));
             rtcCommitGeometry(g);
             rtcAttachGeometry(s, g);
             rtcReleaseGeometry(g);
