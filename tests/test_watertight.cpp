@@ -69,7 +69,8 @@ std::vector<Junction> junctions(const RestMesh& m) {
 }
 
 struct Leaks {
-    long rays = 0, camera = 0, bounce = 0, shadow = 0;
+    long cameraRays = 0, bounceRays = 0, shadowRays = 0;  // fired
+    long camera = 0, bounce = 0, shadow = 0;              // got inside
 };
 
 // Fires `perKind` rays of each kind at the junctions of the scene's only mesh. The rays meet
@@ -139,12 +140,12 @@ Leaks fire(const SceneDesc& desc, const Vec3& beta, int perKind, uint64_t seed) 
         // Camera ray: the first surface met from outside is a front face.
         Aimed c = aim(eye, target, tau);
         ConeHit hit;
-        ++leaks.rays;
+        ++leaks.cameraRays;
         if (!vis.intersect(c.ray, &hit) || !vis.restFrameHit(c.ray, hit, 0).arrivedOnFront())
             ++leaks.camera;
 
         // Shadow ray: blocked before it passes the point aimed at.
-        ++leaks.rays;
+        ++leaks.shadowRays;
         if (!vis.occluded(c.ray, c.s * (1 + 1e-3))) ++leaks.shadow;
 
         // Bounce ray: enter through a triangle's middle, then leave the inside of the surface
@@ -170,7 +171,7 @@ Leaks fire(const SceneDesc& desc, const Vec3& beta, int perKind, uint64_t seed) 
         const Vec3 look = frame.lookToWorld(normalize(to - inside)).direction;
         WorldRay bounce = vis.spawn(h, look, vis.bvhLook(h.group, look));
         ConeHit out;
-        ++leaks.rays;
+        ++leaks.bounceRays;
         if (!vis.intersect(bounce, &out) || vis.restFrameHit(bounce, out, 0).arrivedOnFront())
             ++leaks.bounce;
     }
@@ -194,18 +195,23 @@ TEST(Watertight, RaysAtSharedEdgesAndVerticesNeverGetInside) {
     for (const MeshDesc& m : blender.meshes) meshes.push_back({"Blender " + m.nodeName, oneMesh(m)});
 
     const int perKind = 105000;  // × 5 meshes × 2 motions: a million of each kind
-    long total = 0;
+    Leaks total;
     for (const auto& [name, desc] : meshes)
         for (const Vec3& beta : {Vec3(), Vec3(0.54, 0, 0.72)}) {
             Leaks l = fire(desc, beta, perKind, 7);
-            total += l.rays;
             const std::string what = name + " at beta " + std::to_string(length(beta));
-            EXPECT_GT(l.rays, 2.5 * perKind) << what;
             EXPECT_EQ(l.camera, 0) << what << ": camera rays inside";
             EXPECT_EQ(l.bounce, 0) << what << ": bounce rays out";
             EXPECT_EQ(l.shadow, 0) << what << ": shadow rays through";
+            total.cameraRays += l.cameraRays;
+            total.shadowRays += l.shadowRays;
+            total.bounceRays += l.bounceRays;
         }
-    EXPECT_GT(total, 3000000);
+    std::printf("rays aimed at shared edges and vertices: %ld camera, %ld shadow, %ld bounce\n",
+                total.cameraRays, total.shadowRays, total.bounceRays);
+    EXPECT_GE(total.cameraRays, 1000000);
+    EXPECT_GE(total.shadowRays, 1000000);
+    EXPECT_GE(total.bounceRays, 1000000);
 }
 
 // The four-lane test is the scalar test in each lane, bit for bit: the same hits, distances and
