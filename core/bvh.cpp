@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "core/bvh_pool.h"
-#include "core/watertight_triangle.h"
 #include "core/scene.h"
+#include "core/watertight_triangle.h"
 
 namespace terrell {
 
@@ -49,14 +49,12 @@ struct BvhTriangles {
 
 namespace {
 
-using Triangles = BvhTriangles;
-
 // A packet's box, grown by a few of its coordinates' ulps: Embree's traversal of boxes around
 // user geometry rounds its slab distances, and a ray that meets a box exactly at its boundary
 // (a triangle in a coordinate plane is a flat box; a ray through a shared vertex meets the
 // boxes of its fan at their corners) would otherwise be culled before the triangle is tested.
 void triangleBounds(const RTCBoundsFunctionArguments* args) {
-    const auto* m = static_cast<const Triangles*>(args->geometryUserPtr);
+    const auto* m = static_cast<const BvhTriangles*>(args->geometryUserPtr);
     const TrianglePacket& p = m->packet(args->primID);
     const int lanes = m->lanes(args->primID);
     float lo[3], hi[3], size = 0;
@@ -80,7 +78,7 @@ void triangleBounds(const RTCBoundsFunctionArguments* args) {
 }
 
 // Ray i of an Embree ray array of width N against packet `k`: the lane it meets nearest, or −1.
-int hitPacket(const Triangles& m, unsigned k, RTCRayN* ray, unsigned N, unsigned i, TriangleHit* hit) {
+int hitPacket(const BvhTriangles& m, unsigned k, RTCRayN* ray, unsigned N, unsigned i, TriangleHit* hit) {
     const float o[3] = {RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)};
     const float d[3] = {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)};
     return intersectWatertight4(RayShear(o, d), m.packet(k), m.lanes(k), RTCRayN_tnear(ray, N, i),
@@ -88,7 +86,7 @@ int hitPacket(const Triangles& m, unsigned k, RTCRayN* ray, unsigned N, unsigned
 }
 
 void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
-    const auto& m = *static_cast<const Triangles*>(args->geometryUserPtr);
+    const auto& m = *static_cast<const BvhTriangles*>(args->geometryUserPtr);
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
     RTCHitN* h = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
@@ -115,7 +113,7 @@ void intersectTriangle(const RTCIntersectFunctionNArguments* args) {
 }
 
 void occludedTriangle(const RTCOccludedFunctionNArguments* args) {
-    const auto& m = *static_cast<const Triangles*>(args->geometryUserPtr);
+    const auto& m = *static_cast<const BvhTriangles*>(args->geometryUserPtr);
     for (unsigned i = 0; i < args->N; ++i) {
         TriangleHit hit;
         if (args->valid[i] == -1 && hitPacket(m, args->primID, args->ray, args->N, i, &hit) >= 0)

@@ -58,7 +58,8 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         ++out.rays;
         if (!visibility_.intersect(ray, &found, std::numeric_limits<double>::infinity(),
                                    pathLength, depth == 0 ? coverage : nullptr)) {
-            double w = prev.specular ? 1.0 : settings_.lightSampling.ofBsdfSample(prev.pdf, prev.environmentPdf);
+            double w = prev.specular ? 1.0
+                                     : settings_.lightSampling.ofBsdfSample(prev.pdf, prev.environmentPdf);
             L += beta * environmentRadiance(lambda) * w;
             break;
         }
@@ -253,7 +254,8 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     // along the ray.
     WorldRay shadow = leaving(h, toWorld.direction);
     Vec3 from = m.group == h.group ? shadow.originBvh : x;
-    double extent = std::max(maxAbs(m.vertex(i1) - m.vertex(i0)), maxAbs(m.vertex(i2) - m.vertex(i0)));
+    double extent =
+        std::max(maxAbs(m.vertex(i1) - m.vertex(i0)), maxAbs(m.vertex(i2) - m.vertex(i0)));
     double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y) + extent));
     double across = dot(lookLight, ny);  // cos θ_y, signed
     double sigmaMax = (dot(y - from, ny) - std::copysign(stop, across)) / across;

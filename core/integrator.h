@@ -20,10 +20,10 @@ namespace terrell {
 // (`bsdf`; point, spot and directional lights, which no BSDF sample can find, are still
 // sampled), or next-event estimation alone wherever it can sample the emitter (`light`; BSDF
 // sampling still finds what light sampling cannot: moving emitters off the light cone, and
-// whatever a delta lobe sees). Three unbiased estimators of one integral, which the tests hold against each other
-// and against closed forms to check every pdf and frame conversion; users can do the same on
-// their own scenes. One rule serves all three: Veach's multi-sample power heuristic,
-// (n_i p_i)² / Σ_j (n_j p_j)², with each strategy's sample count n ∈ {0, 1}.
+// whatever a delta lobe sees). Three unbiased estimators of one integral, which the tests hold
+// against each other and against closed forms to check every pdf and frame conversion; users
+// can do the same on their own scenes. One rule serves all three: Veach's multi-sample power
+// heuristic, (n_i p_i)² / Σ_j (n_j p_j)², with each strategy's sample count n ∈ {0, 1}.
 struct LightSampling {
     double lightSamples = 1, bsdfSamples = 1;
 

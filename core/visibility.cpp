@@ -30,7 +30,8 @@ RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit
     // shape or a contraction of it, never larger).
     const Vec3 a = m.vertex(m.indices[3 * size_t(hit.prim)]);
     double extent = 0;
-    for (int k = 1; k < 3; ++k) extent = std::max(extent, maxAbs(m.vertex(m.indices[3 * size_t(hit.prim) + k]) - a));
+    for (int k = 1; k < 3; ++k)
+        extent = std::max(extent, maxAbs(m.vertex(m.indices[3 * size_t(hit.prim) + k]) - a));
     h.offset = surfaceOffset(maxAbs(h.pBvh) + extent);
     return h;
 }
