@@ -319,6 +319,42 @@ TEST(CliRender, SpectralChannelsInTheFichetLayout) {
     EXPECT_EQ(img.strings["terrell:spectral"], "400:700:50");
 }
 
+// --light-sampling: each strategy is recorded in the EXR (so parts rendered with different
+// strategies are not merged) and is used: on the white furnace (Lambert under a uniform sky,
+// which cosine-weighted BSDF and sky samples both estimate without variance) all three give the
+// same image mean; on the small Cornell box (an emissive ceiling quad and a point light) their
+// noise differs, so their pixels do, and their means agree within it.
+TEST(CliRender, EachLightSamplingStrategyIsRecordedAndUsed) {
+    fs::create_directories(kOut);
+    auto render = [&](const std::string& scene, const char* strategy, const char* spp) {
+        const std::string exr = outFile(std::string("strategy_") + strategy + ".exr");
+        fs::remove(exr);
+        std::vector<std::string> args = {"render", kData + "/" + scene, "-o", exr, "--width", "16",
+                                         "--height", "16", "--spp", spp, "--light-sampling", strategy};
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        ExrImage img = readExr(exr);
+        EXPECT_EQ(img.strings["terrell:lightSampling"], strategy);
+        return img;
+    };
+    auto meanY = [](const ExrImage& img) {
+        double Y = 0;
+        for (const ExrChannel& c : img.channels) {
+            const double w = c.name == "R" ? 0.2126 : c.name == "G" ? 0.7152 : c.name == "B" ? 0.0722 : 0;
+            for (float v : c.pixels) Y += w * v / double(c.pixels.size());
+        }
+        return Y;
+    };
+    const double furnace = meanY(render("furnace_lambert.gltf", "mis", "8"));
+    const ExrImage mis = render("cornell.gltf", "mis", "64");
+    for (const char* strategy : {"bsdf", "light"}) {
+        EXPECT_NEAR(meanY(render("furnace_lambert.gltf", strategy, "8")), furnace, 1e-5 * furnace) << strategy;
+        const ExrImage other = render("cornell.gltf", strategy, "64");
+        EXPECT_NE(other.channels[0].pixels, mis.channels[0].pixels) << strategy << ": the same pixels as mis";
+        EXPECT_NEAR(meanY(other), meanY(mis), 0.05 * meanY(mis)) << strategy;
+    }
+}
+
 // A colour space named in any case is written under the config's own name, with the
 // standard chromaticities that go with it (ACEScg: AP1 primaries, ACES white).
 TEST(CliRender, ColourSpaceNameIsResolvedToItsCanonicalForm) {
