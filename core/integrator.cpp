@@ -132,7 +132,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     const Material& mat = scene_.materialOf(mesh);
     if (!h.arrivedOnFront() && !mat.emitsFromBack()) return SampledSpectrum(p.lambda.size(), 0.0);
     SampledSpectrum Le = mat.emitted(h.rest.uv, p.lambda) * p.reemission;
-    if (prev.specular || !settings_.lightSampling.samplesLights() || mesh.firstLight < 0) return Le;
+    if (prev.specular || mesh.firstLight < 0) return Le;
     size_t light = size_t(mesh.firstLight + h.prim);
     double pick = lights_.probability(light, prev.lights);
     if (pick == 0) return Le;  // a light the model cannot sample: found by BSDF sampling alone
@@ -254,9 +254,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     // along the ray.
     WorldRay shadow = leaving(h, toWorld.direction);
     Vec3 from = m.group == h.group ? shadow.originBvh : x;
-    double extent =
-        std::max(maxAbs(m.vertex(i1) - m.vertex(i0)), maxAbs(m.vertex(i2) - m.vertex(i0)));
-    double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y) + extent));
+    double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y) + m.triangleExtent(tl.prim)));
     double across = dot(lookLight, ny);  // cos θ_y, signed
     double sigmaMax = (dot(y - from, ny) - std::copysign(stop, across)) / across;
     if (sigmaMax <= 0) return zero;  // the receiver touches the plane: no segment to test

@@ -25,6 +25,14 @@ struct RestMesh {
     Vec3 vertex(uint32_t i) const {
         return {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
     }
+    // The largest coordinate difference between triangle prim's first corner and the others:
+    // its corners lie within this of any point on it (the surface offsets' scale,
+    // core/visibility.h).
+    double triangleExtent(int prim) const {
+        const Vec3 a = vertex(indices[3 * size_t(prim)]);
+        return std::max(maxAbs(vertex(indices[3 * size_t(prim) + 1]) - a),
+                        maxAbs(vertex(indices[3 * size_t(prim) + 2]) - a));
+    }
 };
 
 }  // namespace terrell

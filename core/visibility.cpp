@@ -28,11 +28,7 @@ RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit
     h.ngBvh = bvhNormal(hit.group, h.rest.ng);
     // The triangle's vertices lie within its extent of the hit point (a BVH shape is the rest
     // shape or a contraction of it, never larger).
-    const Vec3 a = m.vertex(m.indices[3 * size_t(hit.prim)]);
-    double extent = 0;
-    for (int k = 1; k < 3; ++k)
-        extent = std::max(extent, maxAbs(m.vertex(m.indices[3 * size_t(hit.prim) + k]) - a));
-    h.offset = surfaceOffset(maxAbs(h.pBvh) + extent);
+    h.offset = surfaceOffset(maxAbs(h.pBvh) + m.triangleExtent(hit.prim));
     return h;
 }
 

@@ -30,10 +30,11 @@ namespace {
 struct RayShear {
     int kx = 0, ky = 1, kz = 2;
     float sx = 0, sy = 0, sz = 1;
-    float ox = 0, oy = 0, oz = 0;  // the origin, unpermuted
-    float dx = 0, dy = 0, dz = 1;  // the direction, unpermuted
+    float o[3] = {0, 0, 0};  // the origin, unpermuted
+    float d[3] = {0, 0, 1};  // the direction, unpermuted
 
-    RayShear(const float o[3], const float d[3]) {
+    RayShear(const float origin[3], const float direction[3]) {
+        for (int c = 0; c < 3; ++c) o[c] = origin[c], d[c] = direction[c];
         const float ax = std::fabs(d[0]), ay = std::fabs(d[1]), az = std::fabs(d[2]);
         kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
         kx = kz == 2 ? 0 : kz + 1;
@@ -42,12 +43,6 @@ struct RayShear {
         sz = 1.0f / d[kz];
         sx = d[kx] * sz;
         sy = d[ky] * sz;
-        ox = o[0];
-        oy = o[1];
-        oz = o[2];
-        dx = d[0];
-        dy = d[1];
-        dz = d[2];
     }
 };
 
@@ -60,7 +55,7 @@ struct TriangleHit {
 // twice the triangle's area as the ray sees it, each with its exact sign or zero.
 inline void edgeFunctions(const RayShear& r, const float a[3], const float b[3], const float c[3],
                           float uvw[3]) {
-    const float o[3] = {r.ox, r.oy, r.oz};
+    const float* o = r.o;
     const float A[3] = {a[0] - o[0], a[1] - o[1], a[2] - o[2]};
     const float B[3] = {b[0] - o[0], b[1] - o[1], b[2] - o[2]};
     const float C[3] = {c[0] - o[0], c[1] - o[1], c[2] - o[2]};
@@ -90,23 +85,24 @@ inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], 
     // the distance across). A ray nearly in the plane is accepted by edges a rounding step
     // apart while it crosses the plane anywhere: there the distance is kept within the
     // triangle's own depths along the ray, where the barycentrics put the point.
-    const double o[3] = {r.ox, r.oy, r.oz};
+    const double o[3] = {r.o[0], r.o[1], r.o[2]};
     const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
     const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
     const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                          e1[0] * e2[1] - e1[1] * e2[0]};
-    const double dn = double(r.dx) * n[0] + double(r.dy) * n[1] + double(r.dz) * n[2];
+    const double d[3] = {r.d[0], r.d[1], r.d[2]};
+    const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
     double t;
     if (dn != 0) {
         t = ((a[0] - o[0]) * n[0] + (a[1] - o[1]) * n[1] + (a[2] - o[2]) * n[2]) / dn;
-        const double d[3] = {r.dx, r.dy, r.dz}, dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         auto depth = [&](const float* v) {
             return ((v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1] + (v[2] - o[2]) * d[2]) / dd;
         };
         const double da = depth(a), db = depth(b), dc = depth(c);
         t = std::clamp(t, std::min({da, db, dc}), std::max({da, db, dc}));
     } else {  // the ray in the triangle's plane: the sheared depth is all there is
-        const float oz = r.kz == 0 ? r.ox : r.kz == 1 ? r.oy : r.oz;
+        const float oz = r.o[r.kz];
         const float T = U * (r.sz * (a[r.kz] - oz)) + V * (r.sz * (b[r.kz] - oz)) + W * (r.sz * (c[r.kz] - oz));
         t = double(T) / det;
     }
@@ -144,7 +140,7 @@ inline int intersectWatertight4(const RayShear& r, const TrianglePacket& p, int 
     float U[4], V[4], W[4];
 #if defined(__SSE2__)
     // Only the permuted axes are loaded (no arrays indexed at run time, which live in memory).
-    const float o[3] = {r.ox, r.oy, r.oz};
+    const float* o = r.o;
     const __m128 ox = _mm_set1_ps(o[r.kx]), oy = _mm_set1_ps(o[r.ky]), oz = _mm_set1_ps(o[r.kz]);
     auto relative = [&](int k, int axis, __m128 origin) { return _mm_sub_ps(_mm_loadu_ps(p.v[3 * k + axis]), origin); };
     const __m128 sx = _mm_set1_ps(r.sx), sy = _mm_set1_ps(r.sy);
