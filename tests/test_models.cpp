@@ -256,12 +256,13 @@ TEST(Models, StaticSceneIsTheSameImageUnderEveryCombination) {
     }
 }
 
-// Next-event estimation against BSDF sampling alone — two independent estimators of one
-// integral — under every combination: a lamp moving in its own plane and out of it, a moving
-// receiver, both (with the sky), and the sky alone over a moving floor. Where the geometry
-// cannot sample a moving lamp (everywhere but the light cone) next-event estimation leaves it
-// to BSDF sampling with full weight, and the two must still agree.
-TEST(Models, LightSamplingAgreesWithBsdfSamplingUnderEveryCombination) {
+// Next-event estimation with MIS against BSDF sampling alone and against light sampling alone
+// (--light-sampling mis, bsdf, light) — three estimators of one integral — under every
+// combination: a lamp moving in its own plane and out of it, a moving receiver, both (with the
+// sky), and the sky alone over a moving floor. Where the geometry cannot sample a moving lamp
+// (everywhere but the light cone) light sampling leaves it to BSDF sampling with full weight,
+// under `light` too, and all three must still agree.
+TEST(Models, LightSamplingStrategiesAgreeUnderEveryCombination) {
     struct Case { Vec3 floorBeta, lampBeta; bool lamp, sky; int spp; const char* what; };
     // A receiver moving at |β| sees the static world's light beamed by up to ((1+β)/(1−β))^(5/2)
     // in its rest frame, a heavy tail for both estimators: the floors move at 0.3 and get more
@@ -290,10 +291,18 @@ TEST(Models, LightSamplingAgreesWithBsdfSamplingUnderEveryCombination) {
                 d.environment = Spectrum::constant(0.5);
             }
             CameraDesc cam = lookAt(Vec3(0, -0.3, 0.5), Vec3(0, 0, 0), Vec3(0, 1, 0), 0.05);
-            auto mean = [&](bool nee) { return renderScene(d, cam, 4, 4, c.spp, 1, 7, nee, m).meanY(); };
-            double withNee = mean(true), bsdfOnly = mean(false);
+            auto mean = [&](const char* strategy) {
+                RenderSettings s;
+                s.spp = c.spp;
+                s.seed = 7;
+                s.integrator.maxDepth = 1;
+                s.integrator.lightSampling = LightSampling::named("test", strategy);
+                return renderScene(d, cam, 4, 4, s, m).meanY();
+            };
+            double withNee = mean("mis"), bsdfOnly = mean("bsdf"), lightOnly = mean("light");
             EXPECT_GT(withNee, 0.01) << label(m) << ": " << c.what;
             EXPECT_NEAR(withNee, bsdfOnly, 0.02 * bsdfOnly) << label(m) << ": " << c.what;
+            EXPECT_NEAR(lightOnly, bsdfOnly, 0.02 * bsdfOnly) << label(m) << ": " << c.what << ", light alone";
         }
 }
 
