@@ -32,9 +32,12 @@ double PathIntegrator::environmentDirectionPdf(double pick, const Vec3& wi, cons
     return pick * std::max(0.0, dot(wi, nSide)) * kInvPi;
 }
 
-SampledSpectrum PathIntegrator::environmentRadiance(const SampledWavelengths& l) const {
-    if (!scene_.hasEnvironment()) return SampledSpectrum(l.size(), 0.0);
-    return scene_.environment().sample(l);
+double PathIntegrator::skyPdf(double pick, const ShadingPoint& p, const Vec3& wi,
+                              const FrameChange& leave) const {
+    const Environment& sky = scene_.environment();
+    if (!sky.isMap()) return environmentDirectionPdf(pick, wi, viewerSideNormal(p));
+    // The map's world pdf in the shading frame: p_shading = p_world (ν_shading/ν_world)².
+    return pick * sky.pdf(leave.direction) / (leave.rho * leave.rho);
 }
 
 WorldRay PathIntegrator::leaving(const RestFrameHit& h, const Vec3& worldLook) const {
@@ -60,7 +63,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
                                    pathLength, depth == 0 ? coverage : nullptr)) {
             double w = prev.specular ? 1.0
                                      : settings_.lightSampling.ofBsdfSample(prev.pdf, prev.environmentPdf);
-            L += beta * environmentRadiance(lambda) * w;
+            L += beta * scene_.environment().radiance(ray.direction, lambda) * w;
             break;
         }
         pathLength += found.s;
@@ -111,8 +114,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         const int sky = scene_.environmentLightIndex();
         prev = {bs->delta, bs->pdf, leave.rho,
                 bs->delta || sky < 0 ? 0.0
-                                     : environmentDirectionPdf(lights_.probability(size_t(sky), here),
-                                                               wi, viewerSideNormal(p)),
+                                     : skyPdf(lights_.probability(size_t(sky), here), p, wi, leave),
                 here};
         ray = visibility_.spawn(h, leave.direction, outBvh);
 
@@ -278,22 +280,42 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
     Vec2 u = sampler.get2D(Sampler::Bounce::LightPosition);
-    // Cosine-weighted about the normal on the viewer's side, in the shading frame: the pdf
-    // there is known whatever the aberration of the sky.
-    Vec3 nSide = viewerSideNormal(p);
-    Vec3 wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
-    double lightPdf = environmentDirectionPdf(pick, wi, nSide);
+    const Environment& sky = scene_.environment();
+    // A map is sampled by its luminance in the world, where it rests, and its pdf converted to
+    // the shading frame with dΩ ν² (physics.md 4.3). A uniform sky is sampled cosine-weighted
+    // about the normal on the viewer's side, in the shading frame: the pdf there is known
+    // whatever the aberration of the sky.
+    Vec3 wi, worldLook;
+    double lightPdf;
+    FrameChange leave;  // shading frame -> world along wi, ρ = ν_world/ν_shading
+    if (sky.isMap()) {
+        const Environment::Sample s = sky.sample(u);
+        if (s.pdf <= 0) return zero;
+        const FrameChange in = p.incident(s.look);
+        wi = in.direction;
+        worldLook = s.look;
+        leave = {wi, 1.0 / in.rho};
+        lightPdf = pick * s.pdf * in.pdfFactor();
+    } else {
+        Vec3 nSide = viewerSideNormal(p);
+        wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
+        lightPdf = environmentDirectionPdf(pick, wi, nSide);
+    }
     if (lightPdf <= 0) return zero;
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
-    FrameChange leave = p.outgoing(wi);
+    if (!sky.isMap()) {
+        leave = p.outgoing(wi);
+        worldLook = leave.direction;
+    }
     ++rays;
-    if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
+    if (visibility_.occluded(leaving(v.hit, worldLook), std::numeric_limits<double>::infinity(),
                              v.hit.pathLength))
         return zero;
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
-    SampledSpectrum Lenv = environmentRadiance(inDestination(p.lambda, leave)) * leave.radianceFactor();
+    SampledSpectrum Lenv =
+        sky.radiance(worldLook, inDestination(p.lambda, leave)) * leave.radianceFactor();
     double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
     return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }

@@ -90,11 +90,14 @@ private:
         const ShadingPoint& shading;
     };
 
-    SampledSpectrum environmentRadiance(const SampledWavelengths& worldLambda) const;
-    // Sky sampling: cosine-weighted about the normal on the side the path arrived from.
+    // Uniform sky sampling: cosine-weighted about the normal on the side the path arrived from.
     static Vec3 viewerSideNormal(const ShadingPoint& p);
     // pick: the probability of having chosen the sky at that shading point.
     static double environmentDirectionPdf(double pick, const Vec3& wi, const Vec3& viewerSideNormal);
+    // The pdf, in p's frame, with which sky sampling at p picks the shading-frame direction wi,
+    // which leaves into the world as `leave`: the uniform sky's cosine-weighted one, or a map's
+    // world pdf converted to p's frame.
+    double skyPdf(double pick, const ShadingPoint& p, const Vec3& wi, const FrameChange& leave) const;
     SampledSpectrum emittedAtHit(const Vertex& v, const PreviousVertex& prev) const;
     WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and

@@ -177,13 +177,14 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPoo
             lightPowers_.push_back(triangleLights_.back().powerPerLuminance * mat.emittedLuminance());
         }
     }
-    if (desc_.hasEnvironment && !desc_.environment.isBlack()) {
+    environment_ = Environment(desc_.hasEnvironment, desc_.environment, std::move(desc_.environmentMap));
+    if (!environment_.isBlack()) {
         environmentLight_ = int(lights_.size());
         lights_.push_back({LightType::Environment, 0});
         // The sky's power over the scene's bounding sphere is dominated by a large ground
         // plane's size, not by what the sky contributes where it matters; cap it at the other
         // lights' total so a small lamp keeps at least half of the samples.
-        double sky = 4 * kPi * kPi * radius_ * radius_ * desc_.environment.luminance();
+        double sky = 4 * kPi * kPi * radius_ * radius_ * environment_.meanLuminance();
         double others = 0;
         for (double p : lightPowers_) others += p;
         lightPowers_.push_back(others > 0 ? std::min(sky, others) : sky);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/environment.h"
 #include "core/lights.h"
 #include "core/material.h"
 #include "core/rest_mesh.h"
@@ -49,7 +50,8 @@ public:
     int environmentLightIndex() const { return environmentLight_; }
 
     bool hasEnvironment() const { return desc_.hasEnvironment; }
-    const Spectrum& environment() const { return desc_.environment; }
+    // The sky, uniform or a map (black without one).
+    const Environment& environment() const { return environment_; }
 
     // World-frame bounds at t = 0 (rest shapes at their pivots), for power heuristics.
     Vec3 boundsCenter() const { return center_; }
@@ -86,6 +88,7 @@ private:
     std::vector<TriangleLight> triangleLights_;
     std::vector<LightRef> lights_;
     std::vector<double> lightPowers_;
+    Environment environment_;
     int environmentLight_ = -1;
     Vec3 center_;
     double radius_ = 1;

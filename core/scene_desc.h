@@ -117,6 +117,17 @@ struct CameraDesc {
     double xmag = 1, ymag = 1;  // orthographic half extents
 };
 
+// An equirectangular (latitude-longitude) sky map, extras.terrell.environment {"image": ...}
+// (scene-format.md 3): at rest in the world frame, texel × scale the radiance of the RGB
+// illuminant rule. Row 0 is the top of the image, around +Y; core/environment.h maps it.
+struct EnvironmentMapDesc {
+    std::string name;         // its JSON path, for the spectral lookup report
+    int width = 0, height = 0;
+    std::vector<float> rgb;   // width*height*3, linear Rec.709, finite and >= 0, top row first
+    double scale = 1.0;
+    double rotationDegrees = 0.0;  // about world +Y, right-handed (90: the centre to -Z)
+};
+
 struct SceneDesc {
     std::string path;         // the file loaded, for messages
     std::string contentHash;  // digest of every byte the scene was read from (io/content_hash.h)
@@ -126,7 +137,8 @@ struct SceneDesc {
     std::vector<LightDesc> lights;
     std::vector<CameraDesc> cameras;
     bool hasEnvironment = false;
-    Spectrum environment;     // uniform sky radiance, world frame
+    Spectrum environment;     // uniform sky radiance, world frame (unless a map is given)
+    EnvironmentMapDesc environmentMap;  // width 0: none; else the sky (hasEnvironment true)
     std::string defaultCamera;  // scenes[i].extras.terrell.camera
     std::vector<std::string> warnings;  // unknown keys, ignored features
 };

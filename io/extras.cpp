@@ -2,14 +2,20 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <vector>
 
 #include "core/error.h"
+#include "io/environment_image.h"
 
 namespace terrell {
+
+namespace {
+constexpr uintmax_t kMaxDataFileBytes = uintmax_t(2) << 30;  // as for the scene file
+}  // namespace
 
 double ExtrasParser::number(const JsonValue& v, const std::string& path, double lo, double hi,
                             bool loOpen) const {
@@ -134,13 +140,7 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
         }
         s = Spectrum::table(std::move(nm), std::move(val), role, path);
     } else {  // file
-        if (!x.isString()) d_.fail(kp, toJson(x) + ": must be a file name");
-        std::string full = folder_.resolve(x.asString(), kp, d_);
-        if (content_) {
-            std::ifstream in(full, std::ios::binary);
-            std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-            content_->add(bytes.data(), bytes.size());
-        }
+        std::string full = dataFile(x, kp);
         try {
             s = Spectrum::fromCsv(full, role, path);
         } catch (const std::exception& e) {
@@ -156,6 +156,49 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
         s = s.clampedTo(1.0);
     }
     return s;
+}
+
+std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp, std::string* bytes) {
+    if (!x.isString()) d_.fail(kp, toJson(x) + ": must be a file name");
+    std::string full = folder_.resolve(x.asString(), kp, d_);
+    std::error_code ec;
+    if (std::filesystem::file_size(full, ec) > kMaxDataFileBytes && !ec)
+        d_.fail(kp, toJson(x) + ": file too large (more than 2 GiB)");
+    if (content_ || bytes) {
+        std::ifstream in(full, std::ios::binary);
+        std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        if (!in.good() && !in.eof()) d_.fail(kp, toJson(x) + ": cannot read the file");
+        if (content_) content_->add(all.data(), all.size());
+        if (bytes) *bytes = std::move(all);
+    }
+    return full;
+}
+
+EnvironmentMapDesc ExtrasParser::environmentMap(const JsonValue& v, const std::string& path) {
+    EnvironmentMapDesc m;
+    m.name = path;
+    for (const auto& kv : v.asObject())
+        if (kv.first != "image" && kv.first != "scale" && kv.first != "rotation")
+            d_.warn(path + "." + kv.first, "unknown key, ignored");
+    if (v.has("scale"))
+        m.scale = number(v["scale"], path + ".scale", 0.0, std::numeric_limits<double>::infinity());
+    if (v.has("rotation"))
+        m.rotationDegrees = number(v["rotation"], path + ".rotation",
+                                   -std::numeric_limits<double>::infinity(),
+                                   std::numeric_limits<double>::infinity());
+    const std::string kp = path + ".image";
+    std::string bytes;
+    const std::string full = dataFile(v["image"], kp, &bytes);
+    RgbImage image;
+    try {
+        image = decodeEnvironmentImage(bytes, full);
+    } catch (const std::exception& e) {
+        d_.fail(kp, toJson(v["image"]) + ": " + e.what());
+    }
+    m.width = image.width;
+    m.height = image.height;
+    m.rgb = std::move(image.rgb);
+    return m;
 }
 
 Vec3 ExtrasParser::velocity(const JsonValue& v, const std::string& path) const {

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "core/scene_desc.h"
 #include "core/vecmath.h"
 #include "io/content_hash.h"
 #include "io/json_value.h"
@@ -39,11 +40,22 @@ public:
     // out-of-range lookup report).
     Spectrum spectrum(const JsonValue& v, const std::string& path, SpectrumRole role);
 
+    // The sky map {"image": "name.exr|.hdr|.png", "scale": s >= 0, "rotation": degrees}
+    // (scene-format.md 3): the image read from the scene's folder and decoded
+    // (io/environment_image.h). isEnvironmentMap: the value has that form (an object with
+    // "image"); any other environment value is a spectrum.
+    static bool isEnvironmentMap(const JsonValue& v) { return v.isObject() && v.has("image"); }
+    EnvironmentMapDesc environmentMap(const JsonValue& v, const std::string& path);
+
     // A velocity [bx, by, bz]: three finite numbers, units of c, |beta| < 1.
     Vec3 velocity(const JsonValue& v, const std::string& path) const;
 
 private:
     Spectrum spectrumKind(const JsonValue& v, const std::string& path, SpectrumRole role);
+    // The data file the string `name` (at `path`) names, in the scene's folder under its rule:
+    // its full path, and its bytes added to the content hash (and to *bytes when given).
+    std::string dataFile(const JsonValue& name, const std::string& path,
+                         std::string* bytes = nullptr);
 
     Diagnostics d_;
     SceneFolder folder_;

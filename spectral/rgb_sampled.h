@@ -9,6 +9,10 @@ namespace terrell {
 SampledSpectrum sampleRgbReflectance(double r, double g, double b, const SampledWavelengths& l);
 // Linear Rec.709 emission: sigmoid(rgb / 2m) · 2m · D65 with luminance 1.
 SampledSpectrum sampleRgbIlluminant(double r, double g, double b, const SampledWavelengths& l);
+// Y of linear Rec.709: about the luminance of its RGB illuminant.
+inline double rec709Luminance(double r, double g, double b) {
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
 // CIE D65 scaled so that its luminance ∫ D65 ȳ / ∫ ȳ is 1.
 double d65UnitLuminance(double lambda);
 

@@ -11,6 +11,7 @@
 #include "io/gltf/accessors.h"
 #include "io/gltf/json.h"
 #include "spectral/photometry.h"
+#include "spectral/rgb_sampled.h"
 
 namespace terrell::gltf {
 namespace {
@@ -504,7 +505,7 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
             // The colour scales as well as tints (as for emissiveFactor, and as Blender, three.js
             // and Filament read it): the luminous intensity is intensity · Y(colour), Y of
             // linear Rec.709 primaries, the glTF colour space (physics.md 9).
-            double Y = 0.2126 * color[0] + 0.7152 * color[1] + 0.0722 * color[2];
+            double Y = rec709Luminance(color[0], color[1], color[2]);
             d.spectrum = fromPhotometric(l.intensity * Y, Spectrum::rgbIlluminant(color[0], color[1], color[2]));
         } else {
             d.spectrum = Spectrum();
@@ -578,7 +579,10 @@ void SceneWalker::loadSceneExtras(int sceneIndex) {
     for (const auto& kv : t.asObject()) {
         const std::string kp = tp + "." + kv.first;
         if (kv.first == "environment") {
-            cx_.out.environment = cx_.extras.spectrum(kv.second, kp, SpectrumRole::Emission);
+            if (ExtrasParser::isEnvironmentMap(kv.second))
+                cx_.out.environmentMap = cx_.extras.environmentMap(kv.second, kp);
+            else
+                cx_.out.environment = cx_.extras.spectrum(kv.second, kp, SpectrumRole::Emission);
             cx_.out.hasEnvironment = true;
         } else if (kv.first == "camera") {
             if (!kv.second.isString()) fail(kp, toJson(kv.second) + ": must be a camera name");
