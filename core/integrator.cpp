@@ -285,37 +285,33 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
     // the shading frame with dΩ ν² (physics.md 4.3). A uniform sky is sampled cosine-weighted
     // about the normal on the viewer's side, in the shading frame: the pdf there is known
     // whatever the aberration of the sky.
-    Vec3 wi, worldLook;
-    double lightPdf;
-    FrameChange leave;  // shading frame -> world along wi, ρ = ν_world/ν_shading
+    Vec3 wi;             // shading frame
+    double lightPdf;     // shading frame
+    FrameChange leave;   // wi into the world: the world look, ρ = ν_world/ν_shading
     if (sky.isMap()) {
         const Environment::Sample s = sky.sample(u);
         if (s.pdf <= 0) return zero;
         const FrameChange in = p.incident(s.look);
         wi = in.direction;
-        worldLook = s.look;
-        leave = {wi, 1.0 / in.rho};
+        leave = {s.look, 1.0 / in.rho};
         lightPdf = pick * s.pdf * in.pdfFactor();
     } else {
         Vec3 nSide = viewerSideNormal(p);
         wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
         lightPdf = environmentDirectionPdf(pick, wi, nSide);
+        leave = p.outgoing(wi);
     }
     if (lightPdf <= 0) return zero;
     SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
                         std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
-    if (!sky.isMap()) {
-        leave = p.outgoing(wi);
-        worldLook = leave.direction;
-    }
     ++rays;
-    if (visibility_.occluded(leaving(v.hit, worldLook), std::numeric_limits<double>::infinity(),
+    if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
                              v.hit.pathLength))
         return zero;
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
     SampledSpectrum Lenv =
-        sky.radiance(worldLook, inDestination(p.lambda, leave)) * leave.radianceFactor();
+        sky.radiance(leave.direction, inDestination(p.lambda, leave)) * leave.radianceFactor();
     double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
     return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }
