@@ -9,7 +9,7 @@ namespace terrell {
 
 struct Environment::Map {
     int width = 0, height = 0;
-    std::vector<float> rgb;
+    std::shared_ptr<const std::vector<float>> rgb;
     double scale = 1, cosA = 1, sinA = 0;
     Distribution2D distribution;
     // The RGB illuminant's D65 data, under the map's name: counts the lookups of every texel's
@@ -19,7 +19,7 @@ struct Environment::Map {
     const float* texel(int x, int y) const {
         x = ((x % width) + width) % width;  // wraps in u
         y = std::clamp(y, 0, height - 1);   // clamped in v
-        return &rgb[(size_t(y) * size_t(width) + size_t(x)) * 3];
+        return &(*rgb)[(size_t(y) * size_t(width) + size_t(x)) * 3];
     }
     // Bilinear between texel centres, (u, v) in texel units.
     std::array<double, 3> bilinear(double u, double v) const {
@@ -56,9 +56,10 @@ namespace {
 double luminanceOf(const float* t) { return rec709Luminance(t[0], t[1], t[2]); }
 }  // namespace
 
-Environment::Environment(bool hasEnvironment, const Spectrum& uniform, EnvironmentMapDesc m) {
+Environment::Environment(bool hasEnvironment, const Spectrum& uniform, const EnvironmentMapDesc& m) {
     if (!hasEnvironment) return;
-    if (m.width <= 0 || m.height <= 0) {
+    if (m.width <= 0 || m.height <= 0 || !m.rgb ||
+        m.rgb->size() != size_t(m.width) * size_t(m.height) * 3) {
         uniform_ = uniform;
         black_ = uniform_.isBlack();
         meanLuminance_ = uniform_.luminance();
@@ -67,7 +68,7 @@ Environment::Environment(bool hasEnvironment, const Spectrum& uniform, Environme
     auto map = std::make_shared<Map>();
     map->width = m.width;
     map->height = m.height;
-    map->rgb = std::move(m.rgb);
+    map->rgb = m.rgb;
     map->scale = m.scale;
     const double a = m.rotationDegrees * (kPi / 180);
     map->cosA = std::cos(a);

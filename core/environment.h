@@ -28,7 +28,7 @@ class Environment {
 public:
     Environment() = default;  // no sky: black
     // The map when it has texels, else the uniform spectrum (SceneDesc's environment fields).
-    Environment(bool hasEnvironment, const Spectrum& uniform, EnvironmentMapDesc map);
+    Environment(bool hasEnvironment, const Spectrum& uniform, const EnvironmentMapDesc& map);
 
     bool isBlack() const { return black_; }
     // A map: sampled by sample() and pdf(). Otherwise uniform (or black).

@@ -177,7 +177,7 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPoo
             lightPowers_.push_back(triangleLights_.back().powerPerLuminance * mat.emittedLuminance());
         }
     }
-    environment_ = Environment(desc_.hasEnvironment, desc_.environment, std::move(desc_.environmentMap));
+    environment_ = Environment(desc_.hasEnvironment, desc_.environment, desc_.environmentMap);
     if (!environment_.isBlack()) {
         environmentLight_ = int(lights_.size());
         lights_.push_back({LightType::Environment, 0});

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,9 @@ struct CameraDesc {
 struct EnvironmentMapDesc {
     std::string name;         // its JSON path, for the spectral lookup report
     int width = 0, height = 0;
-    std::vector<float> rgb;   // width*height*3, linear Rec.709, finite and >= 0, top row first
+    // width*height*3, linear Rec.709, finite and >= 0, top row first; shared by the copies of a
+    // SceneDesc (a study or the Python module copies it for every render).
+    std::shared_ptr<const std::vector<float>> rgb;
     double scale = 1.0;
     double rotationDegrees = 0.0;  // about world +Y, right-handed (90: the centre to -Z)
 };

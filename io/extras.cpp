@@ -197,7 +197,7 @@ EnvironmentMapDesc ExtrasParser::environmentMap(const JsonValue& v, const std::s
     }
     m.width = image.width;
     m.height = image.height;
-    m.rgb = std::move(image.rgb);
+    m.rgb = std::make_shared<const std::vector<float>>(std::move(image.rgb));
     return m;
 }
 

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,17 +38,29 @@ using test::Rendered;
 
 constexpr double kAlbedo = 0.5, kSigmas = 5.0;
 
+// A map as a test writes it: texels to set, then the EnvironmentMapDesc.
+struct Map {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+    double scale = 1, rotationDegrees = 0;
+    EnvironmentMapDesc desc() const {
+        EnvironmentMapDesc m;
+        m.name = "test map";
+        m.width = width;
+        m.height = height;
+        m.rgb = std::make_shared<const std::vector<float>>(rgb);
+        m.scale = scale;
+        m.rotationDegrees = rotationDegrees;
+        return m;
+    }
+};
+
 // A W × H map, every texel `value`.
-EnvironmentMapDesc constantMap(int w, int h, float value) {
-    EnvironmentMapDesc m;
-    m.name = "test map";
-    m.width = w;
-    m.height = h;
-    m.rgb.assign(size_t(w) * size_t(h) * 3, value);
-    return m;
+Map constantMap(int w, int h, float value) {
+    return {w, h, std::vector<float>(size_t(w) * size_t(h) * 3, value)};
 }
 
-void setTexel(EnvironmentMapDesc& m, int x, int y, float r, float g, float b) {
+void setTexel(Map& m, int x, int y, float r, float g, float b) {
     float* t = &m.rgb[(size_t(y) * size_t(m.width) + size_t(x)) * 3];
     t[0] = r;
     t[1] = g;
@@ -72,9 +85,9 @@ SceneDesc floorScene(const Vec3& beta = {}) {
     return d;
 }
 
-SceneDesc withMap(SceneDesc d, EnvironmentMapDesc m) {
+SceneDesc withMap(SceneDesc d, const Map& m) {
     d.hasEnvironment = true;
-    d.environmentMap = std::move(m);
+    d.environmentMap = m.desc();
     return d;
 }
 
@@ -126,7 +139,7 @@ double radianceAt(const Scene& s, const Vec3& look) {
 TEST(EnvironmentMap, LatLongConventionAndRotation) {
     // 8 × 4 texels: lookups at texel centres are the texels themselves. Texel centres:
     // u = (x + ½)/8, v = (y + ½)/4; θ = π v, φ = 2π (u − ½).
-    EnvironmentMapDesc m = constantMap(8, 4, 0.0f);
+    Map m = constantMap(8, 4, 0.0f);
     setTexel(m, 4, 1, 1, 1, 1);  // u = 9/16, v = 3/8: φ = π/8, θ = 3π/8
     setTexel(m, 2, 2, 2, 2, 2);  // u = 5/16, v = 5/8: φ = −3π/8, θ = 5π/8
     auto dir = [](double theta, double phi) {
@@ -152,7 +165,7 @@ TEST(EnvironmentMap, LatLongConventionAndRotation) {
     {
         // The image centre (u, v) = (½, ½) looks along +X; the top row along +Y; u grows
         // towards +Z. A 2 × 1 map, left texel 0 and right 1: bilinear halfway at the centre.
-        EnvironmentMapDesc two = constantMap(2, 1, 0.0f);
+        Map two = constantMap(2, 1, 0.0f);
         setTexel(two, 1, 0, 1, 1, 1);
         Scene s(withMap({}, two));
         EXPECT_NEAR(radianceAt(s, {1, 0, 0}), 0.5 * one, 1e-9);
@@ -164,7 +177,7 @@ TEST(EnvironmentMap, LatLongConventionAndRotation) {
 // sample() and pdf() agree, and the pdf integrates to 1 over the sphere (a uniform estimate
 // from a stratified grid of directions).
 TEST(EnvironmentMap, SamplingDensityIsNormalisedAndMatchesPdf) {
-    EnvironmentMapDesc m = constantMap(32, 16, 0.01f);
+    Map m = constantMap(32, 16, 0.01f);
     for (int x = 10; x < 14; ++x) setTexel(m, x, 3, 50, 20, 5);
     setTexel(m, 31, 15, 9, 9, 9);  // by the pole and the seam
     m.rotationDegrees = 33;
@@ -192,7 +205,7 @@ TEST(EnvironmentMap, SamplingDensityIsNormalisedAndMatchesPdf) {
 // A constant map of c × scale is the uniform sky of rgb (c·s, c·s, c·s): the floor under either
 // has radiance ρ L, i.e. Y = ρ c s Y(illuminant 1).
 TEST(EnvironmentMap, ConstantImageIsTheUniformSky) {
-    EnvironmentMapDesc m = constantMap(16, 8, 0.7f);
+    Map m = constantMap(16, 8, 0.7f);
     m.scale = 2;
     SceneDesc uniform = floorScene();
     uniform.hasEnvironment = true;
@@ -218,7 +231,7 @@ TEST(EnvironmentMap, ConstantImageIsTheUniformSky) {
 TEST(EnvironmentMap, BrightPatchIsADirectionalLightOfTheSameIrradiance) {
     const int W = 256, H = 128, x0 = 100, y0 = 40;
     const float c = 500;
-    EnvironmentMapDesc m = constantMap(W, H, 0.0f);
+    Map m = constantMap(W, H, 0.0f);
     for (int y = y0; y < y0 + 2; ++y)
         for (int x = x0; x < x0 + 2; ++x) setTexel(m, x, y, c, c, c);
     const double t0 = kPi * y0 / H, t1 = kPi * (y0 + 2) / H;
@@ -256,7 +269,7 @@ SceneDesc structuredScene(const Vec3& beta) {
     ball.velocity = beta;
     ball.pivot = {};
     d.meshes.push_back(ball);
-    EnvironmentMapDesc m = constantMap(64, 32, 0.0f);
+    Map m = constantMap(64, 32, 0.0f);
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 64; ++x) {
             const float g = 0.05f + 0.3f * float(y) / 32;
@@ -277,8 +290,10 @@ void expectStrategiesAgree(const Vec3& beta, const char* what) {
     const std::pair<const char*, Stats> pairs[] = {{"mis - bsdf", difference(mis, bsdf)},
                                                    {"mis - light", difference(mis, light)},
                                                    {"bsdf - light", difference(bsdf, light)}};
-    for (const auto& p : pairs)
+    for (const auto& p : pairs) {
         EXPECT_NEAR(p.second.mean, 0.0, kSigmas * p.second.standardError) << what << ": " << p.first;
+        std::printf("%s: %s %+.5f ± %.5f\n", what, p.first, p.second.mean, p.second.standardError);
+    }
     std::printf("%s: mean Y mis %.5f ± %.5f, bsdf %.5f ± %.5f, light %.5f ± %.5f\n", what, m.mean,
                 m.standardError, b.mean, b.standardError, l.mean, l.standardError);
 }
@@ -335,7 +350,7 @@ TEST(EnvironmentMap, FilesInEveryFormatDecodeToLinearRgb) {
     ASSERT_TRUE(e.hasEnvironment);
     ASSERT_EQ(e.environmentMap.width, 2);
     ASSERT_EQ(e.environmentMap.height, 1);
-    EXPECT_EQ(e.environmentMap.rgb, (std::vector<float>{1, 2, 3, 0.5f, 0, 0.25f}));
+    EXPECT_EQ(*e.environmentMap.rgb, (std::vector<float>{1, 2, 3, 0.5f, 0, 0.25f}));
     EXPECT_EQ(e.environmentMap.scale, 3);
     EXPECT_EQ(e.environmentMap.rotationDegrees, -45);
 
@@ -344,7 +359,7 @@ TEST(EnvironmentMap, FilesInEveryFormatDecodeToLinearRgb) {
     const std::string flat = std::string("\x80\x40\x20\x81", 4) + std::string("\x00\x00\x00\x00", 4);
     writeBytes("flat.hdr", hdr(2, 1, flat));
     SceneDesc f = loadGltf(sceneWith("hdr_flat", "{\"image\": \"flat.hdr\"}"));
-    EXPECT_EQ(f.environmentMap.rgb, (std::vector<float>{1, 0.5f, 0.25f, 0, 0, 0}));
+    EXPECT_EQ(*f.environmentMap.rgb, (std::vector<float>{1, 0.5f, 0.25f, 0, 0, 0}));
     std::string rle;
     for (int row = 0; row < 2; ++row) {
         rle += std::string("\x02\x02\x00\x08", 4);
@@ -352,10 +367,10 @@ TEST(EnvironmentMap, FilesInEveryFormatDecodeToLinearRgb) {
     }
     writeBytes("rle.hdr", hdr(8, 2, rle));
     SceneDesc r = loadGltf(sceneWith("hdr_rle", "{\"image\": \"rle.hdr\"}"));
-    ASSERT_EQ(r.environmentMap.rgb.size(), 48u);
+    ASSERT_EQ(r.environmentMap.rgb->size(), 48u);
     for (size_t i = 0; i < 48; i += 3) {
-        EXPECT_EQ(r.environmentMap.rgb[i], 0x60 * std::ldexp(1.0f, 0x88 - 136));
-        EXPECT_EQ(r.environmentMap.rgb[i + 2], 0x10 * std::ldexp(1.0f, 0x88 - 136));
+        EXPECT_EQ((*r.environmentMap.rgb)[i], 0x60 * std::ldexp(1.0f, 0x88 - 136));
+        EXPECT_EQ((*r.environmentMap.rgb)[i + 2], 0x10 * std::ldexp(1.0f, 0x88 - 136));
     }
 
     // PNG: 8-bit sRGB, decoded with the sRGB curve.
@@ -364,8 +379,8 @@ TEST(EnvironmentMap, FilesInEveryFormatDecodeToLinearRgb) {
     SceneDesc p = loadGltf(sceneWith("png", "{\"image\": \"sky.png\"}"));
     auto srgb = [](double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
     const std::vector<double> bytes = {0, 128, 255, 10, 128, 0};
-    ASSERT_EQ(p.environmentMap.rgb.size(), 6u);
-    for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(p.environmentMap.rgb[i], srgb(bytes[i] / 255.0), 1e-6) << i;
+    ASSERT_EQ(p.environmentMap.rgb->size(), 6u);
+    for (size_t i = 0; i < 6; ++i) EXPECT_NEAR((*p.environmentMap.rgb)[i], srgb(bytes[i] / 255.0), 1e-6) << i;
 
     // Anything else stays a spectrum.
     SceneDesc s = loadGltf(sceneWith("spectrum", "{\"rgb\": [1, 1, 1]}"));
