@@ -37,6 +37,7 @@ class NoDoppler final : public DopplerRule {
 public:
     explicit NoDoppler(const Scene& scene) : DopplerRule(scene, false) {}
     const char* name() const override { return "none"; }
+    FrameChange fromCamera(const CameraRay& ray) const override { return {ray.direction, 1.0}; }
 
 private:
     const Boost& shadingFrame(int) const override { return kWorld; }

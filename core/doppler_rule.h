@@ -16,6 +16,7 @@
 #pragma once
 #include <memory>
 
+#include "core/camera.h"
 #include "core/model.h"
 #include "core/rest_frame_hit.h"
 
@@ -67,6 +68,11 @@ public:
     };
     Received fromEmitter(const ShadingPoint& p, int emitterGroup, const FrameChange& emitterToWorld,
                          const FrameChange& incident) const;
+
+    // The camera's frame change of a camera ray (physics.md 10): its aberrated direction always,
+    // and its ρ = ν_world/ν_camera where the rule shifts light (`none` shifts nothing, so the
+    // moving observer sees aberration alone).
+    virtual FrameChange fromCamera(const CameraRay& ray) const { return ray.toWorld(); }
 
 protected:
     // reshapes: the rule overrides shadingNormal and reemission (the paper's). Those of the

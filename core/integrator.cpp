@@ -47,7 +47,9 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     PathSample out{SampledSpectrum(n, 0.0), {}};
     SampledSpectrum& L = out.radiance;
     SampledSpectrum beta(n, 1.0);
-    SampledWavelengths lambda = cameraLambda;  // world-frame λ of the current segment
+    // The camera's frame change (physics.md 10): the identity for a camera at rest.
+    const FrameChange observed = doppler_.fromCamera(cameraRay);
+    SampledWavelengths lambda = inDestination(cameraLambda, observed);  // world λ of the segment
     WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}, 0};
     PreviousVertex prev;
     double pathLength = 0;  // S, the world light path so far (snapshot acceptance)
@@ -71,7 +73,11 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         const Vertex v{h, p};
         const RestMesh& mesh = scene_.meshes()[h.mesh];
         const Material& mat = scene_.materialOf(mesh);
-        if (depth == 0) out.first = {true, h.s, h.rest.ns, mesh.node, p.doppler, h.event.t};
+        // The camera's own look-back distance and Doppler factor: s_camera = s / ρ, and
+        // ν_camera/ν_body = (ν_world/ν_body) / ρ.
+        if (depth == 0)
+            out.first = {true, h.s / cameraRay.rho, h.rest.ns, mesh.node, p.doppler / observed.rho,
+                         h.event.t};
 
         // Step 4: emission of the body, at its own wavelengths.
         if (mat.isEmissive()) L += beta * emittedAtHit(v, prev);
@@ -122,6 +128,8 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
             beta *= 1 / (1 - q);
         }
     }
+    // Radiance at λ_world back at the camera's λ: L λ⁵ invariant (physics.md 4.3).
+    if (!observed.unshifted()) L *= observed.radianceFactor();
     return out;
 }
 

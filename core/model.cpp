@@ -1,5 +1,7 @@
 #include "core/model.h"
 
+#include <cstdio>
+
 #include "core/doppler_rule.h"
 #include "core/error.h"
 #include "core/scene.h"
@@ -63,6 +65,27 @@ const char* name(DopplerModel m) {
     case DopplerModel::None: return "none";
     }
     return "?";
+}
+
+void requireMovingObserverSupport(const ModelSettings& s, const Vec3& cameraVelocity) {
+    if (lengthSquared(cameraVelocity) == 0) return;
+    const bool paper = s.modelName() == "sfarti2009";
+    std::string option, why;
+    if (s.geometry != GeometryModel::Exact) {
+        option = paper ? "--model sfarti2009" : std::string("--geometry ") + name(s.geometry);
+        why = "places bodies at camera-frame times (snapshots, or the camera time), and a moving "
+              "camera's frame is not the world's";
+    } else if (s.doppler == DopplerModel::Paper) {
+        option = "--doppler paper";
+        why = "shifts light by the body's velocity relative to a camera at rest in the world";
+    } else {
+        return;
+    }
+    char beta[96];
+    std::snprintf(beta, sizeof beta, "%.6g,%.6g,%.6g", cameraVelocity.x, cameraVelocity.y, cameraVelocity.z);
+    throw InputError(option + ": a moving camera (velocity " + beta +
+                     ") needs --geometry exact with --doppler exact or none: this rule " + why +
+                     " (physics.md 10)");
 }
 
 }  // namespace terrell

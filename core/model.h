@@ -53,6 +53,11 @@ struct Model {
     LightSampler lights;  // moving emitters only where the visibility can sample them
 };
 
+// A camera moving at β_c (physics.md 10) is rendered by the light-cone geometry with the exact or
+// no Doppler rule; the others place or shade bodies in the camera's frame, which is then not the
+// world's: InputError naming the option.
+void requireMovingObserverSupport(const ModelSettings& settings, const Vec3& cameraVelocity);
+
 // Parsing and naming of the switches (InputError names the option and value).
 GeometryModel parseGeometryModel(const std::string& option, const std::string& value);
 DopplerModel parseDopplerModel(const std::string& option, const std::string& value);

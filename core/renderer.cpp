@@ -20,7 +20,13 @@ struct Counters {
 }  // namespace
 
 ViewRange viewOf(const Camera& camera, double tMin, double tMax) {
-    return {camera.desc().position, camera.apertureRadius(), tMin, tMax};
+    // A moving camera's exposures over [tMin, tMax] lie on its world line: the ball about the
+    // middle one holds them all.
+    const CameraDesc& c = camera.desc();
+    const double spread = camera.apertureTimeSpread();
+    return {c.positionAt(0.5 * (tMin + tMax)),
+            camera.apertureRadius() + 0.5 * (tMax - tMin) * length(c.velocity), tMin - spread,
+            tMax + spread};
 }
 
 RenderStats render(const Scene& scene, const Model& model, const Camera& camera,

@@ -11,13 +11,23 @@ void moveBody(MeshDesc& m, const Vec3& pivot) {
     m.pivot = pivot;
 }
 
-void resolveApparentAnchors(SceneDesc& scene, const Vec3& camera, double cameraTime) {
+void resolveApparentAnchors(SceneDesc& scene, CameraDesc& cameraDesc, double cameraTime) {
+    if (cameraDesc.anchor == Anchor::Apparent) {
+        cameraDesc.position = cameraDesc.position - cameraDesc.velocity * cameraTime;
+        cameraDesc.anchor = Anchor::T0;
+    }
+    const Vec3 camera = cameraDesc.positionAt(cameraTime);
     for (MeshDesc& m : scene.meshes) {
         if (m.anchor != Anchor::Apparent) continue;
         m.anchor = Anchor::T0;
         if (lengthSquared(m.velocity) == 0) continue;
         moveBody(m, pivotSeenAt(m.pivot, m.velocity, camera, cameraTime));
     }
+}
+
+void setCameraVelocity(CameraDesc& camera, const Vec3& beta) {
+    camera.velocity = beta;
+    camera.position = camera.translation;
 }
 
 bool MaterialDesc::isEmissive() const {

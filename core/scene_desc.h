@@ -106,10 +106,21 @@ struct LightDesc {
     double range = 0.0;       // 0 = infinite
 };
 
+// The camera's own frame is its rest frame (physics.md 10): the orientation, field of view and
+// image are the camera's, and it moves through the world (the scene's frame) at `velocity`.
 struct CameraDesc {
     std::string name;         // node name (falls back to the camera's own name)
     int node = -1;
-    Vec3 position;            // world
+    // World position at world time 0 (anchor t0), or at the exposure (apparent) until
+    // resolveApparentAnchors; its world line is position + velocity t.
+    Vec3 position;
+    Vec3 velocity;            // β_c in world axes, |β_c| < 1 (extras.velocity, inherited, or
+                              // --camera-velocity)
+    Anchor anchor = Anchor::T0;
+    Vec3 translation;         // the node's world translation, as authored
+    bool moving() const { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
+    // Where the camera is at world time t (its anchor resolved).
+    Vec3 positionAt(double t) const { return position + velocity * t; }
     Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, from the node matrix
     bool perspective = true;
     double yfov = 0.8;        // radians
@@ -135,10 +146,14 @@ struct SceneDesc {
 // pivot − m.pivot.
 void moveBody(MeshDesc& m, const Vec3& pivot);
 
-// Moves every body anchored "apparent" so that the camera at `camera`, at camera time t_c,
-// sees its pivot where it was authored: p0 = q − β (t_c − |q − camera|) (physics.md 2). Its
-// pivot then means t = 0, like every other body's.
-void resolveApparentAnchors(SceneDesc& scene, const Vec3& camera, double cameraTime);
+// Resolves the anchors at the exposure, world time t_c: a camera anchored "apparent" was
+// authored where it is at t_c, so its position at t = 0 is q − β_c t_c; then every body anchored
+// "apparent" moves so that the camera, at c = camera.positionAt(t_c), sees its pivot where it
+// was authored: p0 = q − β (t_c − |q − c|) (physics.md 2). Every anchor then means t = 0.
+void resolveApparentAnchors(SceneDesc& scene, CameraDesc& camera, double cameraTime);
+
+// The camera moving at β of its own (--camera-velocity): its own pivot, whatever body it rode.
+void setCameraVelocity(CameraDesc& camera, const Vec3& beta);
 
 struct LoadOptions {
     // --velocity NAME=bx,by,bz: sets node NAME and the children that inherit from it.

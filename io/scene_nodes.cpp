@@ -1,5 +1,6 @@
 #include "io/scene_nodes.h"
 
+#include "core/lorentz.h"
 #include "io/messages.h"
 
 namespace terrell {
@@ -16,6 +17,27 @@ NodeMotion nodeMotion(const NodeMotion& parent, const Vec3* ownVelocity, int own
         *anchorIgnored = true;
     }
     return m;
+}
+
+bool placeCamera(CameraDesc& camera, const NodeMotion& motion, const Vec3& translation,
+                 Anchor sceneAnchor) {
+    camera.velocity = motion.velocity;
+    camera.anchor = motion.anchor == kAnchorUnset ? sceneAnchor : Anchor(motion.anchor);
+    const Vec3 r = translation - motion.pivot;
+    if (r.x == 0 && r.y == 0 && r.z == 0) {
+        camera.position = translation;
+        return true;
+    }
+    const double b2 = dot(motion.velocity, motion.velocity);
+    const Vec3 along = b2 > 0 ? motion.velocity * (dot(r, motion.velocity) / b2) : Vec3();
+    camera.position = motion.pivot + (r - along) + along / Boost(motion.velocity).gamma();
+    return camera.anchor != Anchor::Apparent || b2 == 0;
+}
+
+std::string cameraOnApparentBodyMessage() {
+    return "a camera riding a body anchored \"apparent\": that body is placed by where this camera "
+           "sees it, which moves the camera; anchor the body \"t0\", or give the camera its own "
+           "extras.velocity";
 }
 
 std::string movingLightMessage(const std::string& lightLabel, const Vec3& velocity) {
@@ -58,6 +80,13 @@ void applyVelocities(SceneDesc& desc, const SceneNodes& nodes,
         if (lengthSquared(beta) > 0)
             diag.fail(nodes.lightPaths.at(k), movingLightMessage(nodes.lightLabels.at(k), beta));
     }
+    std::vector<CameraDesc> cameras = desc.cameras;
+    for (size_t k = 0; k < cameras.size(); ++k) {
+        CameraDesc& c = cameras[k];
+        if (!placeCamera(c, motion.at(c.node), nodes.nodes.at(c.node).translation, nodes.sceneAnchor))
+            diag.fail(nodes.cameraPaths.at(k), cameraOnApparentBodyMessage());
+    }
+    desc.cameras = std::move(cameras);
     for (MeshDesc& m : desc.meshes) {
         const NodeMotion& nm = motion.at(m.node);
         m.velocity = nm.velocity;

@@ -28,6 +28,15 @@ struct NodeMotion {
 NodeMotion nodeMotion(const NodeMotion& parent, const Vec3* ownVelocity, int ownAnchor,
                       const Vec3& translation, bool* anchorIgnored);
 
+// A camera on node `translation` whose body is `motion` (physics.md 10): it moves with the body,
+// and its position at world time 0 is the body's pivot plus its rest-frame offset r from it,
+// contracted (r⊥ + r∥/γ); a camera that sets its own velocity is its own pivot. Its anchor is
+// its body's, or the scene's. Returns false for a camera riding a body anchored "apparent"
+// (whose pivot is placed by what this camera sees, which moves the camera): the caller's error.
+bool placeCamera(CameraDesc& camera, const NodeMotion& motion, const Vec3& translation,
+                 Anchor sceneAnchor);
+std::string cameraOnApparentBodyMessage();
+
 struct SceneNode {
     std::string name;
     int parent = -1;             // glTF index; -1 for a root of the scene
@@ -45,6 +54,7 @@ struct SceneNodes {
     // Per SceneDesc::lights: the JSON path of its node's extension and the light's label, for
     // the message that refuses a punctual light under a moving node.
     std::vector<std::string> lightPaths, lightLabels;
+    std::vector<std::string> cameraPaths;  // per SceneDesc::cameras: its node's JSON path
 };
 
 // "light 0(Bulb) under a node moving with [0.5,0,0]: ...": punctual lights are at rest.
@@ -55,7 +65,7 @@ std::string movingLightMessage(const std::string& lightLabel, const Vec3& veloci
 void checkVelocityOverride(const Diagnostics& diag, const std::string& name, const Vec3& beta,
                            const std::vector<std::string>& names);
 
-// Every mesh's velocity, pivot and anchor from the file's velocities and `overrides`, exactly
+// Every mesh's and camera's velocity, pivot and anchor from the file's velocities and `overrides`, exactly
 // as loadGltf with LoadOptions::velocityOverrides = overrides gives them. `desc` is unchanged
 // when it throws the loader's InputError (a punctual light under a moving node).
 void applyVelocities(SceneDesc& desc, const SceneNodes& nodes,

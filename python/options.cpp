@@ -17,6 +17,7 @@ const std::vector<KeywordOption>& renderKeywords() {
         {"crop", "--crop", ","},
         {"camera", "--camera", ""},
         {"time", "--time", ""},
+        {"camera_velocity", "--camera-velocity", ","},
         {"model", "--model", ""},
         {"geometry", "--geometry", ""},
         {"doppler", "--doppler", ""},

@@ -313,7 +313,7 @@ TEST(Loader, ApparentAnchorsMoveTheBodyToItsPivotAtTimeZero) {
             {"name":"Part","mesh":0,"translation":[1,0,0]},
             {"name":"Other","mesh":0,"translation":[0,2,-5],"extras":{"velocity":[0,0.3,0]}}])";
     SceneDesc d = loadGltf(triangleScene("anchor_resolve.gltf", nodes, "[0,2]"));
-    const Vec3 camera(0, 0, 0);
+    CameraDesc camera;  // at rest at the origin
     resolveApparentAnchors(d, camera, 0.0);
     // By hand: q = (0, 0, −8), |q| = 8, t_c = 0: p0 = q + 0.6 · 8 x̂ = (4.8, 0, −8).
     const MeshDesc& body = meshOf(d, "Body");

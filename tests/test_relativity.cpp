@@ -429,7 +429,8 @@ TEST(Relativity, ApparentAnchorShowsThePivotWhereItWasAuthored) {
         sphere.velocity = beta;
         sphere.anchor = anchor;
         d.meshes.push_back(sphere);
-        resolveApparentAnchors(d, cam.position, 0.0);
+        CameraDesc exposed = cam;
+        resolveApparentAnchors(d, exposed, 0.0);
         Rendered r = renderScene(std::move(d), cam, w, w, 16, 1);
         double sx = 0, sy = 0, sa = 0;
         for (int y = 0; y < w; ++y)

@@ -251,8 +251,8 @@ int benchCommand(const std::vector<std::string>& argv) {
 
     SceneDesc desc = loadGltf(scenePath, load);
     CameraDesc camDesc = chooseCamera(desc, cameraName, false);
-    resolveApparentAnchors(desc, camDesc.position, time);
-    Scene moving(desc), still(atRest(desc, camDesc.position, time));
+    resolveApparentAnchors(desc, camDesc, time);
+    Scene moving(desc), still(atRest(desc, camDesc.positionAt(time), time));
     Camera camera(camDesc, width, height, time);
     const ViewRange view = viewOf(camera);
     ModelSettings lorentz, paper = ModelSettings::named("sfarti2009");

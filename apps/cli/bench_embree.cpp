@@ -62,8 +62,8 @@ nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat) {
     // terrell on the replica, as `terrell render REPLICA --width 512 --height 512 --spp 16
     // --max-depth 8 --threads 2` renders it.
     SceneDesc desc = loadGltf(e.replica, {});
-    const CameraDesc camDesc = chooseCamera(desc, "", true);
-    resolveApparentAnchors(desc, camDesc.position, 0);
+    CameraDesc camDesc = chooseCamera(desc, "", true);
+    resolveApparentAnchors(desc, camDesc, 0);
     const Scene scene(std::move(desc));
     const Camera camera(camDesc, kSize, kSize, 0);
     const Model model(scene, ModelSettings{}, viewOf(camera));

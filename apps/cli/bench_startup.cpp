@@ -55,7 +55,7 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
     const long long rss0 = peakRssBytes();
     SceneDesc desc = loadGltf(request.scene, request.load);
     CameraDesc camDesc = chooseCamera(desc, request.camera, true);
-    resolveApparentAnchors(desc, camDesc.position, request.time);
+    resolveApparentAnchors(desc, camDesc, request.time);
     const SceneDesc prepared = desc;
     std::optional<Scene> scene(std::in_place, std::move(desc), size_t(1) << 60);
     const long long meshBytes = scene->sharedDevice()->monitor.bytes;

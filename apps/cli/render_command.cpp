@@ -84,6 +84,7 @@ const char* const kRenderHelp =
     "  --frame-dt DT            camera time between frames (required with --frames)\n"
     "  --frame-range K0:K1      render only frames K0 .. K1-1 of --frames (frame-parallel jobs)\n"
     "  --velocity NAME=bx,by,bz set node NAME (and children that inherit) moving at beta (|beta|<1)\n"
+    "  --camera-velocity bx,by,bz  the camera moving at beta through the scene (physics.md 10)\n"
     "\n"
     "model (see README.md, 'Two models'):\n"
     "  --model NAME             lorentz (default): exact special relativity; sfarti2009: the 2009\n"
@@ -196,6 +197,10 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
     std::fprintf(stderr, "  image   %d x %d%s, %d spp, %d wavelengths, max depth %d, camera '%s'\n", r.width,
                  r.height, frameText.c_str(), stats.sppCompleted, r.settings.wavelengths,
                  r.settings.integrator.maxDepth, job.camera().name.c_str());
+    if (job.camera().moving()) {
+        const Vec3& b = job.camera().velocity;
+        std::fprintf(stderr, "  camera  moving at (%.6g, %.6g, %.6g) c, |beta| %.6g\n", b.x, b.y, b.z, length(b));
+    }
     if (job.isPart())
         std::fprintf(stderr, "  part    samples %d:%d of %d%s%s (terrell merge combines the parts)\n", first, end,
                      r.settings.spp, r.crop.empty() ? "" : ", pixels ", r.crop.empty() ? "" : r.crop.text().c_str());

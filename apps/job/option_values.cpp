@@ -43,11 +43,11 @@ std::optional<double> parseExposure(const std::string& option, const std::string
     return parseDouble(option, value);
 }
 
-std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value) {
-    size_t eq = value.rfind('=');
-    if (eq == std::string::npos || eq == 0)
-        throw InputError(option + ": '" + value + "': expected NAME=bx,by,bz");
-    std::string name = value.substr(0, eq), rest = value.substr(eq + 1);
+namespace {
+
+// The β in `rest`, "bx,by,bz", of the option's `value` (which `expected` describes).
+Vec3 betaIn(const std::string& option, const std::string& value, const std::string& rest,
+            const char* expected) {
     std::vector<double> c;
     std::stringstream ss(rest);
     std::string part;
@@ -58,13 +58,26 @@ std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std:
             throw InputError(option + ": '" + value + "': '" + part + "' is not a finite number");
         }
     }
-    if (c.size() != 3 || rest.back() == ',')
-        throw InputError(option + ": '" + value + "': expected NAME=bx,by,bz (three numbers)");
+    if (c.size() != 3 || rest.empty() || rest.back() == ',')
+        throw InputError(option + ": '" + value + "': expected " + expected + " (three numbers)");
     Vec3 beta(c[0], c[1], c[2]);
     if (!(length(beta) < 1.0))
         throw InputError(option + ": '" + value + "': |beta| = " + std::to_string(length(beta)) +
                          " must be < 1");
-    return {name, beta};
+    return beta;
+}
+
+}  // namespace
+
+std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value) {
+    size_t eq = value.rfind('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(option + ": '" + value + "': expected NAME=bx,by,bz");
+    return {value.substr(0, eq), betaIn(option, value, value.substr(eq + 1), "NAME=bx,by,bz")};
+}
+
+Vec3 parseBeta(const std::string& option, const std::string& value) {
+    return betaIn(option, value, value, "bx,by,bz");
 }
 
 }  // namespace terrell

@@ -19,5 +19,7 @@ double parseDouble(const std::string& option, const std::string& value);
 std::optional<double> parseExposure(const std::string& option, const std::string& value);
 // "NAME=bx,by,bz" with finite components and |β| < 1.
 std::pair<std::string, Vec3> parseVelocity(const std::string& option, const std::string& value);
+// "bx,by,bz" with finite components and |β| < 1.
+Vec3 parseBeta(const std::string& option, const std::string& value);
 
 }  // namespace terrell

@@ -74,7 +74,9 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
     r_.view = r_.view.empty() ? colour.defaultView() : colour.view(r_.view);
     r_.ocioConfig = colour.configPath();
     camera_ = chooseCamera(desc, r_.camera, true);
-    resolveApparentAnchors(desc, camera_.position, r_.time);
+    if (r_.cameraVelocity) setCameraVelocity(camera_, *r_.cameraVelocity);
+    requireMovingObserverSupport(r_.model, camera_.velocity);
+    resolveApparentAnchors(desc, camera_, r_.time);
     resolveResolution(camera_, &r_.width, &r_.height);
     if (!r_.crop.empty()) {
         const PixelBounds& c = r_.crop;
@@ -195,6 +197,7 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
         out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
     }
     out.strings["terrell:camera"] = camera_.name;
+    out.strings["terrell:cameraVelocity"] = formatVec(camera_.velocity);
     out.strings["terrell:aovs"] = r_.aovs.names();
     out.strings["terrell:ocioConfig"] = r_.ocioConfig;
     out.doubles["terrell:tolerance"] = r_.tolerance;

@@ -29,6 +29,7 @@ struct RenderRequest {
     std::string colorspace = "Linear Rec.709 (sRGB)";  // any case; made canonical by the job
     std::string ocioConfig;       // for the metadata: the config the caller's pipeline read
     std::string camera;           // empty: the scene's camera
+    std::optional<Vec3> cameraVelocity;  // --camera-velocity: β_c instead of the file's
     AovSet aovs;
     SpectralBins spectral;
     std::optional<double> exposure;  // preview EV; none: automatic (io/exposure.h)

@@ -25,7 +25,8 @@ const std::set<std::string> kValueOptions = {
     "--view", "--width", "--height", "--spp", "--samples", "--crop", "--resume", "--checkpoint",
     "--wavelengths", "--max-depth", "--seed", "--threads", "--camera", "--time", "--frames",
     "--frame-range", "--model", "--geometry", "--doppler", "--slice-dt", "--epsilon", "--max-slices",
-    "--frame-dt", "--tolerance", "--light-sampling", "--velocity", "--time-limit", "--max-memory"};
+    "--frame-dt", "--tolerance", "--light-sampling", "--velocity", "--camera-velocity", "--time-limit",
+    "--max-memory"};
 const std::set<std::string> kFlags = {"--half", "--allow-external-files"};
 
 }  // namespace
@@ -105,6 +106,7 @@ void RenderRequestBuilder::set(const std::string& arg, const std::string& v) {
         if (!(r.tolerance >= 0 && r.tolerance < 1))
             throw InputError(arg + ": '" + std::to_string(r.tolerance) + "': must be in [0, 1)");
     } else if (arg == "--velocity") r.load.velocityOverrides.insert(parseVelocity(arg, v));
+    else if (arg == "--camera-velocity") r.cameraVelocity = parseBeta(arg, v);
     else if (arg == "--time-limit") {
         r.settings.timeLimit = parseDouble(arg, v);
         if (!(r.settings.timeLimit > 0))

@@ -31,7 +31,7 @@ CameraDesc chooseCamera(const SceneDesc& scene, const std::string& name, bool qu
     cam.yfov = kPi / 4;
     Vec3 center = scene.meshes.empty() ? Vec3() : (lo + hi) * 0.5;
     double radius = scene.meshes.empty() ? 1.0 : std::max(1e-3, 0.5 * length(hi - lo));
-    cam.position = center + Vec3(0, 0, radius / std::sin(cam.yfov / 2));
+    cam.position = cam.translation = center + Vec3(0, 0, radius / std::sin(cam.yfov / 2));
     if (!quiet) std::fprintf(stderr, "terrell: note: %s has no camera; framing the scene from +z\n",
                              scene.path.c_str());
     return cam;

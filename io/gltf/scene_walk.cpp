@@ -38,7 +38,7 @@ private:
     // lightIndex: checked by the caller to name a light of the file.
     void addLight(int nodeIndex, int lightIndex, const Mat4& world, const Vec3& velocity,
                   const std::string& path);
-    void addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity);
+    void addCamera(int nodeIndex, const Mat4& world, const NodeMotion& motion);
     void loadSceneExtras(int sceneIndex);
 
     Mat4 localMatrix(size_t nodeIndex) const;
@@ -62,6 +62,7 @@ private:
     const tinygltf::Model& model_;
     size_t totalVertices_ = 0;  // vertices and indices of all MeshDescs, <= kMaxSceneVertices
     std::vector<int> meshAnchors_;  // per MeshDesc: its body's extras.anchor, or kAnchorUnset
+    std::vector<NodeMotion> cameraMotions_;  // per CameraDesc: its body
     Anchor sceneAnchor_ = Anchor::T0;  // scenes[i].extras.terrell.anchor
 };
 
@@ -219,7 +220,7 @@ void SceneWalker::walkScene() {
 
         if (n.mesh >= 0) addMesh(int(i), world, beta, pivot, anchor);
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
-        if (n.camera >= 0) addCamera(int(i), world, beta);
+        if (n.camera >= 0) addCamera(int(i), world, motion);
         auto le = n.extensions.find("KHR_lights_punctual");
         if (le != n.extensions.end()) {
             const std::string lp = nodePath(i) + ".extensions.KHR_lights_punctual";
@@ -245,6 +246,11 @@ void SceneWalker::walkScene() {
 
     if (sceneIndex >= 0) loadSceneExtras(sceneIndex);
     cx_.nodes.sceneAnchor = sceneAnchor_;
+    for (size_t k = 0; k < cx_.out.cameras.size(); ++k) {
+        CameraDesc& c = cx_.out.cameras[k];
+        if (!placeCamera(c, cameraMotions_[k], cx_.nodes.nodes.at(c.node).translation, sceneAnchor_))
+            fail(cx_.nodes.cameraPaths[k], cameraOnApparentBodyMessage());
+    }
     for (size_t k = 0; k < cx_.out.meshes.size(); ++k)
         cx_.out.meshes[k].anchor = meshAnchors_[k] == kAnchorUnset ? sceneAnchor_ : Anchor(meshAnchors_[k]);
 }
@@ -517,22 +523,22 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     cx_.nodes.lightLabels.push_back(label);
 }
 
-void SceneWalker::addCamera(int nodeIndex, const Mat4& world, const Vec3& velocity) {
+// The camera's motion (placeCamera) is settled after the walk, when the scene's anchor is known.
+void SceneWalker::addCamera(int nodeIndex, const Mat4& world, const NodeMotion& motion) {
     const auto& node = model_.nodes[size_t(nodeIndex)];
     const std::string np = nodePath(size_t(nodeIndex));
     if (size_t(node.camera) >= model_.cameras.size())
         fail(np + ".camera", std::to_string(node.camera) + ": no such camera");
     const auto& c = model_.cameras[size_t(node.camera)];
     const std::string cp = indexed("cameras", size_t(node.camera), c.name);
-    if (lengthSquared(velocity) > 0)
-        warn(np, "camera under a node moving with " + vecJson(velocity) +
-                     ": the camera defines the world frame and is at rest; velocity ignored");
+    cameraMotions_.push_back(motion);
+    cx_.nodes.cameraPaths.push_back(np);
     CameraDesc d;
     d.node = nodeIndex;
     d.name = !node.name.empty() ? node.name
              : !c.name.empty()  ? c.name
                                 : "camera " + std::to_string(cx_.out.cameras.size());
-    d.position = world.translation();
+    d.position = d.translation = world.translation();
     Vec3 f = world.vector({0, 0, -1}), u = world.vector({0, 1, 0});
     if (!(length(f) > 0) || !isFinite(f)) fail(np, "degenerate camera matrix");
     f = normalize(f);

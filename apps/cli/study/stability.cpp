@@ -113,7 +113,7 @@ int stability(const std::vector<std::string>& argv) {
     if (moving) {
         for (double v : {0.0, 1e-9, 1e-6, 1e-4, 1e-3, 0.01, 0.1, 0.5, 0.9, 0.99, 0.999, 0.9999}) {
             SceneDesc d = authored;
-            setSpeeds(d, v, study.camera().position, o.time);
+            setSpeeds(d, v, study.camera().positionAt(o.time), o.time);
             RunResult r = study.render(Scene(d), exact);
             if (v == 0) {
                 atRestImage = r.image;
@@ -123,7 +123,7 @@ int stability(const std::vector<std::string>& argv) {
                    metric(study.score(atRestImage, r.image), "de2000.mean"));
             // What the renderer's default tolerance would do with this speed.
             SceneDesc probe = d;
-            ViewRange view{study.camera().position, 0, o.time, o.time};
+            ViewRange view{study.camera().positionAt(o.time), 0, o.time, o.time};
             if (v > 0 && !applyMotionTolerance(probe, view, 1e-4).velocities.empty())
                 restNotes.push_back(cell(v));
         }

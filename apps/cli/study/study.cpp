@@ -80,7 +80,7 @@ Study::Study(const CommonOptions& options, const std::string& kind) : o_(options
     preloadRgb2SpecTable();
     desc_ = loadGltf(o_.scene, o_.load);
     camera_ = chooseCamera(desc_, o_.camera, true);
-    resolveApparentAnchors(desc_, camera_.position, o_.time);
+    resolveApparentAnchors(desc_, camera_, o_.time);
     width_ = o_.width == 0 && o_.height == 0 ? 96 : o_.width;
     height_ = o_.height;
     resolveResolution(camera_, &width_, &height_);

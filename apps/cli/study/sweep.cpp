@@ -99,7 +99,8 @@ int sweep(const std::vector<std::string>& argv) {
     // The body as authored (without the probe velocity): where the camera sees it, and its
     // direction of motion unless --direction says otherwise.
     SceneDesc authored = loadGltf(o.scene, o.load);
-    resolveApparentAnchors(authored, study.camera().position, o.time);
+    CameraDesc exposed = study.camera();
+    resolveApparentAnchors(authored, exposed, o.time);
     Vec3 beta0, pivot0;
     for (size_t i = 0; i < authored.meshes.size(); ++i)
         if (inBody[i]) {
@@ -107,7 +108,7 @@ int sweep(const std::vector<std::string>& argv) {
             pivot0 = authored.meshes[i].pivot;
         }
     if (!haveDirection) direction = length(beta0) > 0 ? normalize(beta0) : Vec3(1, 0, 0);
-    const Vec3 camera = study.camera().position;
+    const Vec3 camera = exposed.positionAt(o.time);
     const Vec3 seenAt = apparentPosition(pivot0, beta0, camera, o.time);
 
     std::vector<std::string> modelNames;
