@@ -46,9 +46,10 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     const int n = cameraLambda.size();
     PathSample out{SampledSpectrum(n, 0.0), {}};
     SampledSpectrum& L = out.radiance;
-    SampledSpectrum beta(n, 1.0);
-    // The camera's frame change (physics.md 10): the identity for a camera at rest.
+    // The camera's frame change (physics.md 10.1), the identity for a camera at rest: the path
+    // leaves the camera's frame as it leaves a body's, its throughput carrying L λ⁵ back.
     const FrameChange observed = doppler_.fromCamera(cameraRay);
+    SampledSpectrum beta(n, observed.unshifted() ? 1.0 : observed.radianceFactor());
     SampledWavelengths lambda = inDestination(cameraLambda, observed);  // world λ of the segment
     WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}, 0};
     PreviousVertex prev;
@@ -128,8 +129,6 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
             beta *= 1 / (1 - q);
         }
     }
-    // Radiance at λ_world back at the camera's λ: L λ⁵ invariant (physics.md 4.3).
-    if (!observed.unshifted()) L *= observed.radianceFactor();
     return out;
 }
 

@@ -129,6 +129,22 @@ std::vector<BadInvocation> badInvocations() {
         row("geometry_unknown", {"--geometry", "warped"}, {"--geometry", "warped"}),
         row("doppler_unknown", {"--doppler", "half"}, {"--doppler", "half"}),
         row("light_sampling_unknown", {"--light-sampling", "nee"}, {"--light-sampling", "nee"}),
+        row("camera_velocity_speed_of_light", {"--camera-velocity", "0,0.8,0.6"},
+            {"--camera-velocity", "0,0.8,0.6", "< 1"}),
+        row("camera_velocity_two_numbers", {"--camera-velocity", "0.1,0.2"},
+            {"--camera-velocity", "0.1,0.2", "bx,by,bz"}),
+        row("camera_velocity_not_numbers", {"--camera-velocity", "fast"}, {"--camera-velocity", "fast"}),
+        // A moving camera needs the light-cone geometry and a Doppler rule that knows it moves.
+        row("camera_velocity_sfarti2009", {"--camera-velocity", "0,0,-0.5", "--model", "sfarti2009"},
+            {"--model sfarti2009", "moving camera", "0,0,-0.5"}),
+        row("camera_velocity_snapshot", {"--camera-velocity", "0.5,0,0", "--geometry", "snapshot"},
+            {"--geometry snapshot", "moving camera"}),
+        row("camera_velocity_galilean", {"--camera-velocity", "0.5,0,0", "--geometry", "galilean"},
+            {"--geometry galilean", "moving camera"}),
+        row("camera_velocity_contracted", {"--camera-velocity", "0.5,0,0", "--geometry", "contracted"},
+            {"--geometry contracted", "moving camera"}),
+        row("camera_velocity_doppler_paper", {"--camera-velocity", "0.5,0,0", "--doppler", "paper"},
+            {"--doppler paper", "moving camera"}),
         row("slice_dt_without_snapshot", {"--slice-dt", "0.1"}, {"--slice-dt", "snapshot"}),
         row("slice_dt_negative", {"--model", "sfarti2009", "--slice-dt", "-1"}, {"--slice-dt", "-1"}),
         row("frames_zero", {"--frames", "0"}, {"--frames", "0"}),
@@ -353,6 +369,41 @@ TEST(CliRender, EachLightSamplingStrategyIsRecordedAndUsed) {
         EXPECT_NE(other.channels[0].pixels, mis.channels[0].pixels) << strategy << ": the same pixels as mis";
         EXPECT_NEAR(meanY(other), meanY(mis), 0.05 * meanY(mis)) << strategy;
     }
+}
+
+// --camera-velocity moves the camera (physics.md 10): recorded in the EXR and shown in the
+// summary. A camera at rest sees the furnace scene's uniform equal-energy sky alike in both top
+// corners; moving along +x, it sees the sky's D⁵ L(Dλ) brighter ahead than behind; under
+// --doppler none (aberration alone: the sphere moves towards +x on the image) the sky is unshifted.
+TEST(CliRender, CameraVelocityMovesTheCameraAndDopplerNoneKeepsOnlyAberration) {
+    fs::create_directories(kOut);
+    auto render = [&](const char* name, std::vector<std::string> extra) {
+        const std::string exr = outFile(std::string("camera_velocity_") + name + ".exr");
+        fs::remove(exr);
+        std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr, "--width",
+                                         "16", "--height", "16", "--spp", "8"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        return std::make_pair(readExr(exr), r.err);
+    };
+    // G of a top corner, where every render sees the sky: left (behind the camera's motion
+    // along +x) or right (ahead of it).
+    auto corner = [](const ExrImage& img, bool right) {
+        for (const ExrChannel& c : img.channels)
+            if (c.name == "G") return double(c.pixels[right ? 15 : 0]);
+        return 0.0;
+    };
+    auto [rest, restLog] = render("rest", {});
+    EXPECT_EQ(rest.strings["terrell:cameraVelocity"], "0,0,0");
+    auto [moving, movingLog] = render("moving", {"--camera-velocity", "0.3,0,0"});
+    EXPECT_EQ(moving.strings["terrell:cameraVelocity"], "0.29999999999999999,0,0");
+    EXPECT_NE(movingLog.find("camera  moving at (0.3, 0, 0) c"), std::string::npos) << movingLog;
+    const ExrImage none = render("none", {"--camera-velocity", "0.3,0,0", "--doppler", "none"}).first;
+    EXPECT_NEAR(corner(rest, true) / corner(rest, false), 1.0, 0.01);
+    EXPECT_GT(corner(moving, true) / corner(moving, false), 2.0) << "beamed ahead, dimmed behind";
+    // (The sphere's edge reaches the right corner under aberration.)
+    EXPECT_NEAR(corner(none, false) / corner(rest, false), 1.0, 0.01);
 }
 
 // A colour space named in any case is written under the config's own name, with the

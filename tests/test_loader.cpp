@@ -240,6 +240,62 @@ TEST(Loader, AnchorBelongsToTheBodyWithASceneDefault) {
     EXPECT_NE(m.find("\"later\""), std::string::npos) << m;
 }
 
+// A scene of triangleScene's with one perspective camera (index 0) for the nodes to use.
+std::string cameraScene(const std::string& name, const std::string& nodes, const std::string& roots,
+                        const std::string& sceneExtras = "{}") {
+    const std::string path = triangleScene(name, nodes, roots, sceneExtras);
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text.insert(text.rfind('}'), R"(,"cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}])");
+    std::ofstream(path) << text;
+    return path;
+}
+
+// A camera's velocity is its node's extras.velocity or its body's (physics.md 10.1). Riding a
+// body, its offset from the body's pivot is a rest-frame offset: contracted by 1/γ along β at
+// t = 0. "apparent" on a camera: its translation is where it is at the exposure.
+TEST(Loader, CameraVelocityFromItsNodeOrTheBodyItRides) {
+    const std::string nodes =
+        R"([{"name":"Ship","mesh":0,"translation":[0,0,-5],"children":[1],"extras":{"velocity":[0.6,0,0]}},
+            {"name":"Cockpit","camera":0,"translation":[2,1,0]},
+            {"name":"Chase","camera":0,"translation":[0,2,3],"extras":{"velocity":[0,0,-0.5],"anchor":"apparent"}},
+            {"name":"Still","camera":0,"translation":[1,1,1]}])";
+    SceneDesc d = loadGltf(cameraScene("camera_velocity.gltf", nodes, "[0,2,3]"));
+    ASSERT_EQ(d.cameras.size(), 3u);
+    for (const std::string& w : d.warnings) EXPECT_EQ(w.find("camera"), std::string::npos) << w;
+    const CameraDesc& cockpit = d.cameras[0];
+    EXPECT_EQ(cockpit.name, "Cockpit");
+    EXPECT_EQ(cockpit.velocity.x, 0.6);
+    // By hand: r = (2, 1, 0) from the pivot (0, 0, −5), γ = 1.25: r∥/γ = 1.6.
+    EXPECT_NEAR(cockpit.position.x, 1.6, 1e-12);
+    EXPECT_NEAR(cockpit.position.y, 1.0, 1e-12);
+    EXPECT_NEAR(cockpit.position.z, -5.0, 1e-12);
+    EXPECT_EQ(cockpit.anchor, Anchor::T0);
+    CameraDesc chase = d.cameras[1];
+    EXPECT_EQ(chase.velocity.z, -0.5);
+    EXPECT_EQ(chase.anchor, Anchor::Apparent);
+    SceneDesc copy = d;
+    resolveApparentAnchors(copy, chase, 4.0);
+    EXPECT_EQ(chase.anchor, Anchor::T0);
+    EXPECT_NEAR(chase.position.z, 5.0, 1e-12);        // q − β t_c = 3 + 0.5 · 4
+    EXPECT_NEAR(chase.positionAt(4.0).z, 3.0, 1e-12);  // where it was authored, at the exposure
+    EXPECT_FALSE(d.cameras[2].moving());
+    // --camera-velocity makes the camera its own pivot.
+    CameraDesc overridden = cockpit;
+    setCameraVelocity(overridden, Vec3(0, 0.2, 0));
+    EXPECT_EQ(overridden.position.x, 2.0);
+    EXPECT_EQ(overridden.velocity.y, 0.2);
+
+    std::string m = loadError(cameraScene(
+        "camera_on_apparent_body.gltf",
+        R"([{"name":"Ship","mesh":0,"children":[1],"extras":{"velocity":[0.6,0,0],"anchor":"apparent"}},
+            {"name":"Cockpit","camera":0,"translation":[2,1,0]}])",
+        "[0]"));
+    EXPECT_NE(m.find("nodes[1](Cockpit)"), std::string::npos) << m;
+    EXPECT_NE(m.find("apparent"), std::string::npos) << m;
+}
+
 // A property glTF does not define is a warning naming its JSON path and the property meant,
 // not a silent loss: "roughness" for roughnessFactor, "yFov" for yfov.
 TEST(Loader, UnknownGltfPropertiesAreWarningsWithTheOneMeant) {
