@@ -304,6 +304,31 @@ TEST(EnvironmentMap, LightSamplingStrategiesAgreeOnAMovingReceiver) {
     expectStrategiesAgree({0.6, 0, 0}, "moving at 0.6 c");
 }
 
+// A camera moving through the sky sees it aberrated and shifted by its own frame change
+// (physics.md 10); a constant map is the uniform sky there too, pixel by pixel (every camera
+// ray escapes: the same wavelengths, the same look, the map's bilinear lookup exact up to
+// float rounding).
+TEST(EnvironmentMap, MovingCameraSeesAConstantMapAsTheUniformSky) {
+    SceneDesc uniform;
+    uniform.hasEnvironment = true;
+    uniform.environment = Spectrum::rgbIlluminant(0.8, 0.8, 0.8);
+    CameraDesc cam = lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 1.2);
+    cam.velocity = {0.5, 0.3, -0.2};
+    RenderSettings s;
+    s.spp = 4;
+    s.seed = 7;
+    Rendered a = renderScene(withMap({}, constantMap(8, 4, 0.8f)), cam, 16, 12, s);
+    Rendered b = renderScene(uniform, cam, 16, 12, s);
+    double lo = 1e300, hi = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            EXPECT_NEAR(a.Y(x, y), b.Y(x, y), 1e-5 * b.Y(x, y)) << x << ", " << y;
+            lo = std::min(lo, b.Y(x, y));
+            hi = std::max(hi, b.Y(x, y));
+        }
+    EXPECT_GT(hi, 1.5 * lo);  // the camera's motion is seen: beamed ahead, dimmed behind
+}
+
 // ---------------------------------------------------------------------------------------
 // Files
 
