@@ -1,6 +1,7 @@
-// The one place where special relativity lives (physics.md sections 3, 4.1–4.3).
+// The one place where special relativity lives (physics.md sections 3, 4.1–4.3, 10).
 //
-// Boost maps events between the world (camera) frame and the rest frame of a velocity group.
+// Boost maps events between the world (the scene's frame) and the rest frame of a velocity group
+// or of a moving camera.
 // FrameChange is what the integrator needs when a ray crosses from one frame to another: its
 // direction there and the frequency ratio ρ = ν_to / ν_from of the photon on it. From ρ alone
 // follow the wavelength scale (λ_to = λ_from / ρ), the radiance factor (L λ⁵ invariant, so

@@ -4,7 +4,8 @@
 // model: it is implemented faithfully, *including where it is wrong*; physics.md section 6
 // lists where it parts from exact special relativity (core/lorentz.h, the `lorentz` model).
 //
-// Conventions (physics.md 1): c = 1, the world frame is the camera frame (the paper's S'),
+// Conventions (physics.md 1): c = 1, the world frame is the camera frame (the paper's S'; a
+// moving camera is refused under this model, physics.md 10.5),
 // β is the velocity of the object relative to the camera, |β| < 1. Scalar `beta` arguments are
 // the paper's V/c, a speed in [0, 1). γ and γ−1 come from terrell::Boost (stable, physics.md 3).
 // At β = 0 every function returns its input unchanged, bit for bit.

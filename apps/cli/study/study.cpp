@@ -101,6 +101,7 @@ RunResult Study::render(const Scene& scene, const Run& run) const {
 
 RunResult Study::render(const Scene& scene, const Run& run, const CameraDesc& cameraDesc, int width,
                         int height, double cameraTime) const {
+    requireMovingObserverSupport(run.model, cameraDesc.velocity);
     Camera camera(cameraDesc, width, height, cameraTime);
     Model model(scene, run.model, viewOf(camera));
     Film film(width, height, run.aovs, run.bins);
