@@ -23,6 +23,9 @@ MotionEffect motionEffect(const Vec3& beta, const Vec3& centre, double radius, c
         for (double s : {sNear, sFar}) lag = std::max(lag, std::abs(t - s));
     double contraction = b.gammaMinusOne() / b.gamma() * radius;  // (1 − 1/γ) r
     e.angle = (speed * lag + contraction) / std::max(sNear, radius);
+    // A moving camera sees a world angle dθ as dθ′ = dθ / D_c, up to √((1+|β_c|)/(1−|β_c|)) times
+    // larger (looking back along its motion).
+    if (view.cameraSpeed > 0) e.angle *= std::sqrt((1 + view.cameraSpeed) / (1 - view.cameraSpeed));
     return e;
 }
 

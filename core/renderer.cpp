@@ -4,6 +4,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <stdexcept>
@@ -22,11 +23,12 @@ struct Counters {
 ViewRange viewOf(const Camera& camera, double tMin, double tMax) {
     // A moving camera's exposures over [tMin, tMax] lie on its world line: the ball about the
     // middle one holds them all.
+    // (--frame-dt may be negative: the frames then run backwards in time.)
     const CameraDesc& c = camera.desc();
     const double spread = camera.apertureTimeSpread();
-    return {c.positionAt(0.5 * (tMin + tMax)),
-            camera.apertureRadius() + 0.5 * (tMax - tMin) * length(c.velocity), tMin - spread,
-            tMax + spread};
+    const double lo = std::min(tMin, tMax), hi = std::max(tMin, tMax);
+    return {c.positionAt(0.5 * (lo + hi)), camera.apertureRadius() + 0.5 * (hi - lo) * length(c.velocity),
+            lo - spread, hi + spread, length(c.velocity)};
 }
 
 RenderStats render(const Scene& scene, const Model& model, const Camera& camera,

@@ -120,7 +120,7 @@ struct CameraDesc {
     Vec3 translation;         // the node's world translation, as authored
     bool moving() const { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
     // Where the camera is at world time t (its anchor resolved).
-    Vec3 positionAt(double t) const { return position + velocity * t; }
+    Vec3 positionAt(double t) const { return moving() ? position + velocity * t : position; }
     Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, from the node matrix
     bool perspective = true;
     double yfov = 0.8;        // radians

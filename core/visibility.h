@@ -65,6 +65,9 @@ struct ViewRange {
     Vec3 camera;
     double apertureRadius = 0;
     double tMin = 0, tMax = 0;
+    // |β_c| of a moving camera: it sees world angles magnified by up to √((1+|β_c|)/(1−|β_c|))
+    // (physics.md 10.1).
+    double cameraSpeed = 0;
 };
 
 class VisibilityStrategy {

@@ -22,7 +22,7 @@ const char* const kRenderDoc = R"(render(scene, *, progress=None, **options) -> 
 
 Renders `scene` as `terrell render` would, with the same options as keywords (None: the
 default): spp, width, height, wavelengths, max_depth, light_sampling, seed, samples=(A, B),
-crop=(x0, y0, x1, y1), camera, time, model, geometry, doppler, slice_dt, epsilon, max_slices,
+crop=(x0, y0, x1, y1), camera, time, camera_velocity=(bx, by, bz), model, geometry, doppler, slice_dt, epsilon, max_slices,
 tolerance, spectral=(start, end, step), aovs=[...] (alpha, depth, normal, object, doppler,
 time), colorspace, ocio_config, exposure, view, half, threads, time_limit, max_memory.
 A bad value raises terrell.InputError with the message `terrell render` prints.

@@ -404,6 +404,15 @@ TEST(CliRender, CameraVelocityMovesTheCameraAndDopplerNoneKeepsOnlyAberration) {
     EXPECT_GT(corner(moving, true) / corner(moving, false), 2.0) << "beamed ahead, dimmed behind";
     // (The sphere's edge reaches the right corner under aberration.)
     EXPECT_NEAR(corner(none, false) / corner(rest, false), 1.0, 0.01);
+    // Aberration kept: the sphere moves ahead (+x) on the image, so more of the left half is sky.
+    auto leftHalf = [](const ExrImage& img) {
+        double sum = 0;
+        for (const ExrChannel& c : img.channels)
+            if (c.name == "G")
+                for (size_t i = 0; i < c.pixels.size(); ++i) sum += i % 16 < 8 ? c.pixels[i] / 128.0 : 0.0;
+        return sum;
+    };
+    EXPECT_GT(leftHalf(none) / leftHalf(rest), 1.02);
 }
 
 // A colour space named in any case is written under the config's own name, with the

@@ -99,6 +99,34 @@ TEST(MovingObserver, CameraAtRestIsThePlainPinhole) {
         }
 }
 
+// The first surface's AOVs are the camera's (physics.md 10.1): flying at β towards a wall at rest
+// L away, looking ahead, the camera sees it at the look-back distance L in the world, which in its
+// own frame is s′ = s/ρ = L γ (1 + β), with D = √((1+β)/(1−β)); the emission event is at t_c − L.
+TEST(MovingObserver, DepthAndDopplerAovsAreTheCamerasOwn) {
+    SceneDesc d;
+    d.materials.push_back(constantMaterial(BsdfKind::Lambert, 0.5));
+    d.meshes.push_back(rectangleZ(-1e4, 1e4, -1e4, 1e4, -7, true, 0));
+    Scene scene(std::move(d));
+    for (double b : {0.3, 0.9}) {
+        CameraDesc c = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), 0.5);
+        c.velocity = Vec3(0, 0, -b);
+        const double tc = 2.0, g = gammaOf(b);
+        Camera camera(c, 2, 2, tc);
+        Model model(scene, {}, viewOf(camera));
+        PathIntegrator integrator(scene, model, IntegratorSettings{});
+        SamplerKeys keys(0);
+        Sampler sampler(keys, 0, 0, 0);
+        SampledWavelengths l = SampledWavelengths::sampleUniform(0.0, 1, 550, 551);
+        PathSample ps = integrator.trace(camera.generateRay(1.0, 1.0), l, sampler);
+        ASSERT_TRUE(ps.first.hit);
+        const double L = 7 - b * tc;  // the camera is at z = −β t_c at the exposure
+        // (The hit is found on a float mesh: 10⁻⁶ of the distance.)
+        EXPECT_NEAR(ps.first.depth, L * g * (1 + b), 1e-6 * L);
+        EXPECT_NEAR(ps.first.doppler, std::sqrt((1 + b) / (1 - b)), 1e-12);
+        EXPECT_NEAR(ps.first.time, tc - L, 1e-6 * L);
+    }
+}
+
 namespace {
 
 // An emissive blackbody sphere lighting a diffuse wall and a diffuse sphere, everything at rest

@@ -289,7 +289,8 @@ int benchCommand(const std::vector<std::string>& argv) {
 
     // 3. and 4. Whole paths; the snapshot sweep of a moving scene.
     std::unique_ptr<Model> snapshot;
-    if (moving.hasMotion()) snapshot = std::make_unique<Model>(moving, paper, view);
+    // (The paper's model cannot render a moving camera, physics.md 10.5: no snapshot rows then.)
+    if (moving.hasMotion() && !camDesc.moving()) snapshot = std::make_unique<Model>(moving, paper, view);
     out["paths"] = benchPaths(still, stillExact, moving, movingExact, snapshot.get(), camera, width, height,
                               settings, repeat);
     if (snapshot)
