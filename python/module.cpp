@@ -22,8 +22,8 @@ const char* const kRenderDoc = R"(render(scene, *, progress=None, **options) -> 
 
 Renders `scene` as `terrell render` would, with the same options as keywords (None: the
 default): spp, width, height, wavelengths, max_depth, light_sampling, seed, samples=(A, B),
-crop=(x0, y0, x1, y1), camera, time, model, geometry, doppler, slice_dt, epsilon, max_slices,
-tolerance, spectral=(start, end, step), aovs=[...] (alpha, depth, normal, object, doppler,
+crop=(x0, y0, x1, y1), camera, time, camera_velocity=(bx, by, bz), model, geometry, doppler,
+slice_dt, epsilon, max_slices, tolerance, spectral=(start, end, step), aovs=[...] (alpha, depth, normal, object, doppler,
 time), colorspace, ocio_config, exposure, view, half, threads, time_limit, max_memory.
 A bad value raises terrell.InputError with the message `terrell render` prints.
 
@@ -68,7 +68,9 @@ PYBIND11_MODULE(terrell, m) {
                 s.setVelocity(name, python::optionText(beta, ","));
             }, py::arg("name"), py::arg("beta"),
             "Node `name` and the children that inherit from it move at beta = (bx, by, bz), "
-            "|beta| < 1, as --velocity NAME=bx,by,bz; no file is read again.")
+            "|beta| < 1, as --velocity NAME=bx,by,bz; no file is read again. A camera's node "
+            "(or one it rides) moves the camera through the scene, whose sky and lights stay at "
+            "rest; render(camera_velocity=...) overrides it for one render.")
         .def("__repr__", [](const python::Scene& s) { return "<terrell.Scene '" + s.path() + "'>"; });
 
     py::class_<python::Image>(m, "Image", "One rendered frame: numpy arrays and the EXR's metadata.")

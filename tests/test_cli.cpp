@@ -551,6 +551,36 @@ void maskDoubleAttribute(std::vector<char>& exr, const std::string& name) {
     if (value + 8 <= exr.size()) std::fill(exr.begin() + value, exr.begin() + value + 8, 0);
 }
 
+// --frames moves a moving camera along its world line: arch-flight's camera flies at 0.8 c
+// through the arches at rest, so two frames DT apart differ, and frame k is the render at
+// --time T + k DT, pixel for pixel (the camera's translation is its place at t = 0).
+TEST(CliRender, FramesMoveAMovingCameraAlongItsWorldLine) {
+    fs::create_directories(kOut);
+    const std::string scene = kData + "/../../data/scenes/arch-flight.gltf";
+    const std::vector<std::string> tiny = {"--width", "24", "--height", "14", "--spp", "2", "-q"};
+    auto render = [&](const std::string& exr, std::vector<std::string> more) {
+        std::vector<std::string> args = {"render", scene, "-o", exr};
+        args.insert(args.end(), tiny.begin(), tiny.end());
+        args.insert(args.end(), more.begin(), more.end());
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+    };
+    render(outFile("flight.exr"), {"--time", "1", "--frames", "2", "--frame-dt", "4"});
+    render(outFile("flight_at_5.exr"), {"--time", "5"});
+    const auto frame0 = readChannels(outFile("flight.0000.exr")), frame1 = readChannels(outFile("flight.0001.exr"));
+    const auto single = readChannels(outFile("flight_at_5.exr"));
+    ASSERT_EQ(frame1.size(), single.size());
+    for (size_t c = 0; c < single.size(); ++c) {
+        EXPECT_EQ(frame1[c].first, single[c].first);
+        EXPECT_TRUE(frame1[c].second == single[c].second) << "channel " << single[c].first;
+    }
+    EXPECT_FALSE(frame0[0].second == frame1[0].second) << "the camera did not move between frames";
+    ExrImage a = readExr(outFile("flight.0001.exr")), b = readExr(outFile("flight_at_5.exr"));
+    EXPECT_EQ(a.strings["terrell:cameraVelocity"], b.strings["terrell:cameraVelocity"]);
+    EXPECT_EQ(a.strings["terrell:cameraVelocity"], "0,0,-0.80000000000000004");
+    EXPECT_EQ(a.doubles["terrell:cameraTime"], 5.0);
+}
+
 TEST(CliDeterminism, SameSeedGivesIdenticalImageWithOneOrTwoThreads) {
     fs::create_directories(kOut);
     std::string files[2];

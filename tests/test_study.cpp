@@ -26,6 +26,14 @@ std::vector<std::string> lines(const std::string& path) {
     return out;
 }
 
+// The cells of a CSV line (no quoted cells).
+std::vector<std::string> cells(const std::string& line) {
+    std::stringstream ss(line);
+    std::vector<std::string> out;
+    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+    return out;
+}
+
 bool matplotlibAvailable() {
     return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
 }
@@ -88,11 +96,9 @@ TEST(Study, StabilityProbesEveryFailureMode) {
     // The in-plane mirror reflects unshifted at every incidence: energy ratio 1.
     for (const auto& l : csv)
         if (l.rfind("in-plane mirror,", 0) == 0) {
-            std::stringstream ss(l);
-            std::vector<std::string> cells;
-            for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-            ASSERT_EQ(cells.size(), 10u);
-            EXPECT_NEAR(std::stod(cells[8]), 1.0, 1e-9) << l;
+            const std::vector<std::string> c = cells(l);
+            ASSERT_EQ(c.size(), 10u);
+            EXPECT_NEAR(std::stod(c[8]), 1.0, 1e-9) << l;
         }
 }
 
@@ -107,13 +113,47 @@ TEST(Study, SweepFollowsOneBodyUnderBothModels) {
     ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
     std::vector<std::string> csv = lines(dir + "/results.csv");
     ASSERT_EQ(csv.size(), 1u + 2 * 3);
-    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame");
+    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y");
     EXPECT_EQ(csv[1].rfind("lorentz,0,", 0), 0u) << csv[1];
     EXPECT_EQ(csv[4].rfind("sfarti2009,0,", 0), 0u) << csv[4];
     EXPECT_TRUE(fs::exists(dir + "/frames/lorentz-002.png"));
     if (matplotlibAvailable()) {
         EXPECT_TRUE(fs::exists(dir + "/chart-contact.png"));
     }
+}
+
+TEST(Study, SweepFliesTheCameraThroughTheSceneAtRest) {
+    // --node naming the camera's node: the camera flies along its view through arch-flight's
+    // arches at rest, under the exact model alone. At rest every surface has D = 1; flying
+    // forward the image is blue-shifted and brighter.
+    const std::string dir = kOut + "/sweep-camera";
+    fs::remove_all(dir);
+    std::vector<std::string> args = {"sweep", kSource + "/data/scenes/arch-flight.gltf", "-o", dir,
+                                     "--node", "Camera", "--beta", "0:0.6:3", "--width", "24",
+                                     "--spp", "4", "--no-chart"};
+    RunResult r = study(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
+    EXPECT_NE(r.out.find("the camera 'Camera'"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("sfarti2009 skipped"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("the brightest body, 'World'"), std::string::npos) << r.out;
+    std::vector<std::string> csv = lines(dir + "/results.csv");
+    ASSERT_EQ(csv.size(), 1u + 3);
+    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y");
+    std::vector<std::vector<std::string>> row;
+    for (size_t i = 1; i < csv.size(); ++i) {
+        row.push_back(cells(csv[i]));
+        ASSERT_EQ(row.back().size(), 9u) << csv[i];
+        EXPECT_EQ(row.back()[0], "lorentz") << csv[i];
+    }
+    EXPECT_EQ(row[0][1], "0");
+    EXPECT_EQ(row[0][5], "1") << csv[1];  // every surface at rest: D = 1 exactly
+    for (size_t k = 1; k < row.size(); ++k) {
+        EXPECT_GT(std::stod(row[k][5]), std::stod(row[k - 1][5]) + 0.1) << csv[k + 1];  // D
+        EXPECT_GT(std::stod(row[k][4]), std::stod(row[k - 1][4])) << csv[k + 1];        // Y
+        EXPECT_LT(std::stod(row[k][2]), std::stod(row[k - 1][2])) << csv[k + 1];        // x: bluer
+    }
+    EXPECT_TRUE(fs::exists(dir + "/frames/lorentz-002.png"));
+    EXPECT_FALSE(fs::exists(dir + "/frames/sfarti2009-000.png"));
 }
 
 TEST(Study, BadInvocationsAreOneLineErrors) {
@@ -126,6 +166,8 @@ TEST(Study, BadInvocationsAreOneLineErrors) {
                          Bad{{"sweep", cube, "--beta", "0:0.5:3"}, "--node"},
                          Bad{{"sweep", cube, "--node", "MovingCube", "--beta", "0:1.2:3"}, "--beta"},
                          Bad{{"sweep", cube, "--node", "Nobody", "--beta", "0:0.5:3"}, "Nobody"},
+                         Bad{{"sweep", cube, "--node", "Camera", "--beta", "0:0.5:3", "--model", "sfarti2009"},
+                             "a moving camera needs the exact model"},
                          Bad{{"speed-accuracy", cube, "--spp", "0"}, "--spp"},
                          Bad{{"stability", cube, "--frobnicate"}, "--frobnicate"}}) {
         RunResult r = study(b.args);

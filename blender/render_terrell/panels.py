@@ -3,8 +3,9 @@ import bpy
 from . import properties
 from .render import TERRELL_OT_render
 
-# Object types the exporter writes as meshes, and empties, which can carry moving children.
-MOVABLE = {'MESH', 'CURVE', 'SURFACE', 'META', 'FONT', 'EMPTY'}
+# Object types the exporter writes as meshes, empties, which can carry moving children, and
+# cameras, which fly through the scene (the sky, the sun and the lamps stay at rest in it).
+MOVABLE = {'MESH', 'CURVE', 'SURFACE', 'META', 'FONT', 'EMPTY', 'CAMERA'}
 
 
 class OBJECT_PT_terrell_motion(bpy.types.Panel):
@@ -21,8 +22,8 @@ class OBJECT_PT_terrell_motion(bpy.types.Panel):
         layout = self.layout
         obj = context.object
         if obj.type not in MOVABLE:
-            # terrell's cameras define the world frame and its punctual lights are at rest in it.
-            layout.label(text=f"A {obj.type.lower()} is at rest in terrell's world frame",
+            # terrell's punctual lights are at rest in the scene; a moving lamp is an emissive mesh.
+            layout.label(text=f"A {obj.type.lower()} is at rest in terrell's scene frame",
                          icon='INFO')
             return
         motion = obj.terrell_motion
@@ -40,6 +41,11 @@ class OBJECT_PT_terrell_motion(bpy.types.Panel):
         sub = layout.column()
         sub.active = b > 0.0
         sub.prop(motion, "anchor")
+        if obj.type == 'CAMERA':
+            # A camera's own location is where it is, not where it is seen: "Where Seen" means
+            # at the camera time, "At t = 0" at world time 0.
+            sub.label(text="Where Seen: at its location at the camera time" if motion.anchor ==
+                      'apparent' else "At t = 0: at its location at world time 0", icon='INFO')
 
 
 class SCENE_PT_terrell(bpy.types.Panel):

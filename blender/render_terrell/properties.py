@@ -45,7 +45,8 @@ class TerrellMotion(bpy.types.PropertyGroup):
     velocity: FloatVectorProperty(
         name="Velocity",
         description="Velocity as a fraction of the speed of light, in Blender's world axes; "
-                    "its length |β| must be below 1. Children move with this object",
+                    "its length |β| must be below 1. Children move with this object. On a "
+                    "camera: the camera flies through the scene, whose sky and lamps stay at rest",
         size=3, subtype='XYZ', min=-1.0, max=1.0, soft_min=-0.99, soft_max=0.99,
         step=1, precision=4)
     anchor: EnumProperty(
@@ -53,7 +54,8 @@ class TerrellMotion(bpy.types.PropertyGroup):
         description="What the object's location means for a moving object",
         items=(
             ('apparent', "Where Seen",
-             "The camera sees the object's origin at its location, at the camera time"),
+             "The camera sees the object's origin at its location, at the camera time (a "
+             "camera: it is at its location at the camera time)"),
             ('t0', "At t = 0", "The object's origin is at its location at world time 0 and moves "
                                "on from there (light from it takes time to reach the camera)"),
         ),

@@ -16,7 +16,7 @@ Writes
                                           blackbody area light, sky, camera "Camera")
     data/scenes/penrose-sphere.gltf       demo: checkered sphere at β = 0.9 + static twin
     data/scenes/terrell-cube.gltf         demo: coloured cube at β = 0.9 + static twin
-    data/scenes/arch-flight.gltf          demo: arches and ground flying at the camera, β = 0.8
+    data/scenes/arch-flight.gltf          demo: the camera flying through arches at rest, β = 0.8
     data/scenes/car-headlights.gltf       demo: car with emissive headlights at β = 0.6, dusk
     data/scenes/doppler-spheres.gltf      demo: white spheres at β = −0.4 .. +0.4 along the view
     data/scenes/cornell-embree.gltf       the Cornell box of Embree's tutorial path tracer (embree-tools'
@@ -541,24 +541,27 @@ def terrell_cube(static=False):
 
 
 def arch_flight(static=False):
-    """A row of arches on a checkered ground, flying towards the camera at β = 0.8 (the
-    paper's Fig. 7). The arches AND the ground move, as one rigid body: the paper's
-    flight-through is the world streaming past the camera, i.e. the camera flying through a
-    world at rest; a static ground under moving arches would be a different (and odd) scene,
-    with the ground showing no aberration while the arches on it do.
+    """The camera flying through a row of arches on a checkered ground at β = 0.8 (the paper's
+    Fig. 7): the arches, the ground, the sky and the sun are at rest in the scene, the camera
+    moves (extras.velocity on its node) along the row of arches, 1.7° below its line of sight.
 
-    The whole world is ONE node whose mesh is laid out in its rest frame with the pivot at the
-    origin, so the camera event (t_c = 0, (0, 1.6, 0)) sits at rest coordinates (0, 1.6, 0)
-    (β·camera = 0): the mesh below is exactly the world as it is at rest around the camera.
-    Seen at t_c = 0, aberration squeezes the whole forward hemisphere of that rest frame into
-    a cone of half-angle 2·atan(sqrt((1−β)/(1+β))) = 37° about the view axis: the arches look
+    The camera's translation is its place at world time 0, so the exposure event
+    (t_c = 0, (0, 1.6, 0)) is in the middle of the arches as laid out: at that event the camera
+    sees the light that left each arch a light-travel time earlier, as the arches are at rest.
+    Aberration squeezes the whole forward hemisphere of the scene's frame into a cone of
+    half-angle 2·atan(sqrt((1−β)/(1+β))) = 37° about the direction of flight: the arches look
     far away and crowded towards the centre, and the arch just passed (behind the camera in
-    the rest frame, at 143°) is still in view, swept around the frame. Approaching, they are
-    blue-shifted and bright (the light the camera sees left them at λ_rest = 3 λ), so the sky
-    is a blackbody (defined at all λ) and kept dim.
-    `static`: the same world at rest."""
+    the scene's frame, at 143°) is still in view, swept round the frame. Ahead everything is
+    blue-shifted and bright (the light the camera sees left the scene at up to 3 λ), the sky
+    too, so the sky is a blackbody (defined at all λ) and kept dim: ahead, at D = 3, it is seen
+    as a 27,000 K blackbody. The sun, low behind the camera's left shoulder, is aberrated
+    forward, and it lights the arches as it would at rest, casting long shadows ahead.
+    The same picture with the camera at rest and the whole scene flying at it at −β is
+    `--camera-velocity 0,0,0 --velocity World=0,0,0.8` (the sky and the sun then fly with the
+    camera: tests/regression's arch-galilean-paper renders it so).
+    `static`: the camera at rest."""
     b = GltfBuilder()
-    beta = [0.0, 0.0, 0.8]
+    beta = [0.0, 0.0, -0.8]
     cam = (0.0, 1.6, 0.0)
     arch_z = [6.0 - 6.0 * k for k in range(9)]           # rest frame: 6 m behind .. 42 m ahead
     tones = [(0.72, 0.36, 0.22), (0.78, 0.66, 0.46)]     # terracotta / sandstone
@@ -574,10 +577,11 @@ def arch_flight(static=False):
     gmats = [lambert(b, "GroundLight", value=0.6), lambert(b, "GroundDark", value=0.3)]
     prims += [b.add_primitive(g, m) for g, m in zip(parts, gmats)]
     world = b.add_mesh("World", primitives=prims)
-    b.add_node("World", mesh=world, translation=[0, 0, 0], velocity=None if static else beta)
+    b.add_node("World", mesh=world, translation=[0, 0, 0])
     camera = b.add_camera("Camera", yfov=1.0, aspect=16 / 9)
-    b.add_node("Camera", camera=camera, **look_at(cam, (0.0, 1.9, -10.0)))
-    # a low sun behind the camera's left shoulder (world-static, like the sky)
+    b.add_node("Camera", camera=camera, velocity=None if static else beta,
+               **look_at(cam, (0.0, 1.9, -10.0)))
+    # a low sun behind the camera's left shoulder (at rest in the scene, like the sky)
     sun = b.add_light("Sun", "directional", spectrum={"blackbody": 5800, "scale": 0.25})
     b.add_node("Sun", light=sun, **look_at((-4.0, 3.0, 6.0), (0.0, 0.0, 0.0)))
     b.set_scene(camera="Camera", environment={"blackbody": 9000, "scale": 0.08})

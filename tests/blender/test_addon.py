@@ -181,6 +181,63 @@ class AddonTest(unittest.TestCase):
         self.assertEqual([l for l in log if l.startswith("terrell: warning:")], [])
         self.assertEqual(log[-1], "exit status 0")
 
+    def test_a_moving_camera_flies_through_the_scene_at_rest(self):
+        # The camera's Relativistic motion panel: flying at 0.3 c along Blender's -X (glTF's -X)
+        # towards the cube, with the lamps and the sky at rest in the scene. Seen from the moving
+        # camera the scene ahead is blue-shifted and beamed (D up to 1.36; faster, the visible
+        # band would come from beyond 830 nm, where Blender's RGB lamps have no light), and
+        # aberration squeezes it towards the direction of motion — 9.5° above the view axis,
+        # which looks down at the cube: the cube looks smaller and moves up towards where that
+        # direction is seen.
+        velocity = Vector((-0.3, 0.0, 0.0))
+
+        def render_flying(beta):
+            scene, cube, cam = cube_scene()
+            scene.terrell_settings.aovs = {'object'}
+            scene.terrell_settings.model = 'lorentz'
+            cam.terrell_motion.velocity = beta
+            self.assertEqual(render(), {'FINISHED'})
+            attributes, width, height, channels = exr.read(scene.terrell_settings.output)
+            nodes = {n["name"]: (i, n) for i, n in enumerate(exported_scene()["nodes"])}
+            r, g, b = (sum(channels[c]) for c in "RGB")
+            ids = channels["object.id"]
+            cube_pixels = [(k % width + 0.5, k // width + 0.5) for k, i in enumerate(ids)
+                           if i == nodes["Cube"][0]]
+            centroid = Vector((sum(p[0] for p in cube_pixels), sum(p[1] for p in cube_pixels)))
+            centroid /= max(1, len(cube_pixels))
+            u, v, _ = world_to_camera_view(scene, cam, cam.location + velocity.normalized())
+            ahead = Vector((u * width, (1.0 - v) * height))
+            beta = tuple(float(c) for c in attributes["terrell:cameraVelocity"].split(","))
+            # Y is linear in RGB, out-of-gamut (negative) channels included.
+            luminance = 0.2126 * r + 0.7152 * g + 0.0722 * b
+            return dict(node=nodes["Camera"][1], beta=beta, blue=b / (r + g + b), Y=luminance,
+                        pixels=len(cube_pixels), off_axis=(centroid - ahead).length)
+
+        rest = render_flying((0.0, 0.0, 0.0))
+        self.assertNotIn("extras", rest["node"])
+        self.assertEqual(rest["beta"], (0.0, 0.0, 0.0))
+        flying = render_flying(velocity)
+        self.assertEqual(flying["node"].get("extras"), {"velocity": [-0.3, 0.0, 0.0],
+                                                        "anchor": "apparent"})
+        self.assertEqual(flying["beta"], (-0.3, 0.0, 0.0))
+        print("moving camera: " + ", ".join(f"{k} {rest[k]:.4g} -> {flying[k]:.4g}"
+                                            for k in ("blue", "Y", "pixels", "off_axis")))
+        self.assertGreater(flying["blue"], 1.2 * rest["blue"])
+        self.assertGreater(flying["Y"], 2.0 * rest["Y"])  # beamed: brighter ahead
+        # Near the direction of motion aberration scales angles from it by
+        # tan(θ'/2) / tan(θ/2) = sqrt((1 - β) / (1 + β)) = 0.734, and areas by its square.
+        squeeze = math.sqrt((1.0 - velocity.length) / (1.0 + velocity.length))
+        self.assertAlmostEqual(flying["off_axis"] / rest["off_axis"], squeeze, delta=0.08)
+        self.assertAlmostEqual(flying["pixels"] / rest["pixels"], squeeze ** 2, delta=0.12)
+        log = bpy.data.texts["terrell log"].as_string().splitlines()
+        self.assertEqual([l for l in log if l.startswith("terrell: warning:")], [])
+        self.assertIn("  camera  moving at (-0.3, 0, 0) c, |beta| 0.3", log)
+        # The paper's model cannot move the camera: terrell's one line is the error report.
+        bpy.context.scene.terrell_settings.model = 'sfarti2009'
+        with self.assertRaises(RuntimeError) as e:
+            render()
+        self.assertIn("--model sfarti2009: a moving camera (velocity -0.3,0,0)", str(e.exception))
+
     def test_a_floor_under_blenders_sun_point_light_and_world_has_their_luminance(self):
         # Blender's watts through the exporter's candela and lux and the add-on's sky to the
         # EXR: a white Lambertian floor seen from above, its luminance by hand at every pixel.

@@ -47,8 +47,11 @@ terrell_regression(penrose-contracted-exact data/scenes/penrose-sphere.gltf
 terrell_regression(penrose-snapshot-none data/scenes/penrose-sphere.gltf
   "--geometry snapshot --doppler none"
   rgb.relmse=0.0012 de2000.mean=1.31 de2000.p95=3.4 spectral.relerr=0.059)
+# arch-flight flies its camera; these switches refuse a moving camera, so the case renders the
+# picture it always has: the camera at rest and the whole scene flying at it (the sky and the
+# sun with the camera).
 terrell_regression(arch-galilean-paper data/scenes/arch-flight.gltf
-  "--geometry galilean --doppler paper"
+  "--geometry galilean --doppler paper --camera-velocity 0,0,0 --velocity World=0,0,0.8"
   rgb.relmse=0.00005 de2000.mean=0.81 de2000.p95=2.3 spectral.relerr=0.038)
 
 add_custom_target(bless ${TERRELL_BLESS_COMMANDS}

@@ -3,13 +3,20 @@
 // direction it is rendered under one model or both, kept where the camera sees it (its pivot
 // solved by pivotSeenAt, so the study follows the colour, not the body leaving the frame), and
 // the mean colour of its pixels (or of --region) is charted on the CIE 1931 xy diagram with a
-// contact sheet of the frames.
+// contact sheet of the frames. When --node names the camera's node, the camera flies instead
+// (physics.md 10) through the scene as authored, kept where it is at the exposure: the mean
+// colour of the whole image (or of --region) as the observer's speed changes, and where the
+// brightest body is seen.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "apps/cli/study/study.h"
+#include "apps/job/scene_setup.h"
 #include "core/scene.h"
 #include "io/gltf_loader.h"
 #include "io/exr_writer.h"
@@ -21,7 +28,69 @@ namespace {
 struct Region {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) × [y0, y1); empty: the body's pixels
     bool empty() const { return x1 <= x0 || y1 <= y0; }
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
 };
+
+// What one frame of the sweep measured: the mean colour of the measured pixels (chromaticity
+// of their summed XYZ, mean Y), the mean Doppler factor of those that hit a surface, and the
+// centroid (pixels) of the followed body's pixels, its apparent position.
+struct Measure {
+    double x = std::nan(""), y = std::nan(""), meanY = std::nan(""), meanD = std::nan("");
+    double cx = std::nan(""), cy = std::nan("");
+    int pixels = 0;
+};
+
+const std::vector<float>& channel(const RunResult& r, const char* name) {
+    for (const auto& ch : r.image.channels)
+        if (ch.name == name) return ch.pixels;
+    throw std::logic_error(std::string("sweep: no ") + name + " channel");
+}
+
+// `measured(x, y)`: the pixels averaged; `followed(id)`: the object ids of the body located.
+template <class Measured, class Followed>
+Measure measure(const RunResult& r, int width, int height, Measured measured, Followed followed) {
+    const std::vector<float>& object = channel(r, "object.id");
+    const std::vector<float>& doppler = channel(r, "doppler.D");
+    double X = 0, Y = 0, Z = 0, D = 0, sx = 0, sy = 0;
+    int hits = 0, body = 0;
+    Measure m;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            size_t i = size_t(y) * width + x;
+            if (followed(int(object[i]))) {
+                sx += x + 0.5;
+                sy += y + 0.5;
+                ++body;
+            }
+            if (!measured(x, y, int(object[i]))) continue;
+            X += r.xyz[3 * i];
+            Y += r.xyz[3 * i + 1];
+            Z += r.xyz[3 * i + 2];
+            if (object[i] >= 0) {
+                D += doppler[i];
+                ++hits;
+            }
+            ++m.pixels;
+        }
+    const double sum = X + Y + Z;
+    if (sum > 0) m.x = X / sum, m.y = Y / sum;
+    if (m.pixels) m.meanY = Y / m.pixels;
+    if (hits) m.meanD = D / hits;
+    if (body) m.cx = sx / body, m.cy = sy / body;
+    return m;
+}
+
+// The object id with the most light in the image (-1 for none): the body a camera sweep follows.
+int brightestObject(const RunResult& r) {
+    const std::vector<float>& object = channel(r, "object.id");
+    std::map<int, double> light;
+    for (size_t i = 0; i < object.size(); ++i)
+        if (object[i] >= 0) light[int(object[i])] += r.xyz[3 * i + 1];
+    int best = -1;
+    for (const auto& [id, y] : light)
+        if (best < 0 || y > light[best]) best = id;
+    return best;
+}
 
 }  // namespace
 
@@ -84,22 +153,27 @@ int sweep(const std::vector<std::string>& argv) {
     CommonOptions probe = o;
     probe.load.velocityOverrides[node] = Vec3(0.5, 0, 0);
     Study study(probe, "sweep");
+    if (!region.empty() && (region.x1 > study.width() || region.y1 > study.height()))
+        throw InputError("--region: outside the " + std::to_string(study.width()) + " x " +
+                         std::to_string(study.height()) + " image");
+    // The node named is the camera's: the camera flies, under the exact model alone.
+    const bool flying = study.camera().name == node;
+    if (flying && models == "sfarti2009")
+        throw InputError("--model: 'sfarti2009': '" + node + "' is the camera, and a moving camera "
+                         "needs the exact model (lorentz; physics.md 10)");
     std::set<int> bodyNodes;
     std::vector<bool> inBody(study.desc().meshes.size());
-    for (size_t i = 0; i < study.desc().meshes.size(); ++i)
+    for (size_t i = 0; i < study.desc().meshes.size() && !flying; ++i)
         if (study.desc().meshes[i].velocity.x == 0.5 && study.desc().meshes[i].velocity.y == 0 &&
             study.desc().meshes[i].velocity.z == 0) {
             inBody[i] = true;
             bodyNodes.insert(study.desc().meshes[i].node);
         }
-    if (bodyNodes.empty()) throw InputError("--node: '" + node + "': has no mesh to measure");
-    if (!region.empty() && (region.x1 > study.width() || region.y1 > study.height()))
-        throw InputError("--region: outside the " + std::to_string(study.width()) + " x " +
-                         std::to_string(study.height()) + " image");
-    // The body as authored (without the probe velocity): where the camera sees it, and its
-    // direction of motion unless --direction says otherwise.
+    if (!flying && bodyNodes.empty()) throw InputError("--node: '" + node + "': has no mesh to measure");
+    // The scene and the camera as authored (without the probe velocity): where the camera is
+    // and sees the body, and the direction of motion unless --direction says otherwise.
     SceneDesc authored = loadGltf(o.scene, o.load);
-    CameraDesc exposed = study.camera();
+    CameraDesc exposed = chooseCamera(authored, o.camera, true);
     resolveApparentAnchors(authored, exposed, o.time);
     Vec3 beta0, pivot0;
     for (size_t i = 0; i < authored.meshes.size(); ++i)
@@ -107,79 +181,89 @@ int sweep(const std::vector<std::string>& argv) {
             beta0 = authored.meshes[i].velocity;
             pivot0 = authored.meshes[i].pivot;
         }
-    if (!haveDirection) direction = length(beta0) > 0 ? normalize(beta0) : Vec3(1, 0, 0);
+    if (flying) beta0 = exposed.velocity;
+    if (!haveDirection)
+        direction = flying ? exposed.forward : length(beta0) > 0 ? normalize(beta0) : Vec3(1, 0, 0);
     const Vec3 camera = exposed.positionAt(o.time);
     const Vec3 seenAt = apparentPosition(pivot0, beta0, camera, o.time);
 
     std::vector<std::string> modelNames;
     if (models != "sfarti2009") modelNames.push_back("lorentz");
-    if (models != "lorentz") modelNames.push_back("sfarti2009");
+    if (models != "lorentz" && !flying) modelNames.push_back("sfarti2009");
     std::filesystem::create_directories(study.path("frames"));
     std::vector<std::vector<std::string>> rows;
-    std::printf("sweep: %s, node '%s' along (%.3g, %.3g, %.3g), %d x %d, %d spp\n\n", o.scene.c_str(),
-                node.c_str(), direction.x, direction.y, direction.z, study.width(), study.height(), spp);
-    std::printf("  %-10s %8s %8s %8s %10s %8s %7s\n", "model", "beta", "x", "y", "Y", "D", "pixels");
+    std::printf("sweep: %s, %s '%s' along (%.3g, %.3g, %.3g), %d x %d, %d spp\n", o.scene.c_str(),
+                flying ? "the camera" : "node", node.c_str(), direction.x, direction.y, direction.z,
+                study.width(), study.height(), spp);
+    if (flying && models == "both")
+        std::printf("  (sfarti2009 skipped: a moving camera needs the exact model, physics.md 10)\n");
+    // A camera sweep renders one scene, and follows the body brightest at the first speed.
+    std::optional<Scene> still;
+    if (flying) still.emplace(authored);
+    int followed = -1;
+    std::printf("\n  %-10s %8s %8s %8s %10s %8s %7s %7s %7s\n", "model", "beta", "x", "y", "Y", "D",
+                "pixels", "cx", "cy");
     for (const std::string& modelName : modelNames)
         for (int k = 0; k < steps; ++k) {
             double b = steps == 1 ? b0 : b0 + (b1 - b0) * k / (steps - 1);
-            SceneDesc d = authored;
-            Vec3 beta = direction * b;
-            Vec3 pivot = keepPivot ? pivot0 : pivotSeenAt(seenAt, beta, camera, o.time);
-            for (size_t i = 0; i < d.meshes.size(); ++i) {
-                if (!inBody[i]) continue;
-                MeshDesc& m = d.meshes[i];
-                Vec3 by = pivot - m.pivot;
-                for (size_t j = 0; j + 2 < m.positions.size(); j += 3)
-                    for (int c = 0; c < 3; ++c) m.positions[j + c] = float(m.positions[j + c] + by[c]);
-                m.pivot = pivot;
-                m.velocity = beta;
-            }
+            const Vec3 beta = direction * b;
             Run run;
             run.model = ModelSettings::named(modelName);
             run.spp = spp;
             run.aovs.object = true;
             run.aovs.doppler = true;
-            Scene scene(std::move(d));
-            RunResult r = study.render(scene, run);
-            const std::vector<float>* object = nullptr;
-            const std::vector<float>* doppler = nullptr;
-            for (const auto& ch : r.image.channels) {
-                if (ch.name == "object.id") object = &ch.pixels;
-                if (ch.name == "doppler.D") doppler = &ch.pixels;
-            }
-            double X = 0, Y = 0, Z = 0, D = 0;
-            int count = 0;
-            for (int y = 0; y < study.height(); ++y)
-                for (int x = 0; x < study.width(); ++x) {
-                    size_t i = size_t(y) * study.width() + x;
-                    bool inside = region.empty() ? bodyNodes.count(int((*object)[i])) > 0
-                                                 : x >= region.x0 && x < region.x1 &&
-                                                       y >= region.y0 && y < region.y1;
-                    if (!inside) continue;
-                    X += r.xyz[3 * i];
-                    Y += r.xyz[3 * i + 1];
-                    Z += r.xyz[3 * i + 2];
-                    D += (*doppler)[i];
-                    ++count;
+            RunResult r;
+            if (flying) {
+                // Kept where it is at the exposure (or, --anchor t0, at world time 0).
+                CameraDesc c = exposed;
+                c.velocity = beta;
+                if (!keepPivot) c.position = camera - beta * o.time;
+                r = study.render(*still, run, c, study.width(), study.height(), o.time);
+                if (followed < 0) followed = brightestObject(r);
+            } else {
+                SceneDesc d = authored;
+                Vec3 pivot = keepPivot ? pivot0 : pivotSeenAt(seenAt, beta, camera, o.time);
+                for (size_t i = 0; i < d.meshes.size(); ++i) {
+                    if (!inBody[i]) continue;
+                    MeshDesc& m = d.meshes[i];
+                    Vec3 by = pivot - m.pivot;
+                    for (size_t j = 0; j + 2 < m.positions.size(); j += 3)
+                        for (int c = 0; c < 3; ++c) m.positions[j + c] = float(m.positions[j + c] + by[c]);
+                    m.pivot = pivot;
+                    m.velocity = beta;
                 }
-            double sum = X + Y + Z;
-            double cx = sum > 0 ? X / sum : std::nan(""), cy = sum > 0 ? Y / sum : std::nan("");
-            double meanY = count ? Y / count : std::nan(""), meanD = count ? D / count : std::nan("");
+                r = study.render(Scene(std::move(d)), run);
+            }
+            // The body's pixels, or the region; a flying camera's whole image, sky included.
+            auto followedBody = [&](int id) {
+                return flying ? id >= 0 && id == followed : bodyNodes.count(id) > 0;
+            };
+            auto measured = [&](int x, int y, int id) {
+                return !region.empty() ? region.contains(x, y) : flying || followedBody(id);
+            };
+            const Measure m = measure(r, study.width(), study.height(), measured, followedBody);
             char frame[64];
             std::snprintf(frame, sizeof frame, "frames/%s-%03d.png", modelName.c_str(), k);
             // The frame as the preview shows it, for the contact sheet.
             std::vector<float> display = r.xyz;
             study.colour().xyzToDisplay(display.data(), display.size() / 3);
             writePng(study.path(frame), study.width(), study.height(), display);
-            rows.push_back({modelName, cell(b), cell(cx), cell(cy), cell(meanY), cell(meanD), frame});
-            std::printf("  %-10s %8.4f %8.4f %8.4f %10.5g %8.4f %7d\n", modelName.c_str(), b, cx, cy,
-                        meanY, meanD, count);
+            rows.push_back({modelName, cell(b), cell(m.x), cell(m.y), cell(m.meanY), cell(m.meanD), frame,
+                            cell(m.cx), cell(m.cy)});
+            std::printf("  %-10s %8.4f %8.4f %8.4f %10.5g %8.4f %7d %7.2f %7.2f\n", modelName.c_str(), b,
+                        m.x, m.y, m.meanY, m.meanD, m.pixels, m.cx, m.cy);
         }
-    study.writeCsv("results.csv", {"model", "beta", "x", "y", "Y", "doppler", "frame"}, rows);
+    for (const MeshDesc& m : authored.meshes)
+        if (flying && m.node == followed) {
+            std::printf("\n  cx, cy: where the brightest body, '%s', is seen (pixels)\n", m.nodeName.c_str());
+            break;
+        }
+    study.writeCsv("results.csv",
+                   {"model", "beta", "x", "y", "Y", "doppler", "frame", "centroid_x", "centroid_y"}, rows);
     std::printf("\nwrote %s and %d frames in %s\n", study.path("results.csv").c_str(),
                 int(rows.size()), study.path("frames").c_str());
     std::fflush(stdout);
-    study.chart("sweep", "results.csv", "'" + node + "' in " + o.scene);
+    study.chart("sweep", "results.csv", (flying ? "the camera '" : "'") + node + "' in " + o.scene);
     if (o.chart)
         std::printf("wrote %s, %s and %s\n", study.path("chart.png").c_str(),
                     study.path("chart.svg").c_str(), study.path("chart-contact.png").c_str());
