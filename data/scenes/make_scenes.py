@@ -584,7 +584,7 @@ def arch_flight(static=False):
     # a low sun behind the camera's left shoulder (at rest in the scene, like the sky)
     sun = b.add_light("Sun", "directional", spectrum={"blackbody": 5800, "scale": 0.25})
     b.add_node("Sun", light=sun, **look_at((-4.0, 3.0, 6.0), (0.0, 0.0, 0.0)))
-    b.set_scene(camera="Camera", environment={"blackbody": 9000, "scale": 0.08})
+    b.set_scene(camera="Camera", environment={"blackbody": 9000, "scale": 0.02})
     return b
 
 

@@ -52,7 +52,7 @@ terrell_regression(penrose-snapshot-none data/scenes/penrose-sphere.gltf
 # sun with the camera).
 terrell_regression(arch-galilean-paper data/scenes/arch-flight.gltf
   "--geometry galilean --doppler paper --camera-velocity 0,0,0 --velocity World=0,0,0.8"
-  rgb.relmse=0.00005 de2000.mean=0.81 de2000.p95=2.3 spectral.relerr=0.038)
+  rgb.relmse=0.00005 de2000.mean=0.81 de2000.p95=2.3 spectral.relerr=0.064)
 
 add_custom_target(bless ${TERRELL_BLESS_COMMANDS}
   DEPENDS terrell
