@@ -133,9 +133,8 @@ TEST(Study, SweepFliesTheCameraThroughTheSceneAtRest) {
                                      "--spp", "4", "--no-chart"};
     RunResult r = study(args);
     ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
-    EXPECT_NE(r.out.find("the camera 'Camera'"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("sfarti2009 skipped"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("the brightest body, 'World'"), std::string::npos) << r.out;
+    for (const char* said : {"the camera 'Camera'", "sfarti2009 skipped", "the brightest body, 'World'"})
+        EXPECT_NE(r.out.find(said), std::string::npos) << said << "\n" << r.out;
     std::vector<std::string> csv = lines(dir + "/results.csv");
     ASSERT_EQ(csv.size(), 1u + 3);
     EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y");
