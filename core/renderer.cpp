@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/scene.h"
+#include "core/starfield.h"
+
 namespace terrell {
 
 namespace {
@@ -44,6 +47,8 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
     PathIntegrator integrator(scene, model, settings.integrator);
     const SamplerKeys keys(settings.seed);
     const bool snapshot = model.visibility->snapshots() != nullptr;
+    // The stars of this frame, seen once: each sample of a pixel adds its stars (starfield.h).
+    const Starfield stars(scene.desc().stars, camera, *model.visibility, *model.doppler, film.bounds());
     // The film may be a tile of the image (film.h, PixelBounds): the camera and the sampler
     // see the image's pixel coordinates, so a tile holds the samples of the whole render.
     const int w = film.width(), h = film.height();
@@ -114,6 +119,7 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                                 c.lost += cover.lost;
                                 c.smeared += cover.acceptedSlices > 1;
                             }
+                            stars.addRadiance(x, y, lambda, ps.radiance);
                             XYZ xyz = cie::toXYZ(ps.radiance, lambda);
                             bool finite = std::isfinite(xyz.x) && std::isfinite(xyz.y) &&
                                           std::isfinite(xyz.z);

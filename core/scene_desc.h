@@ -108,6 +108,15 @@ struct LightDesc {
 
 // The camera's own frame is its rest frame (physics.md 10): the orientation, field of view and
 // image are the camera's, and it moves through the world (the scene's frame) at `velocity`.
+// A star of extras.terrell.stars (scene-format.md 3, physics.md 10.4): a point source at
+// infinity at rest in the world frame, a blackbody of `temperature` whose spectral irradiance on
+// a surface facing it is irradianceV · B(λ, T) / B(545 nm, T).
+struct StarDesc {
+    Vec3 direction;          // unit, world axes, from the scene towards the star
+    double irradianceV = 0;  // W·m⁻²·nm⁻¹ at λ_V = 545 nm, the list's scale included
+    double temperature = 0;  // K
+};
+
 struct CameraDesc {
     std::string name;         // node name (falls back to the camera's own name)
     int node = -1;
@@ -135,6 +144,7 @@ struct SceneDesc {
     std::vector<MaterialDesc> materials;
     std::vector<TextureDesc> textures;
     std::vector<LightDesc> lights;
+    std::vector<StarDesc> stars;  // extras.terrell.stars: seen directly, they light nothing
     std::vector<CameraDesc> cameras;
     bool hasEnvironment = false;
     Spectrum environment;     // uniform sky radiance, world frame

@@ -25,6 +25,9 @@ public:
         : d_(std::move(diagnostics)), folder_(std::move(folder)), content_(content) {}
 
     const Diagnostics& diagnostics() const { return d_; }
+    // Where the scene's data files are looked up, and the hash their bytes go into (or null).
+    const SceneFolder& folder() const { return folder_; }
+    ContentHash* content() const { return content_; }
 
     // A finite number with lo <= x <= hi, or lo < x when loOpen.
     double number(const JsonValue& v, const std::string& path, double lo, double hi,

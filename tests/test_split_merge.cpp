@@ -331,3 +331,42 @@ TEST(Farm, DryRunPrintsBothScriptsAndWritesNothing) {
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_NE(r.err.find("nowhere.parts/manifest.json"), std::string::npos) << r.err;
 }
+
+// Stars (physics.md 10.4) are added to every camera sample of their pixel: the flight through
+// the starfield at β = 0.9, split by sample range and by tile, merges to the single render, and
+// one thread gives the bits of two.
+TEST(SplitMerge, StarsSplitAndMergeToTheSingleRender) {
+    fs::create_directories(kOut);
+    const std::vector<std::string> base = {kScenes + "/starfield.gltf", "--width", "40", "--height", "22",
+                                           "--spp", "16", "--spectral", "400:700:100"};
+    auto run = [&](const std::string& name, std::vector<std::string> extra) {
+        std::vector<std::string> args = base;
+        args.insert(args.end(), extra.begin(), extra.end());
+        args.insert(args.end(), {"-o", out(name)});
+        render(args);
+        return out(name);
+    };
+    const ExrImage two = readExr(run("stars-2.exr", {"--threads", "2"}));
+    const ExrImage one = readExr(run("stars-1.exr", {"--threads", "1"}));
+    ASSERT_EQ(two.channels.size(), one.channels.size());
+    for (size_t c = 0; c < two.channels.size(); ++c)
+        EXPECT_EQ(two.channels[c].pixels, one.channels[c].pixels) << two.channels[c].name;
+    int lit = 0;
+    for (const ExrChannel& c : two.channels)
+        if (c.name == "G")
+            for (float v : c.pixels) lit += v > 0;
+    EXPECT_GT(lit, 100);  // the stars show, in most of the 880 pixels
+    for (const Split& split : std::vector<Split>{
+             {"stars, two sample ranges", {{"--samples", "8:16"}, {"--samples", "0:8"}}},
+             {"stars, two tiles", {{"--crop", "20,0,40,22"}, {"--crop", "0,0,20,22"}}}}) {
+        std::vector<std::string> mergeArgs = {"merge", out("stars-merged.exr")};
+        for (size_t p = 0; p < split.parts.size(); ++p) {
+            std::vector<std::string> extra = split.parts[p];
+            extra.insert(extra.end(), {"--threads", "1"});
+            mergeArgs.push_back(run("stars-part" + std::to_string(p) + ".exr", extra));
+        }
+        RunResult r = runCli(mergeArgs);
+        ASSERT_EQ(r.exitCode, 0) << split.name << ": " << r.err;
+        expectSameImage(two, readExr(out("stars-merged.exr")), split.name);
+    }
+}

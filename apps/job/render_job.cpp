@@ -75,6 +75,9 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
     r_.ocioConfig = colour.configPath();
     camera_ = chooseCamera(desc, r_.camera, true);
     if (r_.cameraVelocity) setCameraVelocity(camera_, *r_.cameraVelocity);
+    if (!desc.stars.empty() && !camera_.perspective)
+        throw InputError(r_.scene + ": extras.terrell.stars: stars need a perspective camera; camera \"" +
+                         camera_.name + "\" is orthographic");
     requireMovingObserverSupport(r_.model, camera_.velocity);
     resolveApparentAnchors(desc, camera_, r_.time);
     resolveResolution(camera_, &r_.width, &r_.height);

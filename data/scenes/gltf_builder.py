@@ -6,7 +6,7 @@ or spectral goes into ``extras`` exactly as docs/scene-format.md defines:
     node extras:      {"velocity": [bx, by, bz]}
     material extras:  {"terrell": {"bsdf": ..., "reflectance": ..., "emission": ..., "ior": ...}}
     light extras:     {"terrell": {"spectrum": ...}}
-    scene extras:     {"terrell": {"environment": ..., "camera": "NodeName"}}
+    scene extras:     {"terrell": {"environment": ..., "camera": "NodeName", "stars": {...}}}
 
 Example::
 
@@ -513,8 +513,9 @@ class GltfBuilder:
         self.gltf["nodes"][parent].setdefault("children", []).append(child)
         self._children.add(child)
 
-    def set_scene(self, nodes=None, name="Scene", camera=None, environment=None, extras=None):
-        """nodes defaults to every root node; camera/environment go to extras.terrell."""
+    def set_scene(self, nodes=None, name="Scene", camera=None, environment=None, extras=None,
+                  stars=None):
+        """nodes defaults to every root node; camera/environment/stars go to extras.terrell."""
         if nodes is None:
             nodes = [i for i in range(len(self.gltf["nodes"])) if i not in self._children]
         scene = {"name": name, "nodes": list(nodes)}
@@ -524,6 +525,8 @@ class GltfBuilder:
             t["camera"] = camera
         if environment is not None:
             t["environment"] = environment
+        if stars is not None:
+            t["stars"] = stars
         if t:
             ex["terrell"] = t
         if ex:

@@ -19,6 +19,8 @@ Writes
     data/scenes/arch-flight.gltf          demo: the camera flying through arches at rest, β = 0.8
     data/scenes/car-headlights.gltf       demo: car with emissive headlights at β = 0.6, dusk
     data/scenes/doppler-spheres.gltf      demo: white spheres at β = −0.4 .. +0.4 along the view
+    data/scenes/starfield.gltf            demo: the camera flying through the bright stars at β = 0.9
+                                          (cameras at 0.99 and at rest too); stars/bsc5.csv
     data/scenes/cornell-embree.gltf       the Cornell box of Embree's tutorial path tracer (embree-tools'
                                           cornell_box.obj and .ecs), for `terrell bench --embree`
     tests/data/furnace_lambert.gltf       closed lambert sphere (0.8) in a uniform sky of 1
@@ -766,9 +768,30 @@ def bench_sphere():
     return b
 
 
+def starfield(static=False):
+    """A flight through the bright stars (stars/bsc5.csv, the Yale Bright Star Catalogue) towards
+    Orion's belt (RA 84°, Dec −1.2°), the camera moving along its view. Stars are at rest in the
+    scene frame; the camera sees them aberrated towards its direction of motion (cos θ' =
+    (cos θ + β)/(1 + β cos θ)), shifted by D = γ(1 + β cos θ') and beamed (D³ per unit
+    wavelength): the sky crowds ahead and turns blue there, and what was behind spreads out red
+    at the edges. Cameras: "Camera" at β = 0.9 (the default), "Camera099" at 0.99 and
+    "CameraAtRest", all at the origin with the same view; a 90° vertical field of view shows
+    the half of the sky ahead at rest, and most of the sky at 0.9. `static`: every camera at
+    rest."""
+    b = GltfBuilder()
+    ra, dec = math.radians(84.0), math.radians(-1.2)
+    ahead = (math.cos(dec) * math.cos(ra), math.sin(dec), -math.cos(dec) * math.sin(ra))
+    for name, beta in (("Camera", 0.9), ("Camera099", 0.99), ("CameraAtRest", 0.0)):
+        cam = b.add_camera(name, yfov=math.radians(90), aspect=16 / 9)
+        velocity = None if static or beta == 0 else [beta * a for a in ahead]
+        b.add_node(name, camera=cam, velocity=velocity, **look_at((0, 0, 0), ahead))
+    b.set_scene(camera="Camera", stars={"file": "stars/bsc5.csv", "scale": 1})
+    return b
+
+
 DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
          "arch-flight": arch_flight, "car-headlights": car_headlights,
-         "doppler-spheres": doppler_spheres}
+         "doppler-spheres": doppler_spheres, "starfield": starfield}
 
 
 def main(argv):

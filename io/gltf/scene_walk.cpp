@@ -10,6 +10,7 @@
 
 #include "io/gltf/accessors.h"
 #include "io/gltf/json.h"
+#include "io/star_list.h"
 #include "spectral/photometry.h"
 
 namespace terrell::gltf {
@@ -601,6 +602,8 @@ void SceneWalker::loadSceneExtras(int sceneIndex) {
             cx_.out.defaultCamera = name;
         } else if (kv.first == "anchor") {
             sceneAnchor_ = Anchor(parseAnchor(kv.second, kp));
+        } else if (kv.first == "stars") {
+            cx_.out.stars = parseStars(kv.second, kp, cx_.extras);
         } else {
             warn(kp, "unknown key, ignored");
         }
