@@ -38,6 +38,15 @@ void render(std::vector<std::string> args) {
     ASSERT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
 }
 
+// Renders `base` + `extra` to out(name); returns that path.
+std::string renderTo(std::vector<std::string> base, const std::vector<std::string>& extra,
+                     const std::string& name) {
+    base.insert(base.end(), extra.begin(), extra.end());
+    base.insert(base.end(), {"-o", out(name)});
+    render(base);
+    return out(name);
+}
+
 // Every channel of `merged` equals the reference's per pixel within float summation order:
 // 1e-6 of the pixel's value — for R, G, B, of its largest channel, since a part's CIE XYZ is
 // stored as float means and a small channel of a saturated colour is a difference of them.
@@ -141,12 +150,8 @@ TEST(SplitMerge, EverySplitMergesToTheSingleProcessRender) {
 TEST(SplitMerge, PartsThatDoNotBelongTogetherAreRefused) {
     fs::create_directories(kOut);
     const std::vector<std::string> base = baseArgs({});
-    auto part = [&](const std::string& name, std::vector<std::string> extra) {
-        std::vector<std::string> args = base;
-        args.insert(args.end(), extra.begin(), extra.end());
-        args.insert(args.end(), {"-o", out(name)});
-        render(args);
-        return out(name);
+    auto part = [&](const std::string& name, const std::vector<std::string>& extra) {
+        return renderTo(base, extra, name);
     };
     const std::string a = part("a.exr", {"--samples", "0:8"}), b = part("b.exr", {"--samples", "8:16"});
     // The same scene with other bytes (its generator string): the same render but for content.
@@ -339,12 +344,8 @@ TEST(SplitMerge, StarsSplitAndMergeToTheSingleRender) {
     fs::create_directories(kOut);
     const std::vector<std::string> base = {kScenes + "/starfield.gltf", "--width", "40", "--height", "22",
                                            "--spp", "16", "--spectral", "400:700:100"};
-    auto run = [&](const std::string& name, std::vector<std::string> extra) {
-        std::vector<std::string> args = base;
-        args.insert(args.end(), extra.begin(), extra.end());
-        args.insert(args.end(), {"-o", out(name)});
-        render(args);
-        return out(name);
+    auto run = [&](const std::string& name, const std::vector<std::string>& extra) {
+        return renderTo(base, extra, name);
     };
     const ExrImage two = readExr(run("stars-2.exr", {"--threads", "2"}));
     const ExrImage one = readExr(run("stars-1.exr", {"--threads", "1"}));

@@ -1,7 +1,8 @@
 // Stars (core/starfield.h, io/star_list.h; physics.md 10.4): each lands in the one pixel of its
 // aberrated direction with E_camera / Ω_pixel, Doppler-shifted and beamed, unless occluded; star
 // lists are read with one-line errors. Every expected value here comes from the pinhole geometry,
-// the aberration formula and Planck's law written in the test, and the CIE table read from data/.
+// the aberration formula and Planck's law written in the test, and the CIE table read from data/
+// (tests/cie_oracle.h).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -9,8 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +17,7 @@
 #include "core/starfield.h"
 #include "io/gltf_loader.h"
 #include "io/star_list.h"
+#include "tests/cie_oracle.h"
 #include "tests/cli_runner.h"
 #include "tests/fixtures.h"
 
@@ -36,37 +36,11 @@ std::string write(const std::string& name, const std::string& text) {
     return path;
 }
 
-// The CIE 1931 table (data/), 1 nm: λ → (x̄, ȳ, z̄).
-const std::map<int, std::vector<double>>& cmf() {
-    static const std::map<int, std::vector<double>> t = [] {
-        std::map<int, std::vector<double>> rows;
-        std::ifstream in(std::string(TERRELL_TEST_DATA) + "/../../data/cie1931_2deg_360_830_1nm.csv");
-        std::string line;
-        std::getline(in, line);
-        while (std::getline(in, line)) {
-            if (line.empty()) continue;
-            std::stringstream ss(line);
-            std::string cell;
-            std::vector<double> v;
-            while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-            rows[int(std::lround(v[0]))] = {v[1], v[2], v[3]};
-        }
-        return rows;
-    }();
-    return t;
-}
-
-// XYZ of a spectral radiance f(λ) as the film states it: ∫ f x̄ dλ / ∫ ȳ dλ.
+// XYZ of a spectral radiance f(λ) as the film states it: ∫ f x̄ dλ / ∫ ȳ dλ over the CIE table.
 template <class F>
 Vec3 xyzOf(F f) {
-    Vec3 r;
-    double ysum = 0;
-    for (const auto& [nm, c] : cmf()) {
-        const double v = f(double(nm));
-        r += Vec3(c[0], c[1], c[2]) * v;
-        ysum += c[1];
-    }
-    return r / ysum;
+    const Tri t = oneNmXYZ(f);
+    return {t.x, t.y, t.z};
 }
 
 // A camera at the origin looking down −Z, Y up; image w × h.
@@ -171,7 +145,7 @@ TEST(Stars, OneStarAtRestLandsInItsPixelWithIrradianceOverPixelSolidAngle) {
     EXPECT_EQ(lit[0], std::make_pair(17, 4));
     const double omega = ph.pixelSolidAngle(d);
     const Vec3 want = xyzOf([&](double l) { return starIrradiance(l, eV, T) / omega; });
-    expectXyzNear(xyzAt(r, 17, 4), want, 0.005, "at rest");
+    expectXyzNear(xyzAt(r, 17, 4), want, 0.002, "at rest");
 }
 
 // A camera moving at β along its view: the star is seen where cos θ' = (cos θ + β)/(1 + β cos θ)
@@ -205,7 +179,7 @@ TEST(Stars, MovingCameraSeesTheStarAberratedShiftedAndBeamed) {
         const Vec3 want = xyzOf([&](double l) {
             return eV * planck(l, D * T) / (D * D * planck(545.0, T)) / omega;
         });
-        expectXyzNear(xyzAt(r, px, py), want, 0.005, "beta " + std::to_string(b));
+        expectXyzNear(xyzAt(r, px, py), want, 0.002, "beta " + std::to_string(b));
         // And the shift shows: bluer than the star at rest (x/y and z/y against T's).
         const Vec3 rest = xyzOf([&](double l) { return starIrradiance(l, eV, T); });
         EXPECT_GT(want.z / want.y, rest.z / rest.y);
@@ -252,7 +226,7 @@ TEST(Stars, DopplerNoneKeepsTheSpectrumAndScalesBySolidAngle) {
     EXPECT_EQ(lit[0], std::make_pair(int(raster.x), int(raster.y)));
     const double omega = ph.pixelSolidAngle(dCam);
     const Vec3 want = xyzOf([&](double l) { return starIrradiance(l, 1e-3, 6000) / (D * D * omega); });
-    expectXyzNear(xyzAt(r, lit[0].first, lit[0].second), want, 0.005, "doppler none");
+    expectXyzNear(xyzAt(r, lit[0].first, lit[0].second), want, 0.002, "doppler none");
 }
 
 // Thread counts give the same image bit for bit with stars (each sample adds its pixel's stars).
@@ -418,4 +392,24 @@ TEST(Stars, OrthographicCameraIsRefused) {
     EXPECT_NE(r.err.find("extras.terrell.stars: stars need a perspective camera; camera \"Cam\" is orthographic"),
               std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// The shipped flight: the Yale Bright Star Catalogue beside it, read without a warning; Sirius
+// where its right ascension and declination put it.
+TEST(Stars, ShippedStarfieldSceneLoadsTheCatalogue) {
+    const std::string scenes = std::string(TERRELL_TEST_DATA) + "/../../data/scenes";
+    const SceneDesc s = loadGltf(scenes + "/starfield.gltf", {});
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    ASSERT_EQ(s.stars.size(), 9096u);
+    const double ra = 101.2875 * kPi / 180, dec = -16.7161 * kPi / 180;  // HR 2491, V = -1.46
+    const Vec3 sirius(std::cos(dec) * std::cos(ra), std::sin(dec), -std::cos(dec) * std::sin(ra));
+    int found = 0;
+    for (const StarDesc& star : s.stars)
+        if (length(star.direction - sirius) < 1e-9) {
+            ++found;
+            EXPECT_NEAR(star.irradianceV, 3.631e-11 * std::pow(10.0, 0.4 * 1.46), 1e-20);
+            EXPECT_EQ(star.temperature, 9900);
+        }
+    EXPECT_EQ(found, 1);
+    EXPECT_EQ(s.cameras.size(), 4u);
 }

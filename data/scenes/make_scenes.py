@@ -772,19 +772,22 @@ def starfield(static=False):
     """A flight through the bright stars (stars/bsc5.csv, the Yale Bright Star Catalogue) towards
     Orion's belt (RA 84°, Dec −1.2°), the camera moving along its view. Stars are at rest in the
     scene frame; the camera sees them aberrated towards its direction of motion (cos θ' =
-    (cos θ + β)/(1 + β cos θ)), shifted by D = γ(1 + β cos θ') and beamed (D³ per unit
-    wavelength): the sky crowds ahead and turns blue there, and what was behind spreads out red
-    at the edges. Cameras: "Camera" at β = 0.9 (the default), "Camera099" at 0.99 and
-    "CameraAtRest", all at the origin with the same view; a 90° vertical field of view shows
-    the half of the sky ahead at rest, and most of the sky at 0.9. `static`: every camera at
-    rest."""
+    (cos θ + β)/(1 + β cos θ)), shifted by D = γ(1 + β cos θ) = 1/(γ(1 − β cos θ')) and beamed
+    (D³ per unit wavelength): the sky crowds ahead and turns blue there, and what was behind
+    spreads out, red and dim. Cameras: "Camera" at β = 0.9 (the default), "Camera099" at 0.99
+    and "CameraAtRest", all at the origin with the same view, and "CameraBehind" at 0.9 looking
+    back (14 stops darker than ahead). A 90° vertical field of view shows the half of the sky
+    ahead at rest, and most of the sky at 0.9. README pictures: --spp 64 --width 640
+    --exposure 22.5. `static`: every camera at rest."""
     b = GltfBuilder()
     ra, dec = math.radians(84.0), math.radians(-1.2)
     ahead = (math.cos(dec) * math.cos(ra), math.sin(dec), -math.cos(dec) * math.sin(ra))
-    for name, beta in (("Camera", 0.9), ("Camera099", 0.99), ("CameraAtRest", 0.0)):
+    behind = tuple(-a for a in ahead)
+    for name, beta, view in (("Camera", 0.9, ahead), ("Camera099", 0.99, ahead),
+                             ("CameraAtRest", 0.0, ahead), ("CameraBehind", 0.9, behind)):
         cam = b.add_camera(name, yfov=math.radians(90), aspect=16 / 9)
         velocity = None if static or beta == 0 else [beta * a for a in ahead]
-        b.add_node(name, camera=cam, velocity=velocity, **look_at((0, 0, 0), ahead))
+        b.add_node(name, camera=cam, velocity=velocity, **look_at((0, 0, 0), view))
     b.set_scene(camera="Camera", stars={"file": "stars/bsc5.csv", "scale": 1})
     return b
 
