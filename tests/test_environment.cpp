@@ -174,6 +174,26 @@ TEST(EnvironmentMap, LatLongConventionAndRotation) {
     }
 }
 
+// The shipped sky-map scene's HDR sky, as data/scenes/make_scenes.py writes it: its sun (3° in
+// radius, 32° up at azimuth −125°, (320, 300, 260)) where the lat-long convention puts it, some 300
+// times the sky at the zenith; the ground below the horizon. Read without a warning.
+TEST(EnvironmentMap, ShippedSkyMapSceneHasItsSunWhereItWasWritten) {
+    const std::string scenes = std::string(TERRELL_TEST_DATA) + "/../../data/scenes";
+    SceneDesc d = loadGltf(scenes + "/sky-map.gltf", {});
+    EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
+    ASSERT_EQ(d.environmentMap.width, 256);
+    ASSERT_EQ(d.environmentMap.height, 128);
+    const Scene s(std::move(d));
+    const double el = 32 * kPi / 180, az = -125 * kPi / 180;
+    const Vec3 sun(std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az));
+    const double atSun = radianceAt(s, sun), zenith = radianceAt(s, {0, 1, 0});
+    const double beside = radianceAt(s, {std::cos(el) * std::cos(az + 0.5), std::sin(el),
+                                         std::cos(el) * std::sin(az + 0.5)});
+    EXPECT_GT(atSun / zenith, 100) << "the sun";
+    EXPECT_LT(beside / zenith, 10) << "29° beside the sun: sky";
+    EXPECT_LT(radianceAt(s, {0, -1, 0}) / zenith, 2) << "the ground";
+}
+
 // sample() and pdf() agree, and the pdf integrates to 1 over the sphere (a uniform estimate
 // from a stratified grid of directions).
 TEST(EnvironmentMap, SamplingDensityIsNormalisedAndMatchesPdf) {

@@ -792,9 +792,76 @@ def starfield(static=False):
     return b
 
 
+def write_hdr(path, width, height, radiance):
+    """A Radiance RGBE (.hdr) file, flat (not run-length encoded): radiance(u, v) -> (r, g, b) at
+    texel centres, u, v in [0, 1], v = 0 the top row."""
+    out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (height, width))
+    for y in range(height):
+        for x in range(width):
+            rgb = radiance((x + 0.5) / width, (y + 0.5) / height)
+            v = max(rgb)
+            if v < 1e-32:
+                out += bytes(4)
+                continue
+            m, e = math.frexp(v)
+            scale = m * 256.0 / v
+            out += bytes([min(255, int(c * scale)) for c in rgb] + [e + 128])
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(out)
+
+
+def sky_texel(u, v, sun):
+    """A clear sky in the lat-long convention of docs/scene-format.md 3 (θ = πv from +Y,
+    φ = 2π(u − ½), d = (sin θ cos φ, cos θ, sin θ sin φ)): a blue zenith, a pale horizon, a glow
+    about the sun, the sun's disc (3° in radius, about 300 times the sky) and a dark ground."""
+    th, ph = math.pi * v, 2 * math.pi * (u - 0.5)
+    d = (math.sin(th) * math.cos(ph), math.cos(th), math.sin(th) * math.sin(ph))
+    if d[1] <= 0:
+        return (0.3, 0.28, 0.25)
+    c = max(-1.0, min(1.0, sum(a * b for a, b in zip(d, sun))))
+    angle = math.acos(c)
+    if angle < math.radians(3.0):
+        return (320.0, 300.0, 260.0)
+    t = d[1] ** 0.5
+    horizon, zenith = (0.62, 0.68, 0.78), (0.12, 0.26, 0.72)
+    glow = 1.5 * math.exp(-angle / 0.15)
+    return tuple(h + (z - h) * t + glow * g for h, z, g in zip(horizon, zenith, (1.0, 0.8, 0.55)))
+
+
+def sky_map(static=False):
+    """The materials spheres lit by nothing but an equirectangular HDR sky (sky/clear-sky.hdr,
+    256 x 128, written here): the sun's disc is a few texels of the map, found by the map's
+    luminance importance sampling, and casts sharp shadows; the rest of the sky fills them
+    blue. Nothing moves: an RGB sky has no light beyond 830 nm, so a camera flying into it
+    would see the blue-shifted infrared as black (README, "Flying the camera"); `static` is
+    accepted for the demos' common signature."""
+    el, az = math.radians(32.0), math.radians(-125.0)   # the sun: 32° up, ahead and to the left
+    sun = (math.cos(el) * math.cos(az), math.sin(el), math.cos(el) * math.sin(az))
+    write_hdr(os.path.join(HERE, "sky", "clear-sky.hdr"), 256, 128, lambda u, v: sky_texel(u, v, sun))
+    b = GltfBuilder()
+    ground = lambert(b, "Ground", rgb=(0.6, 0.6, 0.58))
+    red = lambert(b, "RedPaint", rgb=(0.75, 0.12, 0.1))
+    mirror = b.add_material("Mirror", base_color=(0.95, 0.95, 0.95, 1), metallic=1.0,
+                            roughness=0.0, terrell={"bsdf": "mirror", "reflectance": 0.95})
+    glass = b.add_material("Glass", roughness=0.0, transmission=1.0, ior=1.5168,
+                           terrell={"bsdf": "glass", "ior": "BK7"})
+    gold = b.add_material("Gold", base_color=(1.0, 0.766, 0.336, 1), metallic=1.0, roughness=0.25)
+    r = 0.6
+    sphere = uv_sphere(r, 64, 32)
+    for name, mat, x, z in (("RedSphere", red, -2.1, 0.0), ("MirrorSphere", mirror, -0.7, -0.4),
+                            ("GlassSphere", glass, 0.7, 0.3), ("GoldSphere", gold, 2.1, -0.2)):
+        b.add_node(name, mesh=b.add_mesh(name, sphere, mat), translation=[x, r, z])
+    b.add_node("Ground", mesh=b.add_mesh("Ground", plane(600, 600), ground))
+    cam = b.add_camera("Camera", yfov=0.6, aspect=1.5)
+    b.add_node("Camera", camera=cam, **look_at((0, 1.6, 6.5), (0, 0.9, 0)))
+    b.set_scene(camera="Camera", environment={"image": "sky/clear-sky.hdr", "scale": 1.0})
+    return b
+
+
 DEMOS = {"penrose-sphere": penrose_sphere, "terrell-cube": terrell_cube,
          "arch-flight": arch_flight, "car-headlights": car_headlights,
-         "doppler-spheres": doppler_spheres, "starfield": starfield}
+         "doppler-spheres": doppler_spheres, "starfield": starfield, "sky-map": sky_map}
 
 
 def main(argv):
