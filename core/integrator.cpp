@@ -36,8 +36,9 @@ double PathIntegrator::skyPdf(double pick, const ShadingPoint& p, const Vec3& wi
                               const FrameChange& leave) const {
     const Environment& sky = scene_.environment();
     if (!sky.isMap()) return environmentDirectionPdf(pick, wi, viewerSideNormal(p));
-    // The map's world pdf in the shading frame: p_shading = p_world (ν_shading/ν_world)².
-    return pick * sky.pdf(leave.direction) / (leave.rho * leave.rho);
+    // The map's world pdf in the shading frame: p_shading = p_world (ν_shading/ν_world)², the
+    // inverse of the shading → world change's pdf factor.
+    return pick * sky.pdf(leave.direction) / leave.pdfFactor();
 }
 
 WorldRay PathIntegrator::leaving(const RestFrameHit& h, const Vec3& worldLook) const {
