@@ -16,13 +16,17 @@ set(TERRELL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover
                        -fno-omit-frame-pointer)
 
 # The loader: io/gltf_loader.cpp, its tinygltf side in io/gltf/, and the format-agnostic pieces
-# it shares (extras, messages, the scene-folder rule, the node tree and its velocities).
+# it shares (extras, messages, the scene-folder rule, the node tree and its velocities, the
+# environment map's image decoders and the star list it may name).
 file(GLOB TERRELL_FUZZ_LOADER_STAGES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/gltf/*.cpp)
 add_executable(fuzz_loader
   ${CMAKE_CURRENT_LIST_DIR}/fuzz_loader.cpp
   ${CMAKE_SOURCE_DIR}/io/gltf_loader.cpp
   ${TERRELL_FUZZ_LOADER_STAGES}
   ${CMAKE_SOURCE_DIR}/io/extras.cpp
+  ${CMAKE_SOURCE_DIR}/io/environment_image.cpp
+  ${CMAKE_SOURCE_DIR}/io/exr_reader.cpp
+  ${CMAKE_SOURCE_DIR}/io/star_list.cpp
   ${CMAKE_SOURCE_DIR}/io/messages.cpp
   ${CMAKE_SOURCE_DIR}/io/scene_folder.cpp
   ${CMAKE_SOURCE_DIR}/io/scene_nodes.cpp
@@ -41,7 +45,7 @@ target_compile_definitions(fuzz_loader PRIVATE
 # -O1 -g for readable stacks; -UNDEBUG keeps assert() live, so a failed assertion is a finding.
 target_compile_options(fuzz_loader PRIVATE ${TERRELL_FUZZ_FLAGS} -O1 -g -UNDEBUG)
 target_link_options(fuzz_loader PRIVATE ${TERRELL_FUZZ_FLAGS})
-target_link_libraries(fuzz_loader PRIVATE TinyGLTF::TinyGLTF TBB::tbb)
+target_link_libraries(fuzz_loader PRIVATE TinyGLTF::TinyGLTF TBB::tbb OpenEXR::OpenEXR PNG::PNG)
 # RGB colours become spectra through the generated sigmoid table; without it every RGB scene
 # would stop at an InputError ("rgb2spec table ... not found") and the RGB paths go unfuzzed.
 add_dependencies(fuzz_loader rgb2spec_table)
