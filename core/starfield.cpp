@@ -10,8 +10,7 @@
 namespace terrell {
 
 namespace {
-constexpr double kSecondRadiation = 1.438776877503933e7;  // c₂ = h c / k_B, nm·K
-constexpr double kLambdaV = 545.0;                        // nm: where irradianceV is given
+constexpr double kLambdaV = 545.0;  // nm: where irradianceV is given
 }  // namespace
 
 Starfield::Starfield(const std::vector<StarDesc>& stars, const Camera& camera,
@@ -31,24 +30,21 @@ Starfield::Starfield(const std::vector<StarDesc>& stars, const Camera& camera,
         if (visibility.occluded({camera.exposure(), star.direction, -1, {}, 0.0},
                                 std::numeric_limits<double>::infinity()))
             continue;
-        // The rule's shift of that light: D under `exact`; none under `none`, which then sees
-        // aberration alone. E_camera(λ) = (radiance ρ⁵) · (solid angle 1/D²) · E_world(ρ λ):
-        // D³ E_world(D λ) under `exact` (receivedIrradianceFactor), E_world(λ)/D² under `none`.
-        const bool shifts =
-            doppler.fromCamera({camera.exposure(), star.direction, 1.0 / seen.rho}).rho != 1.0;
-        const double r = shifts ? seen.rho : 1.0, r2 = r * r;
-        const double factor = shifts ? seen.receivedIrradianceFactor() : 1.0 / seen.pdfFactor();
-        // E_world(λ) = E_V · B(λ, T)/B(λ_V, T), B(λ, T) ∝ λ⁻⁵ / (exp(c₂/(λT)) − 1): at ρλ,
-        // E_V λ_V⁵ (exp(c₂/(λ_V T)) − 1) ρ⁻⁵ λ⁻⁵ / (exp(c₂/(ρ λ T)) − 1).
-        const double lv2 = kLambdaV * kLambdaV;
-        const double shape = lv2 * lv2 * kLambdaV * std::expm1(kSecondRadiation / (kLambdaV * star.temperature));
+        // What the rule shifts of that light is what it shifts of a camera ray along it (`none`:
+        // nothing, aberration alone): E_camera(λ) = ρ⁵ (radiance) · D⁻² (the solid angle it is
+        // seen in, dΩ ν² invariant, whatever the rule) · E_world(ρ λ) — under `exact`
+        // D³ E_world(D λ) (physics.md 10.4).
+        const FrameChange ray = doppler.fromCamera({camera.exposure(), star.direction, 1.0 / seen.rho});
+        const FrameChange toCamera{seen.direction, 1.0 / ray.rho};
+        // E_world(λ) = E_V · B(λ, T) / B(λ_V, T).
+        const Spectrum shape = Spectrum::blackbody(star.temperature);
         Seen s;
         s.pixel = (py - bounds.y0) * width_ + (px - bounds.x0);
-        s.doppler = r;
-        s.amplitude = factor * star.irradianceV * shape / (r2 * r2 * r) /
-                      camera.pixelSolidAngle(seen.direction);
-        s.k = kSecondRadiation / (r * star.temperature);
-        if (std::isfinite(s.amplitude) && s.amplitude > 0) seen_.push_back(s);
+        s.doppler = toCamera.rho;
+        s.toCamera = toCamera;
+        s.irradiance = shape.scaled(star.irradianceV / shape(kLambdaV));
+        s.factor = toCamera.receivedRadianceFactor() / seen.pdfFactor() / camera.pixelSolidAngle(seen.direction);
+        if (std::isfinite(s.factor) && s.factor > 0 && star.irradianceV > 0) seen_.push_back(s);
     }
     std::stable_sort(seen_.begin(), seen_.end(),
                      [](const Seen& a, const Seen& b) { return a.pixel < b.pixel; });
@@ -60,10 +56,7 @@ void Starfield::addRadiance(int x, int y, const SampledWavelengths& lambda, Samp
     auto it = std::lower_bound(seen_.begin(), seen_.end(), pixel,
                                [](const Seen& s, int p) { return s.pixel < p; });
     for (; it != seen_.end() && it->pixel == pixel; ++it)
-        for (int i = 0; i < lambda.size(); ++i) {
-            const double l = lambda[i], l2 = l * l;
-            L[i] += it->amplitude / (l2 * l2 * l * std::expm1(it->k / l));
-        }
+        L += it->irradiance.sample(inSource(lambda, it->toCamera)) * it->factor;
 }
 
 }  // namespace terrell

@@ -14,6 +14,7 @@
 #include "core/film.h"
 #include "core/scene_desc.h"
 #include "spectral/sampled_spectrum.h"
+#include "spectral/spectrum.h"
 #include "spectral/wavelengths.h"
 
 namespace terrell {
@@ -32,14 +33,14 @@ public:
               const VisibilityStrategy& visibility, const DopplerRule& doppler,
               const PixelBounds& bounds);
 
-    // A star in a pixel: its camera-frame spectral radiance-equivalent over the pixel is
-    // amplitude · λ⁻⁵ / (exp(k / λ) − 1), λ the camera's wavelength in nm: a blackbody of
-    // temperature D·T (k = c₂ / (D T)).
+    // A star in a pixel: its camera-frame spectral radiance-equivalent over the pixel at the
+    // camera's λ is factor · irradiance(λ_world), λ_world = inSource(λ, toCamera) = ρ λ.
     struct Seen {
         int pixel = 0;            // film pixel index y · width + x
-        double doppler = 1;       // D = ν_camera / ν_world of its light
-        double amplitude = 0;     // W·m⁻²·sr⁻¹·nm⁴
-        double k = 0;             // nm
+        double doppler = 1;       // the ρ = ν_camera / ν_world the rule applies (D, or 1)
+        FrameChange toCamera;     // its light, world → camera, as the rule applies it
+        Spectrum irradiance;      // world spectral irradiance, W·m⁻²·nm⁻¹ (a blackbody)
+        double factor = 0;        // ρ⁵ (radiance) / D² (solid angle) / Ω_pixel, sr⁻¹
     };
     const std::vector<Seen>& seen() const { return seen_; }  // sorted by pixel
     bool empty() const { return seen_.empty(); }
