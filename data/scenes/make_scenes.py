@@ -56,17 +56,23 @@ def lambert(b, name, rgb=None, value=None):
 
 # ---------------------------------------------------------------------------------------
 
-def default_scene():
-    b = GltfBuilder()
-    ground = lambert(b, "Ground", rgb=(0.6, 0.6, 0.58))
-    red = lambert(b, "RedPaint", rgb=(0.75, 0.12, 0.1))
-    blue = lambert(b, "BluePaint", rgb=(0.1, 0.25, 0.7))
+def showcase_metals_and_glass(b):
+    """The materials scene's mirror, BK7 glass and gold, in that order."""
     mirror = b.add_material("Mirror", base_color=(0.95, 0.95, 0.95, 1), metallic=1.0,
                             roughness=0.0, terrell={"bsdf": "mirror", "reflectance": 0.95})
     glass = b.add_material("Glass", roughness=0.0, transmission=1.0, ior=1.5168,
                            terrell={"bsdf": "glass", "ior": "BK7"})
     gold = b.add_material("Gold", base_color=(1.0, 0.766, 0.336, 1), metallic=1.0,
                           roughness=0.25)
+    return mirror, glass, gold
+
+
+def default_scene():
+    b = GltfBuilder()
+    ground = lambert(b, "Ground", rgb=(0.6, 0.6, 0.58))
+    red = lambert(b, "RedPaint", rgb=(0.75, 0.12, 0.1))
+    blue = lambert(b, "BluePaint", rgb=(0.1, 0.25, 0.7))
+    mirror, glass, gold = showcase_metals_and_glass(b)
     lamp = b.add_material("AreaLight", base_color=(0, 0, 0, 1), emissive=(1.0, 0.85, 0.7),
                           emissive_strength=15.0,
                           terrell={"bsdf": "lambert", "reflectance": 0.0,
@@ -842,11 +848,7 @@ def sky_map(static=False):
     b = GltfBuilder()
     ground = lambert(b, "Ground", rgb=(0.6, 0.6, 0.58))
     red = lambert(b, "RedPaint", rgb=(0.75, 0.12, 0.1))
-    mirror = b.add_material("Mirror", base_color=(0.95, 0.95, 0.95, 1), metallic=1.0,
-                            roughness=0.0, terrell={"bsdf": "mirror", "reflectance": 0.95})
-    glass = b.add_material("Glass", roughness=0.0, transmission=1.0, ior=1.5168,
-                           terrell={"bsdf": "glass", "ior": "BK7"})
-    gold = b.add_material("Gold", base_color=(1.0, 0.766, 0.336, 1), metallic=1.0, roughness=0.25)
+    mirror, glass, gold = showcase_metals_and_glass(b)
     r = 0.6
     sphere = uv_sphere(r, 64, 32)
     for name, mat, x, z in (("RedSphere", red, -2.1, 0.0), ("MirrorSphere", mirror, -0.7, -0.4),
