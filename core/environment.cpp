@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/texture.h"
 #include "spectral/rgb_sampled.h"
 
 namespace terrell {
@@ -21,16 +22,13 @@ struct Environment::Map {
         y = std::clamp(y, 0, height - 1);   // clamped in v
         return &(*rgb)[(size_t(y) * size_t(width) + size_t(x)) * 3];
     }
-    // Bilinear between texel centres, (u, v) in texel units.
+    // Bilinear between texel centres (core/texture.h), (u, v) in [0, 1]².
     std::array<double, 3> bilinear(double u, double v) const {
-        double x = u * width - 0.5, y = v * height - 0.5;
-        int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-        double fx = x - x0, fy = y - y0;
         std::array<double, 3> out{0, 0, 0};
-        const float* t[4] = {texel(x0, y0), texel(x0 + 1, y0), texel(x0, y0 + 1), texel(x0 + 1, y0 + 1)};
-        const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-        for (int k = 0; k < 4; ++k)
-            for (int c = 0; c < 3; ++c) out[size_t(c)] += w[k] * t[k][c];
+        bilinearTexels(width, height, u, v, [&](int x, int y, double w) {
+            const float* t = texel(x, y);
+            for (int c = 0; c < 3; ++c) out[size_t(c)] += w * t[c];
+        });
         return out;
     }
     // World look -> (u, v) and sin θ of the map's frame: R_y(−α) d.

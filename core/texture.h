@@ -22,6 +22,20 @@ inline int wrapTexel(int i, int n, bool repeat, bool mirror) {
     return std::clamp(i, 0, n - 1);
 }
 
+// Bilinear weights between texel centres of a width × height image at (u, v) ∈ [0, 1]²: calls
+// fetch(x, y, weight) for the four neighbouring texels, in a fixed order, with x, y not yet
+// wrapped or clamped (the caller's wrap modes do that).
+template <class Fetch>
+inline void bilinearTexels(int width, int height, double u, double v, Fetch&& fetch) {
+    double x = u * width - 0.5, y = v * height - 0.5;
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    double fx = x - x0, fy = y - y0;
+    fetch(x0, y0, (1 - fx) * (1 - fy));
+    fetch(x0 + 1, y0, fx * (1 - fy));
+    fetch(x0, y0 + 1, (1 - fx) * fy);
+    fetch(x0 + 1, y0 + 1, fx * fy);
+}
+
 // RGBA at (u, v); missing channels read as glTF expects (grey replicated, alpha 1).
 inline std::array<double, 4> sampleTexture(const TextureDesc& t, double u, double v) {
     std::array<double, 4> out{0, 0, 0, 1};
@@ -34,18 +48,13 @@ inline std::array<double, 4> sampleTexture(const TextureDesc& t, double u, doubl
                        t.channels > 3 ? p[3] : (t.channels == 2 ? p[1] : 1.0)};
         for (int k = 0; k < 4; ++k) acc[k] += w * c[k];
     };
-    double x = u * t.width - 0.5, y = v * t.height - 0.5;
     out = {0, 0, 0, 0};
     if (t.nearest) {
+        double x = u * t.width - 0.5, y = v * t.height - 0.5;
         fetch(int(std::floor(x + 0.5)), int(std::floor(y + 0.5)), out, 1.0);
         return out;
     }
-    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-    double fx = x - x0, fy = y - y0;
-    fetch(x0, y0, out, (1 - fx) * (1 - fy));
-    fetch(x0 + 1, y0, out, fx * (1 - fy));
-    fetch(x0, y0 + 1, out, (1 - fx) * fy);
-    fetch(x0 + 1, y0 + 1, out, fx * fy);
+    bilinearTexels(t.width, t.height, u, v, [&](int x, int y, double w) { fetch(x, y, out, w); });
     return out;
 }
 inline std::array<double, 4> sampleTexture(const TextureDesc& t, const Vec2& uv) {
