@@ -8,6 +8,14 @@
 
 namespace terrell {
 
+// The largest image the loader decodes, a glTF texture or an environment map: bounded so that a
+// file cannot ask for more memory than a scene may sensibly hold.
+inline constexpr int kMaxImageSide = 32768;
+inline constexpr long long kMaxImageTexels = 1LL << 27;  // width × height
+inline bool imageSizeInRange(long long w, long long h) {
+    return w > 0 && h > 0 && w <= kMaxImageSide && h <= kMaxImageSide && w * h <= kMaxImageTexels;
+}
+
 inline double srgbToLinear(double v) {
     return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
 }

@@ -18,10 +18,9 @@ namespace {
 [[noreturn]] void bad(const std::string& reason) { throw std::runtime_error(oneLine(reason)); }
 
 void checkSize(long long w, long long h) {
-    if (w <= 0 || h <= 0 || w > kMaxEnvironmentSide || h > kMaxEnvironmentSide ||
-        w * h > kMaxEnvironmentTexels)
+    if (!imageSizeInRange(w, h))
         bad(std::to_string(w) + "x" + std::to_string(h) + ": image size out of range (at most " +
-            std::to_string(kMaxEnvironmentSide) + " per side and 2^27 texels)");
+            std::to_string(kMaxImageSide) + " per side and 2^27 texels)");
 }
 
 bool startsWith(const std::string& bytes, const char* magic, size_t n) {
@@ -41,14 +40,8 @@ RgbImage decodeExr(const std::string& path) {
         size_t at = m.find("cannot read EXR");
         bad(at == std::string::npos ? m : m.substr(at));
     }
-    const ExrChannel* c[3] = {nullptr, nullptr, nullptr};
-    const ExrChannel* grey = nullptr;
-    for (const ExrChannel& ch : image.channels) {
-        if (ch.name == "R") c[0] = &ch;
-        if (ch.name == "G") c[1] = &ch;
-        if (ch.name == "B") c[2] = &ch;
-        if (ch.name == "Y") grey = &ch;
-    }
+    const ExrChannel* c[3] = {image.channel("R"), image.channel("G"), image.channel("B")};
+    const ExrChannel* grey = image.channel("Y");
     if (!(c[0] && c[1] && c[2])) {
         if (!grey) bad("EXR has no R, G, B (or Y) channels");
         c[0] = c[1] = c[2] = grey;

@@ -15,8 +15,6 @@ struct RgbImage {
     std::vector<float> rgb;  // width*height*3
 };
 
-inline constexpr int kMaxEnvironmentSide = 32768;
-inline constexpr long long kMaxEnvironmentTexels = 1LL << 27;
 
 // `bytes` is the file's content; `path` is where it was read (OpenEXR reads it from there).
 // Every texel must be finite and >= 0. Throws std::runtime_error with the reason alone (one

@@ -26,6 +26,13 @@ struct ExrImage {
     std::map<std::string, std::string> strings;
     std::map<std::string, double> doubles;
     std::map<std::string, int> ints;
+
+    // The channel called `name`, or null.
+    const ExrChannel* channel(const std::string& name) const {
+        for (const ExrChannel& c : channels)
+            if (c.name == name) return &c;
+        return nullptr;
+    }
 };
 
 }  // namespace terrell

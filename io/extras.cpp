@@ -14,7 +14,6 @@
 namespace terrell {
 
 namespace {
-constexpr uintmax_t kMaxDataFileBytes = uintmax_t(2) << 30;  // as for the scene file
 }  // namespace
 
 double ExtrasParser::number(const JsonValue& v, const std::string& path, double lo, double hi,
@@ -158,12 +157,15 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
     return s;
 }
 
-std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp, std::string* bytes) {
+std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp, std::string* bytes,
+                                   uintmax_t maxBytes) {
     if (!x.isString()) d_.fail(kp, toJson(x) + ": must be a file name");
     std::string full = folder_.resolve(x.asString(), kp, d_);
     std::error_code ec;
-    if (std::filesystem::file_size(full, ec) > kMaxDataFileBytes && !ec)
-        d_.fail(kp, toJson(x) + ": file too large (more than 2 GiB)");
+    if (std::filesystem::file_size(full, ec) > maxBytes && !ec)
+        d_.fail(kp, toJson(x) + ": file too large (more than " +
+                        (maxBytes >= uintmax_t(1) << 30 ? std::to_string(maxBytes >> 30) + " GiB"
+                                                        : std::to_string(maxBytes >> 20) + " MiB") + ")");
     if (content_ || bytes) {
         std::ifstream in(full, std::ios::binary);
         std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

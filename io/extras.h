@@ -26,9 +26,13 @@ public:
         : d_(std::move(diagnostics)), folder_(std::move(folder)), content_(content) {}
 
     const Diagnostics& diagnostics() const { return d_; }
-    // Where the scene's data files are looked up, and the hash their bytes go into (or null).
-    const SceneFolder& folder() const { return folder_; }
-    ContentHash* content() const { return content_; }
+
+    // The data file the string `name` (at `path`) names, in the scene's folder under its rule:
+    // its full path, and its bytes added to the content hash (and to *bytes when given). A file
+    // of more than maxBytes is an error at `path`.
+    std::string dataFile(const JsonValue& name, const std::string& path, std::string* bytes = nullptr,
+                         uintmax_t maxBytes = kMaxDataFileBytes);
+    static constexpr uintmax_t kMaxDataFileBytes = uintmax_t(2) << 30;  // as for the scene file
 
     // A finite number with lo <= x <= hi, or lo < x when loOpen.
     double number(const JsonValue& v, const std::string& path, double lo, double hi,
@@ -55,11 +59,6 @@ public:
 
 private:
     Spectrum spectrumKind(const JsonValue& v, const std::string& path, SpectrumRole role);
-    // The data file the string `name` (at `path`) names, in the scene's folder under its rule:
-    // its full path, and its bytes added to the content hash (and to *bytes when given).
-    std::string dataFile(const JsonValue& name, const std::string& path,
-                         std::string* bytes = nullptr);
-
     Diagnostics d_;
     SceneFolder folder_;
     ContentHash* content_;

@@ -10,9 +10,8 @@ namespace terrell {
 namespace {
 
 const std::vector<float>* findChannel(const ExrImage& image, const std::string& name) {
-    for (const ExrChannel& c : image.channels)
-        if (c.name == name) return &c.pixels;
-    return nullptr;
+    const ExrChannel* c = image.channel(name);
+    return c ? &c->pixels : nullptr;
 }
 
 template <class Map>

@@ -1,6 +1,5 @@
 #include "io/star_list.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -91,7 +90,6 @@ std::vector<StarDesc> parseStarCsv(const std::string& bytes, const std::string& 
             const std::string what = at + " column " + std::to_string(column[k] + 1) + " (" + kNames[k] +
                                      "): '" + cell + "': ";
             char* end = nullptr;
-            errno = 0;
             const double x = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
             if (cell.empty() || end != cell.c_str() + cell.size()) fail(what + "not a number");
             if (!std::isfinite(x)) fail(what + "must be finite");
@@ -144,7 +142,7 @@ std::vector<StarDesc> readStarList(const std::string& file, double scale) {
     return parseStarCsv(readBytes(file), file, scale);
 }
 
-std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, const ExtrasParser& extras) {
+std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, ExtrasParser& extras) {
     const Diagnostics& d = extras.diagnostics();
     if (!v.isObject() || !v.has("file"))
         d.fail(path, toJson(v) + ": must be {\"file\": \"stars.csv\", \"scale\": s}");
@@ -152,14 +150,12 @@ std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, co
         if (kv.first != "file" && kv.first != "scale") d.warn(path + "." + kv.first, "unknown key, ignored");
     const JsonValue& name = v["file"];
     const std::string fp = path + ".file";
-    if (!name.isString()) d.fail(fp, toJson(name) + ": must be a file name");
     const double scale = v.has("scale") ? extras.number(v["scale"], path + ".scale", 0.0,
                                                         std::numeric_limits<double>::max())
                                         : 1.0;
-    const std::string full = extras.folder().resolve(name.asString(), fp, d);
+    std::string bytes;
+    const std::string full = extras.dataFile(name, fp, &bytes, uintmax_t(kMaxStarListBytes));
     try {
-        const std::string bytes = readBytes(full);
-        if (extras.content()) extras.content()->add(bytes.data(), bytes.size());
         return parseStarCsv(bytes, full, scale);
     } catch (const InputError& e) {
         d.fail(fp, toJson(name) + ": " + e.what());

@@ -29,6 +29,6 @@ std::vector<StarDesc> readStarList(const std::string& file, double scale);
 
 // extras.terrell.stars at `path`: {"file": name, "scale": s >= 0 (default 1)}, the file looked up
 // in the scene's folder (and hashed) through `extras`; unknown keys are warnings.
-std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, const ExtrasParser& extras);
+std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, ExtrasParser& extras);
 
 }  // namespace terrell

@@ -3,14 +3,13 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/texture.h"
 #include "io/messages.h"
 #include "io/one_line.h"
 
 namespace terrell::gltf {
 namespace {
 
-constexpr long long kMaxImageTexels = 1LL << 27;  // width × height per image
-constexpr int kMaxImageSide = 32768;
 
 uint32_t be32(const unsigned char* p) {
     return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3];
@@ -75,9 +74,7 @@ bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err,
         return false;
     }
     long long w = 0, h = 0;
-    if (probeImageSize(bytes, size_t(size), &w, &h) &&
-        (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide ||
-         w * h > kMaxImageTexels)) {
+    if (probeImageSize(bytes, size_t(size), &w, &h) && !imageSizeInRange(w, h)) {
         if (c->error.empty())
             c->error = what + ": " + std::to_string(w) + "x" + std::to_string(h) +
                        ": image size out of range (at most " +

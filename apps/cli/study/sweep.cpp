@@ -41,8 +41,7 @@ struct Measure {
 };
 
 const std::vector<float>& channel(const RunResult& r, const char* name) {
-    for (const auto& ch : r.image.channels)
-        if (ch.name == name) return ch.pixels;
+    if (const ExrChannel* c = r.image.channel(name)) return c->pixels;
     throw std::logic_error(std::string("sweep: no ") + name + " channel");
 }
 
@@ -225,12 +224,8 @@ int sweep(const std::vector<std::string>& argv) {
                 Vec3 pivot = keepPivot ? pivot0 : pivotSeenAt(seenAt, beta, camera, o.time);
                 for (size_t i = 0; i < d.meshes.size(); ++i) {
                     if (!inBody[i]) continue;
-                    MeshDesc& m = d.meshes[i];
-                    Vec3 by = pivot - m.pivot;
-                    for (size_t j = 0; j + 2 < m.positions.size(); j += 3)
-                        for (int c = 0; c < 3; ++c) m.positions[j + c] = float(m.positions[j + c] + by[c]);
-                    m.pivot = pivot;
-                    m.velocity = beta;
+                    moveBody(d.meshes[i], pivot);
+                    d.meshes[i].velocity = beta;
                 }
                 r = study.render(Scene(std::move(d)), run);
             }
