@@ -36,11 +36,12 @@ void setRay(RTCRay& r, const Vec3& o, const Vec3& d, double tnear, double tfar) 
 // hottest instructions).
 struct BvhTriangles {
     RTCBuffer buffer = nullptr;
+    // The buffer's data, asked of Embree once: a call into its library per packet tested was
+    // 3 % of a path.
+    const TrianglePacket* data = nullptr;
     size_t vertices = 0, count = 0;
     size_t packets() const { return (count + 3) / 4; }
-    const TrianglePacket& packet(unsigned k) const {
-        return static_cast<const TrianglePacket*>(rtcGetBufferData(buffer))[k];
-    }
+    const TrianglePacket& packet(unsigned k) const { return data[k]; }
     int lanes(unsigned k) const { return int(std::min<size_t>(4, count - 4 * size_t(k))); }
     ~BvhTriangles() {
         if (buffer) rtcReleaseBuffer(buffer);
@@ -176,6 +177,7 @@ void GroupBvh::addMesh(const std::vector<float>& positions, const std::vector<ui
     if (!t->buffer || !rtcGetBufferData(t->buffer))
         throw std::runtime_error("Embree could not allocate a geometry buffer");
     auto* packets = static_cast<TrianglePacket*>(rtcGetBufferData(t->buffer));
+    t->data = packets;
     for (size_t i = 0; i < 4 * t->packets(); ++i) {
         const size_t tri = i < t->count ? i : 4 * (i / 4);
         for (int k = 0; k < 3; ++k) {

@@ -45,9 +45,9 @@ private:
 
 }  // namespace
 
-ShadingPoint DopplerRule::enter(const RestFrameHit& h, const SampledWavelengths& worldLambda,
-                                SampledSpectrum& throughput) const {
-    ShadingPoint p;
+void DopplerRule::enter(const RestFrameHit& h, const SampledWavelengths& worldLambda,
+                        SampledSpectrum& throughput, ShadingPoint* out) const {
+    ShadingPoint& p = *out;
     p.frame = &shadingFrame(h.group);
     p.fromWorld = p.frame->lookToRest(h.look);
     p.wo = -p.fromWorld.direction;
@@ -63,7 +63,8 @@ ShadingPoint DopplerRule::enter(const RestFrameHit& h, const SampledWavelengths&
         p.geometry.ns = shadingNormal(h.group, h.rest.ns);
     }
     if (dot(p.geometry.ns, p.geometry.ng) < 0) p.geometry.ns = -p.geometry.ns;
-    return p;
+    p.local = Frame(p.geometry.ns);
+    p.woLocal = p.local.toLocal(p.wo);
 }
 
 FrameChange DopplerRule::leave(const ShadingPoint& p, const Vec3& look, bool delta,

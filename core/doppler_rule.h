@@ -19,39 +19,21 @@
 #include "core/camera.h"
 #include "core/model.h"
 #include "core/rest_frame_hit.h"
+#include "core/shading_point.h"
 
 namespace terrell {
 
 class Scene;
-
-// A hit as its Doppler rule shades it.
-struct ShadingPoint {
-    const Boost* frame = nullptr;  // world -> the frame the body is shaded in
-    FrameChange fromWorld;         // the arriving ray there: look direction, ρ = ν_shading/ν_world
-    Vec3 wo;                       // towards the previous vertex, shading frame
-    ShadingGeometry geometry;      // normals in the shading frame
-    SampledWavelengths received;   // the arriving wavelengths in the shading frame
-    // The body's own wavelengths — its emission, its non-delta lobes and the light they receive
-    // — and the factor on all of those: received × D_p and D_p under the paper, else received, 1.
-    // A delta lobe reflects `received`.
-    SampledWavelengths lambda;
-    double reemission = 1;
-    double doppler = 1;            // D = ν_arriving, world / ν_body (the doppler AOV)
-
-    // A world look direction seen in the shading frame (ρ = ν_shading/ν_world), and a shading-
-    // frame look direction in the world (ρ = ν_world/ν_shading).
-    FrameChange incident(const Vec3& worldLook) const { return frame->lookToRest(worldLook); }
-    FrameChange outgoing(const Vec3& look) const { return frame->lookToWorld(look); }
-};
 
 class DopplerRule {
 public:
     virtual ~DopplerRule() = default;
     virtual const char* name() const = 0;  // the --doppler value
 
-    // physics.md 4.4 step 1: the hit in its shading frame, the path's throughput carried in.
-    ShadingPoint enter(const RestFrameHit& hit, const SampledWavelengths& worldLambda,
-                       SampledSpectrum& throughput) const;
+    // physics.md 4.4 step 1: the hit in its shading frame, the path's throughput carried in;
+    // written in place, every field.
+    void enter(const RestFrameHit& hit, const SampledWavelengths& worldLambda,
+               SampledSpectrum& throughput, ShadingPoint* out) const;
     // Step 3: a direction sampled at the shading point (through a delta lobe or not) leaves into
     // the world. Returns its world direction and ρ = ν_world/ν_shading; updates the world
     // wavelengths and the throughput.

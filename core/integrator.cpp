@@ -55,9 +55,15 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     const FrameChange observed = doppler_.fromCamera(cameraRay);
     SampledSpectrum beta(n, observed.unshifted() ? 1.0 : observed.radianceFactor());
     SampledWavelengths lambda = inDestination(cameraLambda, observed);  // world λ of the segment
-    WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}, 0};
+    WorldRay ray{cameraRay.origin, cameraRay.direction, -1, {}, 0, {}};
     PreviousVertex prev;
     double pathLength = 0;  // S, the world light path so far (snapshot acceptance)
+    // One vertex record, rewritten at each bounce, and the light choices of this bounce and
+    // the last (for the MIS weight of an emitter a bounce finds), alternating.
+    PathVertex v;
+    const RestFrameHit& h = v.hit;
+    ShadingPoint& p = v.shading;
+    LightSampler::AtReceiver receivers[2];
 
     for (int depth = 0;; ++depth) {
         sampler.startBounce(depth);
@@ -71,11 +77,10 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
             break;
         }
         pathLength += found.s;
-        const RestFrameHit h = visibility_.restFrameHit(ray, found, pathLength);
+        visibility_.restFrameHit(ray, found, pathLength, &v.hit);
 
         // Step 1: into the frame the body is shaded in, by the model's Doppler rule.
-        ShadingPoint p = doppler_.enter(h, lambda, beta);
-        const Vertex v{h, p};
+        doppler_.enter(h, lambda, beta, &p);
         const RestMesh& mesh = scene_.meshes()[h.mesh];
         const Material& mat = scene_.materialOf(mesh);
         // The camera's own look-back distance and Doppler factor: s_camera = s / ρ, and
@@ -91,39 +96,38 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         // Step 2: shade. Dispersion may leave the hero wavelength alone on the path.
         Bsdf bsdf = mat.bsdf(p.geometry, p.lambda, cameraLambda);
         if (p.lambda.secondaryTerminated()) p.received.terminateSecondary();
-        Frame frame(p.geometry.ns);
-        Vec3 woLocal = frame.toLocal(p.wo);
 
         // Step 5: next-event estimation. The light choice here also serves the sky's pdf and
         // the MIS weight of the emitter the bounce may hit; a delta lobe needs neither.
         const bool nee = !bsdf.isDelta();
-        const LightSampler::AtReceiver here =
-            nee ? lights_.at({h.event, p.frame}) : LightSampler::AtReceiver{};
-        if (nee)
-            L += beta * sampleDirectLight(v, here, bsdf, frame, sampler, out.rays) * p.reemission;
+        LightSampler::AtReceiver& here = receivers[depth & 1];
+        if (nee) {
+            lights_.at({h.event, p.frame}, &here);
+            L += beta * sampleDirectLight(v, here, bsdf, sampler, out.rays) * p.reemission;
+        }
 
         // Step 3: sample a direction and leave the body's frame. A delta lobe reflects the
         // arriving wavelengths, which differ from the body's own only under the paper's rule.
         double uc = sampler.get1D(Sampler::Bounce::Lobe);
         Vec2 u = sampler.get2D(Sampler::Bounce::Direction);
-        auto bs = bsdf.sample(woLocal, uc, u.x, u.y);
+        auto bs = bsdf.sample(p.woLocal, uc, u.x, u.y);
         if (bs && bs->delta && p.reemission != 1.0)
-            bs = mat.bsdf(p.geometry, p.received, cameraLambda).sample(woLocal, uc, u.x, u.y);
+            bs = mat.bsdf(p.geometry, p.received, cameraLambda).sample(p.woLocal, uc, u.x, u.y);
         if (!bs || bs->pdf <= 0 || bs->f.isBlack()) break;
-        Vec3 wi = frame.toWorld(bs->wi);
+        Vec3 wi = p.local.toWorld(bs->wi);
         beta *= bs->f * (std::abs(dot(wi, p.geometry.ns)) / bs->pdf);
 
         FrameChange leave = doppler_.leave(p, wi, bs->delta, lambda, beta);
         // Light must not leak through the surface where shading normals disagree with it: the
         // side is the geometry's, asked where the surface is (the BVH's frame).
-        Vec3 outBvh = visibility_.bvhLook(h.group, leave.direction);
-        bool reflects = dot(outBvh, h.ngBvh) * dot(h.toBvh.direction, h.ngBvh) < 0;
+        const FrameChange outBvh = visibility_.bvhLook(h.group, leave.direction);
+        bool reflects = dot(outBvh.direction, h.ngBvh) * dot(h.toBvh.direction, h.ngBvh) < 0;
         if (reflects == bs->transmission) break;
         const int sky = scene_.environmentLightIndex();
         prev = {bs->delta, bs->pdf, leave.rho,
                 bs->delta || sky < 0 ? 0.0
                                      : skyPdf(lights_.probability(size_t(sky), here), p, wi, leave),
-                here};
+                bs->delta ? nullptr : &here};
         ray = visibility_.spawn(h, leave.direction, outBvh);
 
         if (depth + 1 >= settings_.rouletteDepth) {
@@ -135,7 +139,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     return out;
 }
 
-SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVertex& prev) const {
+SampledSpectrum PathIntegrator::emittedAtHit(const PathVertex& v, const PreviousVertex& prev) const {
     const RestFrameHit& h = v.hit;
     const ShadingPoint& p = v.shading;
     const RestMesh& mesh = scene_.meshes()[h.mesh];
@@ -144,7 +148,7 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     SampledSpectrum Le = mat.emitted(h.rest.uv, p.lambda) * p.reemission;
     if (prev.specular || mesh.firstLight < 0) return Le;
     size_t light = size_t(mesh.firstLight + h.prim);
-    double pick = lights_.probability(light, prev.lights);
+    double pick = lights_.probability(light, *prev.lights);
     if (pick == 0) return Le;  // a light the model cannot sample: found by BSDF sampling alone
     // The hit's light-sampling pdf: in the BVH's frame, where emitters are sampled (physics.md
     // 4.4 step 5), at distance σ = ρ s; then converted to the frame the direction was sampled in.
@@ -157,71 +161,56 @@ SampledSpectrum PathIntegrator::emittedAtHit(const Vertex& v, const PreviousVert
     return Le * settings_.lightSampling.ofBsdfSample(prev.pdf, pdfEmitter * emitterToPrev.pdfFactor());
 }
 
-SampledSpectrum PathIntegrator::sampleDirectLight(const Vertex& v,
+SampledSpectrum PathIntegrator::sampleDirectLight(const PathVertex& v,
                                                   const LightSampler::AtReceiver& here,
-                                                  const Bsdf& bsdf,
-                                                  const Frame& frame, Sampler& sampler,
+                                                  const Bsdf& bsdf, Sampler& sampler,
                                                   int& rays) const {
     double u = sampler.get1D(Sampler::Bounce::LightChoice);
-    if (lights_.empty()) return SampledSpectrum(v.shading.lambda.size(), 0.0);
+    const int n = v.shading.lambda.size();
+    if (lights_.empty()) return SampledSpectrum(n, 0.0);
     const LightSampler::Choice choice = lights_.sample(u, here);
     const double pick = choice.probability;
-    if (pick == 0) return SampledSpectrum(v.shading.lambda.size(), 0.0);
+    if (pick == 0) return SampledSpectrum(n, 0.0);
     const LightRef& ref = scene_.lights()[choice.light];
     // Under `bsdf` BSDF sampling finds every emitter and the sky, but no delta light.
     if (ref.type != LightType::Punctual && !settings_.lightSampling.samplesLights())
-        return SampledSpectrum(v.shading.lambda.size(), 0.0);
+        return SampledSpectrum(n, 0.0);
+    // Each light samples itself (core/lights.h); what differs here is how its light reaches
+    // the shading frame: a delta irradiance (ρ³), an emitter's radiance through the Doppler
+    // rule, the sky's radiance (ρ⁵), physics.md 4.3.
     switch (ref.type) {
     case LightType::Punctual:
-        return directFromPunctual(v, scene_.punctualLights()[ref.index], bsdf, frame, rays) *
-               (1.0 / pick);
+        return directFromPunctual(v, scene_.punctualLights()[ref.index], bsdf, rays) * (1.0 / pick);
     case LightType::Triangle:
-        return directFromTriangle(v, scene_.triangleLights()[ref.index], pick, bsdf, frame,
-                                  sampler, rays);
+        return directFromTriangle(v, scene_.triangleLights()[ref.index], pick, bsdf, sampler, rays);
     case LightType::Environment:
-        return directFromEnvironment(v, pick, bsdf, frame, sampler, rays);
+        return directFromEnvironment(v, pick, bsdf, sampler, rays);
     }
-    return SampledSpectrum(v.shading.lambda.size(), 0.0);
+    return SampledSpectrum(n, 0.0);
 }
 
-SampledSpectrum PathIntegrator::directFromPunctual(const Vertex& v, const LightDesc& light,
-                                                   const Bsdf& bsdf, const Frame& frame,
-                                                   int& rays) const {
+SampledSpectrum PathIntegrator::directFromPunctual(const PathVertex& v, const PunctualLight& light,
+                                                   const Bsdf& bsdf, int& rays) const {
     const RestFrameHit& h = v.hit;
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
-    Vec3 dWorld;
-    double sMax = std::numeric_limits<double>::infinity(), invDist2 = 1.0, spot = 1.0;
-    if (light.kind == LightKind::Directional) {
-        dWorld = -light.direction;
-    } else {
-        Vec3 toLight = light.position - h.event.x;
-        double d2 = lengthSquared(toLight);
-        if (d2 == 0) return zero;
-        sMax = std::sqrt(d2);
-        dWorld = toLight / sMax;
-        invDist2 = 1 / d2;
-        spot = spotAttenuation(light, -dWorld);
-        if (light.range > 0 && sMax > light.range) return zero;
-    }
-    if (spot == 0) return zero;
+    PunctualLight::Incidence in;
+    if (!light.illuminate(h.event.x, &in)) return zero;
     // The lamp's photon seen in the shading frame: E(λ) = ρ³ E_world(ρ λ) (physics.md 4.3).
-    FrameChange fc = p.incident(dWorld);
+    FrameChange fc = p.incident(in.look);
     Vec3 wi = fc.direction;
-    SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
-                        std::abs(dot(wi, p.geometry.ns));
+    SampledSpectrum f = bsdf.f(p.woLocal, p.toLocal(wi)) * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     ++rays;
-    if (visibility_.occluded(leaving(h, dWorld), sMax * (1 - 1e-7), h.pathLength)) return zero;
-    SampledSpectrum E = light.spectrum.sample(inSource(p.lambda, fc)) *
-                        (invDist2 * spot * fc.receivedIrradianceFactor());
+    if (visibility_.occluded(leaving(h, in.look), in.distance * (1 - 1e-7), h.pathLength)) return zero;
+    SampledSpectrum E = light.spectrum().sample(inSource(p.lambda, fc)) *
+                        (in.falloff * fc.receivedIrradianceFactor());
     return f * E;
 }
 
-SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const TriangleLight& tl,
+SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const TriangleLight& tl,
                                                    double pick, const Bsdf& bsdf,
-                                                   const Frame& frame, Sampler& sampler,
-                                                   int& rays) const {
+                                                   Sampler& sampler, int& rays) const {
     const RestFrameHit& h = v.hit;
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
@@ -231,18 +220,14 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     // Emitters are sampled in their rest frame, where they are static: a moving one only on
     // the light cone, whose BVH frame that is (LightSampler gives the others probability 0).
     const Boost& emitterFrame = scene_.groups()[m.group].boost();
-    uint32_t i0 = m.indices[3 * tl.prim], i1 = m.indices[3 * tl.prim + 1],
-             i2 = m.indices[3 * tl.prim + 2];
-    double su = std::sqrt(u.x), b0 = 1 - su, b1 = u.y * su, b2 = 1 - b0 - b1;
-    Vec3 y = m.vertex(i0) * b0 + m.vertex(i1) * b1 + m.vertex(i2) * b2;
-    Vec3 ny = triangleNormal(m, tl.prim);
+    const TriangleLight::Point y = tl.sample(m, u);
     Vec3 x = m.group == h.group ? h.pBvh : emitterFrame.toRest(h.event).x;
-    Vec3 toY = y - x;
+    Vec3 toY = y.position - x;
     double dist2 = lengthSquared(toY);
     if (dist2 == 0) return zero;
     double dist = std::sqrt(dist2);
     Vec3 lookLight = toY / dist;  // look direction in the emitter's frame
-    double cosY = -dot(lookLight, ny);
+    double cosY = -dot(lookLight, y.normal);
     if (cosY <= 0 && !mat.emitsFromBack()) return zero;
     cosY = std::abs(cosY);
     if (cosY == 0) return zero;
@@ -251,8 +236,8 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     FrameChange toWorld = emitterFrame.lookToWorld(lookLight);
     FrameChange incident = p.incident(toWorld.direction);
     Vec3 wi = incident.direction;
-    SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
-                        std::abs(dot(wi, p.geometry.ns));
+    Vec3 wiLocal = p.toLocal(wi);
+    SampledSpectrum f = bsdf.f(p.woLocal, wiLocal) * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     // Visible when nothing lies between: an occlusion query from where the shadow ray starts
     // in the emitter's frame (the origin pushed off the receiver's surface in the shading
@@ -264,26 +249,22 @@ SampledSpectrum PathIntegrator::directFromTriangle(const Vertex& v, const Triang
     // along the ray.
     WorldRay shadow = leaving(h, toWorld.direction);
     Vec3 from = m.group == h.group ? shadow.originBvh : x;
-    double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y) + m.triangleExtent(tl.prim)));
-    double across = dot(lookLight, ny);  // cos θ_y, signed
-    double sigmaMax = (dot(y - from, ny) - std::copysign(stop, across)) / across;
+    double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y.position) + m.triangleExtent(tl.prim)));
+    double across = dot(lookLight, y.normal);  // cos θ_y, signed
+    double sigmaMax = (dot(y.position - from, y.normal) - std::copysign(stop, across)) / across;
     if (sigmaMax <= 0) return zero;  // the receiver touches the plane: no segment to test
     ++rays;
     if (visibility_.occluded(shadow, sigmaMax * toWorld.rho, h.pathLength)) return zero;
 
-    Vec2 uv;
-    if (!m.uvs.empty())
-        uv = {m.uvs[2 * i0] * b0 + m.uvs[2 * i1] * b1 + m.uvs[2 * i2] * b2,
-              m.uvs[2 * i0 + 1] * b0 + m.uvs[2 * i1 + 1] * b1 + m.uvs[2 * i2 + 1] * b2};
     DopplerRule::Received r = doppler_.fromEmitter(p, m.group, toWorld, incident);
-    SampledSpectrum Le = mat.emitted(uv, r.lambda) * r.factor;
+    SampledSpectrum Le = mat.emitted(y.uv, r.lambda) * r.factor;
     double lightPdf = pick * dist2 / (tl.area * cosY) * then(toWorld, incident).pdfFactor();
-    double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
+    double bsdfPdf = bsdf.pdf(p.woLocal, wiLocal);
     return f * Le * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }
 
-SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pick, const Bsdf& bsdf,
-                                                      const Frame& frame, Sampler& sampler,
+SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, double pick,
+                                                      const Bsdf& bsdf, Sampler& sampler,
                                                       int& rays) const {
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
@@ -310,8 +291,8 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
         leave = p.outgoing(wi);
     }
     if (lightPdf <= 0) return zero;
-    SampledSpectrum f = bsdf.f(frame.toLocal(p.wo), frame.toLocal(wi)) *
-                        std::abs(dot(wi, p.geometry.ns));
+    Vec3 wiLocal = p.toLocal(wi);
+    SampledSpectrum f = bsdf.f(p.woLocal, wiLocal) * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     ++rays;
     if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
@@ -320,7 +301,7 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const Vertex& v, double pi
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
     SampledSpectrum Lenv =
         sky.radiance(leave.direction, inDestination(p.lambda, leave)) * leave.radianceFactor();
-    double bsdfPdf = bsdf.pdf(frame.toLocal(p.wo), frame.toLocal(wi));
+    double bsdfPdf = bsdf.pdf(p.woLocal, wiLocal);
     return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
 }
 

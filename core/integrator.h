@@ -10,6 +10,7 @@
 #include "core/camera.h"
 #include "core/doppler_rule.h"
 #include "core/model.h"
+#include "core/path_vertex.h"
 #include "core/sampler.h"
 #include "core/visibility.h"
 
@@ -82,12 +83,8 @@ private:
         double pdf = 0;            // solid-angle pdf of the direction, in that vertex's frame
         double rhoToWorld = 1;     // ν_world / ν_vertex of the photon on the segment
         double environmentPdf = 0; // pdf with which sky sampling there picks the direction
-        LightSampler::AtReceiver lights;  // the light choice there, for an emitter's MIS weight
-    };
-    // A hit and its shading point, with the ray that leaves it along a world direction.
-    struct Vertex {
-        const RestFrameHit& hit;
-        const ShadingPoint& shading;
+        // The light choice there, for an emitter's MIS weight (set where not specular).
+        const LightSampler::AtReceiver* lights = nullptr;
     };
 
     // Uniform sky sampling: cosine-weighted about the normal on the side the path arrived from.
@@ -98,21 +95,20 @@ private:
     // which leaves into the world as `leave`: the uniform sky's cosine-weighted one, or a map's
     // world pdf converted to p's frame.
     double skyPdf(double pick, const ShadingPoint& p, const Vec3& wi, const FrameChange& leave) const;
-    SampledSpectrum emittedAtHit(const Vertex& v, const PreviousVertex& prev) const;
+    SampledSpectrum emittedAtHit(const PathVertex& v, const PreviousVertex& prev) const;
+    // A shadow ray leaving v's surface along world look direction worldLook.
     WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
-    // adds the rays it traced to `rays`.
-    // here: the light choice at v (LightSampler::at).
-    SampledSpectrum sampleDirectLight(const Vertex& v, const LightSampler::AtReceiver& here,
-                                      const Bsdf& bsdf, const Frame& frame,
-                                      Sampler& sampler, int& rays) const;
-    SampledSpectrum directFromPunctual(const Vertex& v, const LightDesc& light, const Bsdf& bsdf,
-                                       const Frame& frame, int& rays) const;
-    SampledSpectrum directFromTriangle(const Vertex& v, const TriangleLight& light, double pickPdf,
-                                       const Bsdf& bsdf, const Frame& frame, Sampler& sampler,
+    // adds the rays it traced to `rays`. here: the light choice at v (LightSampler::at).
+    SampledSpectrum sampleDirectLight(const PathVertex& v, const LightSampler::AtReceiver& here,
+                                      const Bsdf& bsdf, Sampler& sampler, int& rays) const;
+    SampledSpectrum directFromPunctual(const PathVertex& v, const PunctualLight& light,
+                                       const Bsdf& bsdf, int& rays) const;
+    SampledSpectrum directFromTriangle(const PathVertex& v, const TriangleLight& light,
+                                       double pickPdf, const Bsdf& bsdf, Sampler& sampler,
                                        int& rays) const;
-    SampledSpectrum directFromEnvironment(const Vertex& v, double pickPdf, const Bsdf& bsdf,
-                                          const Frame& frame, Sampler& sampler, int& rays) const;
+    SampledSpectrum directFromEnvironment(const PathVertex& v, double pickPdf, const Bsdf& bsdf,
+                                          Sampler& sampler, int& rays) const;
 
     const Scene& scene_;
     const VisibilityStrategy& visibility_;

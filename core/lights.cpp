@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
+#include "core/rest_frame_hit.h"
 #include "core/scene.h"
 
 namespace terrell {
@@ -101,9 +103,10 @@ double LightSampler::powerAt(const LightClass& c, double x) const {
     return c.shifted[size_t(k)] + (c.shifted[size_t(k) + 1] - c.shifted[size_t(k)]) * (x - k);
 }
 
-LightSampler::AtReceiver LightSampler::at(const LightReceiver& r) const {
-    AtReceiver here;
-    if (classes_.empty()) return here;
+void LightSampler::at(const LightReceiver& r, AtReceiver* out) const {
+    AtReceiver& here = *out;
+    here.size_ = 0;
+    if (classes_.empty()) return;
     here.size_ = classes_.size();
     if (here.size_ > AtReceiver::kInline) here.more_.resize(here.size_ - AtReceiver::kInline);
     auto slot = [&](size_t c) -> double& {
@@ -135,7 +138,6 @@ LightSampler::AtReceiver LightSampler::at(const LightReceiver& r) const {
     for (size_t c = 0; c < classes_.size(); ++c)
         slot(c) = (rest > 0 ? restShare * classes_[c].power / rest : 0.0) +
                   (shifted > 0 ? (1 - restShare) * slot(c) / shifted : 0.0);
-    return here;
 }
 
 LightSampler::Choice LightSampler::sample(double u, const AtReceiver& here) const {
@@ -158,14 +160,46 @@ double LightSampler::probability(size_t i, const AtReceiver& here) const {
     return here[size_t(classOf_[i])] * withinClass_[i];
 }
 
-double spotAttenuation(const LightDesc& light, const Vec3& w) {
-    if (light.kind != LightKind::Spot) return 1.0;
-    double cosOuter = std::cos(light.outerConeAngle), cosInner = std::cos(light.innerConeAngle);
-    double cd = dot(light.direction, w);
+double spotFalloff(double cd, double cosOuter, double cosInner) {
     if (cd <= cosOuter) return 0.0;
     if (cd >= cosInner || cosInner <= cosOuter) return 1.0;
     double t = (cd - cosOuter) / (cosInner - cosOuter);
     return t * t;  // the falloff the glTF extension's reference implementation uses
+}
+
+PunctualLight::PunctualLight(const LightDesc& desc)
+    : desc_(&desc), cosOuter_(std::cos(desc.outerConeAngle)), cosInner_(std::cos(desc.innerConeAngle)) {}
+
+bool PunctualLight::illuminate(const Vec3& x, Incidence* out) const {
+    const LightDesc& light = *desc_;
+    if (light.kind == LightKind::Directional) {
+        *out = {-light.direction, std::numeric_limits<double>::infinity(), 1.0};
+        return true;
+    }
+    Vec3 toLight = light.position - x;
+    double d2 = lengthSquared(toLight);
+    if (d2 == 0) return false;
+    out->distance = std::sqrt(d2);
+    out->look = toLight / out->distance;
+    double spot = light.kind == LightKind::Spot
+                      ? spotFalloff(dot(light.direction, -out->look), cosOuter_, cosInner_)
+                      : 1.0;
+    if (light.range > 0 && out->distance > light.range) return false;
+    if (spot == 0) return false;
+    out->falloff = 1 / d2 * spot;
+    return true;
+}
+
+TriangleLight::Point TriangleLight::sample(const RestMesh& m, const Vec2& u) const {
+    uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+    double su = std::sqrt(u.x), b0 = 1 - su, b1 = u.y * su, b2 = 1 - b0 - b1;
+    Point p;
+    p.position = m.vertex(i0) * b0 + m.vertex(i1) * b1 + m.vertex(i2) * b2;
+    p.normal = triangleNormal(m, prim);
+    if (!m.uvs.empty())
+        p.uv = {m.uvs[2 * i0] * b0 + m.uvs[2 * i1] * b1 + m.uvs[2 * i2] * b2,
+                m.uvs[2 * i0 + 1] * b0 + m.uvs[2 * i1 + 1] * b1 + m.uvs[2 * i2 + 1] * b2};
+    return p;
 }
 
 }  // namespace terrell

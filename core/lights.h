@@ -7,10 +7,37 @@
 
 #include "core/distribution.h"
 #include "core/lorentz.h"
+#include "core/rest_mesh.h"
 #include "core/scene_desc.h"
 
 namespace terrell {
 
+// Each light samples itself for next-event estimation, in the frame it rests in (the world for
+// punctual lights and the sky, its group's rest frame for an emitting triangle); the integrator
+// carries what it offers into the receiver's frame (physics.md 4.4 step 5).
+
+// A KHR punctual light (point, spot, directional), at rest in the world.
+class PunctualLight {
+public:
+    explicit PunctualLight(const LightDesc& desc);
+
+    // What the light gives world point x: the look from x towards it, the distance to it (∞ for
+    // a directional light) and the geometric factor of its irradiance there (1/d² times the
+    // spot's falloff, 1 for a directional light). False where it gives nothing.
+    struct Incidence {
+        Vec3 look;
+        double distance = 0;
+        double falloff = 1;
+    };
+    bool illuminate(const Vec3& x, Incidence* out) const;
+    const Spectrum& spectrum() const { return desc_->spectrum; }
+
+private:
+    const LightDesc* desc_;        // the scene's
+    double cosOuter_ = 0, cosInner_ = 0;  // the spot's cones, worked out once
+};
+
+// One triangle of an emissive mesh, at rest in its group's frame.
 struct TriangleLight {
     int mesh = -1;
     int prim = -1;
@@ -18,6 +45,14 @@ struct TriangleLight {
     // sides · π · area (two sides when the material emits from its back): the light's power is
     // this times its luminance.
     double powerPerLuminance = 0;
+
+    // A point uniform in area for u ∈ [0, 1)²: its rest-frame position, the triangle's normal
+    // and the point's uv (zero without uvs).
+    struct Point {
+        Vec3 position, normal;
+        Vec2 uv;
+    };
+    Point sample(const RestMesh& mesh, const Vec2& u) const;
 };
 
 enum class LightType { Punctual, Triangle, Environment };
@@ -73,7 +108,14 @@ public:
         std::vector<double> more_;  // a scene with more classes than kInline
         size_t size_ = 0;
     };
-    AtReceiver at(const LightReceiver& r) const;
+    // Written in place: a path keeps two and alternates, the last bounce's for an emitter's MIS
+    // weight, this one's for the light sample.
+    void at(const LightReceiver& r, AtReceiver* out) const;
+    AtReceiver at(const LightReceiver& r) const {
+        AtReceiver here;
+        at(r, &here);
+        return here;
+    }
 
     struct Choice {
         size_t light;        // index into Scene::lights()
@@ -111,7 +153,8 @@ private:
     bool empty_ = true;
 };
 
-// Spot falloff of KHR_lights_punctual: smooth between the outer and inner cone.
-double spotAttenuation(const LightDesc& light, const Vec3& directionFromLight);
+// Spot falloff of KHR_lights_punctual, smooth between the outer and inner cone: cd is the cosine
+// between the spot's axis and the direction from the light.
+double spotFalloff(double cd, double cosOuter, double cosInner);
 
 }  // namespace terrell

@@ -29,12 +29,16 @@ Vec3 restPoint(const RestMesh& m, int prim, double b1, double b2) {
     return m.vertex(i0) * b0 + m.vertex(i1) * b1 + m.vertex(i2) * b2;
 }
 
-ShadingGeometry restGeometry(const Scene& scene, const RestMesh& m, int prim, double b1, double b2) {
+void restGeometry(const Scene& scene, const RestMesh& m, int prim, double b1, double b2,
+                  ShadingGeometry* out) {
     uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
     double b0 = 1 - b1 - b2;
-    ShadingGeometry g;
+    ShadingGeometry& g = *out;
     g.ng = triangleNormal(m, prim);
     g.ns = g.ng;
+    g.dpdu = Vec3();
+    g.bitangentSign = 1;
+    g.uv = Vec2();
     if (!m.normals.empty()) {
         Vec3 n = attribute3(m.normals, i0) * b0 + attribute3(m.normals, i1) * b1 +
                  attribute3(m.normals, i2) * b2;
@@ -64,7 +68,6 @@ ShadingGeometry restGeometry(const Scene& scene, const RestMesh& m, int prim, do
         }
     }
     g.ns = scene.materialOf(m).shadingNormal(g);
-    return g;
 }
 
 }  // namespace terrell

@@ -30,9 +30,16 @@ struct RestFrameHit {
 };
 
 // The rest-frame shading geometry of mesh point (1 − b1 − b2, b1, b2) of triangle `prim`:
-// geometric normal, interpolated shading normal on its side, uv, tangent, normal map.
-ShadingGeometry restGeometry(const Scene& scene, const RestMesh& mesh, int prim, double b1,
-                             double b2);
+// geometric normal, interpolated shading normal on its side, uv, tangent, normal map; written
+// in place, every field.
+void restGeometry(const Scene& scene, const RestMesh& mesh, int prim, double b1, double b2,
+                  ShadingGeometry* out);
+inline ShadingGeometry restGeometry(const Scene& scene, const RestMesh& mesh, int prim, double b1,
+                                    double b2) {
+    ShadingGeometry g;
+    restGeometry(scene, mesh, prim, b1, b2, &g);
+    return g;
+}
 // The rest-frame point itself.
 Vec3 restPoint(const RestMesh& mesh, int prim, double b1, double b2);
 

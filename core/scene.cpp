@@ -163,6 +163,7 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPoo
         }
         lights_.push_back({LightType::Punctual, int(i)});
         lightPowers_.push_back(p);
+        punctualLights_.emplace_back(l);
     }
     for (size_t mi = 0; mi < meshes_.size(); ++mi) {
         RestMesh& m = meshes_[mi];

@@ -42,7 +42,7 @@ public:
     }
     const Material& materialOf(const RestMesh& m) const { return material(m.material); }
 
-    const std::vector<LightDesc>& punctualLights() const { return desc_.lights; }
+    const std::vector<PunctualLight>& punctualLights() const { return punctualLights_; }
     const std::vector<TriangleLight>& triangleLights() const { return triangleLights_; }
     // Every light, with the power next-event estimation chooses it by (LightSampler).
     const std::vector<LightRef>& lights() const { return lights_; }
@@ -85,6 +85,7 @@ private:
     std::vector<VelocityGroup> groups_;
     std::vector<TextureDesc> colourTextures_;
     std::vector<Material> materials_;
+    std::vector<PunctualLight> punctualLights_;  // of desc_.lights
     std::vector<TriangleLight> triangleLights_;
     std::vector<LightRef> lights_;
     std::vector<double> lightPowers_;

@@ -10,10 +10,10 @@
 
 namespace terrell {
 
-RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit& hit,
-                                              double pathLength) const {
+void VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit& hit, double pathLength,
+                                      RestFrameHit* out) const {
     const RestMesh& m = scene_.meshes()[hit.mesh];
-    RestFrameHit h;
+    RestFrameHit& h = *out;
     h.group = hit.group;
     h.mesh = hit.mesh;
     h.prim = hit.prim;
@@ -23,19 +23,22 @@ RestFrameHit VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit
     h.placement = hit.placement;
     h.look = ray.direction;
     h.toBvh = hit.toBvh;
-    h.rest = restGeometry(scene_, m, hit.prim, hit.u, hit.v);
-    h.pBvh = bvhPoint(m, restPoint(m, hit.prim, hit.u, hit.v));
-    h.ngBvh = bvhNormal(hit.group, h.rest.ng);
+    restGeometry(scene_, m, hit.prim, hit.u, hit.v, &h.rest);
+    h.pBvh = restPoint(m, hit.prim, hit.u, hit.v);
+    h.ngBvh = h.rest.ng;
+    if (!bvhHoldsRestShapes_) {
+        h.pBvh = bvhPoint(m, h.pBvh);
+        h.ngBvh = bvhNormal(hit.group, h.ngBvh);
+    }
     // The triangle's vertices lie within its extent of the hit point (a BVH shape is the rest
     // shape or a contraction of it, never larger).
     h.offset = surfaceOffset(maxAbs(h.pBvh) + m.triangleExtent(hit.prim));
-    return h;
 }
 
 WorldRay VisibilityStrategy::spawn(const RestFrameHit& h, const Vec3& worldLook,
-                                   const Vec3& bvhLook) const {
-    Vec3 origin = h.pBvh + h.ngBvh * (dot(bvhLook, h.ngBvh) > 0 ? h.offset : -h.offset);
-    return {h.event, worldLook, h.group, origin, h.placement};
+                                   const FrameChange& bvhLook) const {
+    Vec3 origin = h.pBvh + h.ngBvh * (dot(bvhLook.direction, h.ngBvh) > 0 ? h.offset : -h.offset);
+    return {h.event, worldLook, h.group, origin, h.placement, bvhLook};
 }
 
 bool VisibilityStrategy::nearestInGroup(int g, const Vec3& origin, const FrameChange& fc,

@@ -20,22 +20,12 @@
 #include "core/bvh.h"
 #include "core/lorentz.h"
 #include "core/rest_frame_hit.h"
+#include "core/world_ray.h"
 
 namespace terrell {
 
 class Scene;
 struct ModelSettings;
-
-// The backward null ray X(s) = (t − s, x + s d). When it starts on a surface, that surface's
-// group, its position in that group's BVH (offset off the surface) and the time that BVH was
-// placed at are kept, so the ray does not re-hit where it starts.
-struct WorldRay {
-    Event origin;
-    Vec3 direction;             // unit look direction d, world frame
-    int originGroup = -1;
-    Vec3 originBvh;             // origin in originGroup's BVH, offset along the normal
-    double originPlacement = 0; // placement time of originGroup's BVH for that position
-};
 
 struct ConeHit {
     int group = -1, mesh = -1, prim = -1;
@@ -87,24 +77,34 @@ public:
     virtual bool samplesMovingEmitters() const { return false; }
     virtual const SnapshotParameters* snapshots() const { return nullptr; }
 
-    // The hit of `ray` as a RestFrameHit (its rest geometry, its place in the BVH).
-    RestFrameHit restFrameHit(const WorldRay& ray, const ConeHit& hit, double pathLength) const;
-    // A world look direction seen in the BVH frame of hit h's group.
-    virtual Vec3 bvhLook(int group, const Vec3& worldLook) const = 0;
+    // The hit of `ray` as a RestFrameHit (its rest geometry, its place in the BVH), written in
+    // place: a path keeps one record per bounce (core/path_vertex.h).
+    void restFrameHit(const WorldRay& ray, const ConeHit& hit, double pathLength,
+                      RestFrameHit* out) const;
+    RestFrameHit restFrameHit(const WorldRay& ray, const ConeHit& hit, double pathLength) const {
+        RestFrameHit h;
+        restFrameHit(ray, hit, pathLength, &h);
+        return h;
+    }
+    // A world look direction seen in the BVH frame of group `group`, with ρ = ν_BVH/ν_world.
+    virtual FrameChange bvhLook(int group, const Vec3& worldLook) const = 0;
     // A ray leaving h along world direction worldLook (bvhLook its direction in h's BVH),
     // pushed off the surface by h.offset on the side it leaves by.
-    WorldRay spawn(const RestFrameHit& h, const Vec3& worldLook, const Vec3& bvhLook) const;
+    WorldRay spawn(const RestFrameHit& h, const Vec3& worldLook, const FrameChange& bvhLook) const;
 
     const Scene& scene() const { return scene_; }
     // One BVH per velocity group, indexed like Scene::groups().
     const std::vector<GroupBvh>& bvhs() const { return bvhs_; }
 
 protected:
-    explicit VisibilityStrategy(const Scene& scene) : scene_(scene) {}
+    // bvhHoldsRestShapes: every BVH holds its group's rest shape (the light cone), so a hit's
+    // place in its BVH is its rest-frame place, at no cost; otherwise bvhPoint and bvhNormal say.
+    VisibilityStrategy(const Scene& scene, bool bvhHoldsRestShapes)
+        : scene_(scene), bvhHoldsRestShapes_(bvhHoldsRestShapes) {}
     // Where a rest-coordinate point of `mesh`, and a rest-frame normal of `group`, sit in the
     // strategy's BVH (at placement time 0).
-    virtual Vec3 bvhPoint(const RestMesh& mesh, const Vec3& rest) const = 0;
-    virtual Vec3 bvhNormal(int group, const Vec3& restNormal) const = 0;
+    virtual Vec3 bvhPoint(const RestMesh& mesh, const Vec3& rest) const { return rest; }
+    virtual Vec3 bvhNormal(int group, const Vec3& restNormal) const { return restNormal; }
 
     // The nearest hit of group g over [0, sMax) of the world look-back, the ray at `origin`,
     // `fc` in the BVH frame; replaces *hit and *best when nearer.
@@ -112,6 +112,7 @@ protected:
                         double* best, ConeHit* hit) const;
 
     const Scene& scene_;
+    const bool bvhHoldsRestShapes_;
     std::vector<GroupBvh> bvhs_;
 };
 

@@ -8,7 +8,7 @@
 namespace terrell {
 
 LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& view)
-    : VisibilityStrategy(scene) {
+    : VisibilityStrategy(scene, true) {
     bvhs_ = buildGroupBvhs(scene, nullptr);  // the rest shapes as the scene keeps them
     // World bounds at t = 0 of each group: its rest coordinates ξ are those of the boost about
     // the world origin event, so the world shape at t = 0 is ξ⊥ + ξ∥/γ (velocity_group.h).
@@ -45,13 +45,18 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
 
 void LightConeVisibility::inRestFrame(const WorldRay& ray, int g, Vec3* origin,
                                       FrameChange* fc) const {
+    if (g == ray.originGroup) {  // the origin's frame, where the ray already is
+        *fc = ray.directionBvh;
+        *origin = ray.originBvh;
+        return;
+    }
     const Boost& boost = scene_.groups()[g].boost();
     *fc = boost.lookToRest(ray.direction);  // the identity for a group at rest, at no cost
-    *origin = g == ray.originGroup ? ray.originBvh : boost.toRest(ray.origin).x;
+    *origin = boost.toRest(ray.origin).x;
 }
 
-Vec3 LightConeVisibility::bvhLook(int group, const Vec3& worldLook) const {
-    return scene_.groups()[group].boost().lookToRest(worldLook).direction;
+FrameChange LightConeVisibility::bvhLook(int group, const Vec3& worldLook) const {
+    return scene_.groups()[group].boost().lookToRest(worldLook);
 }
 
 bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sMax, double,

@@ -24,11 +24,9 @@ public:
                    SnapshotCoverage* coverage) const override;
     bool occluded(const WorldRay& ray, double sMax, double pathLength) const override;
     bool samplesMovingEmitters() const override { return true; }
-    Vec3 bvhLook(int group, const Vec3& worldLook) const override;
+    FrameChange bvhLook(int group, const Vec3& worldLook) const override;
 
 private:
-    Vec3 bvhPoint(const RestMesh&, const Vec3& rest) const override { return rest; }
-    Vec3 bvhNormal(int, const Vec3& restNormal) const override { return restNormal; }
     // The ray in group g's rest frame.
     void inRestFrame(const WorldRay& ray, int g, Vec3* origin, FrameChange* fc) const;
 

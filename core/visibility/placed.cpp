@@ -25,7 +25,7 @@ Vec3 WorldShape::origin(const WorldRay& ray, int g, double placement) const {
 }
 
 PlacedVisibility::PlacedVisibility(const Scene& scene, bool contracted)
-    : VisibilityStrategy(scene), contracted_(contracted), shape_(scene, contracted) {
+    : VisibilityStrategy(scene, false), contracted_(contracted), shape_(scene, contracted) {
     bvhs_ = buildGroupBvhs(scene, [this](const RestMesh& m, const Vec3& p) { return shape_.point(m, p); });
 }
 

@@ -26,7 +26,7 @@ double lookBackReach(const Vec3& centre, double r, const Boost& boost, const Vie
 
 SnapshotVisibility::SnapshotVisibility(const Scene& scene, const ModelSettings& model,
                                        const ViewRange& view)
-    : VisibilityStrategy(scene), shape_(scene, true),
+    : VisibilityStrategy(scene, false), shape_(scene, true),
       reference_(std::make_unique<LightConeVisibility>(scene, view)) {
     bvhs_ = buildGroupBvhs(scene, [this](const RestMesh& m, const Vec3& p) { return shape_.point(m, p); });
     // Snapshots reach the farthest body a camera ray can meet, plus two crossings of the scene
