@@ -84,7 +84,10 @@ inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], 
     // near its middle loses digits the hit point needs (10⁻⁵ of the distance on a plane 300×
     // the distance across). A ray nearly in the plane is accepted by edges a rounding step
     // apart while it crosses the plane anywhere: there the distance is kept within the
-    // triangle's own depths along the ray, where the barycentrics put the point.
+    // triangle's own depths along the ray, where the barycentrics put the point. Elsewhere
+    // (|cos θ| ≥ 2⁻⁸ between the ray and the normal) the plane's distance is good to 2⁸ double
+    // ulps and a hit the edges accept lies within rounding of the triangle, so the clamp could
+    // only move it by that much: it is skipped (it was a third of this function's instructions).
     const double o[3] = {r.o[0], r.o[1], r.o[2]};
     const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
     const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
@@ -96,11 +99,14 @@ inline bool hitFromEdges(const RayShear& r, const float a[3], const float b[3], 
     if (dn != 0) {
         t = ((a[0] - o[0]) * n[0] + (a[1] - o[1]) * n[1] + (a[2] - o[2]) * n[2]) / dn;
         const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        auto depth = [&](const float* v) {
-            return ((v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1] + (v[2] - o[2]) * d[2]) / dd;
-        };
-        const double da = depth(a), db = depth(b), dc = depth(c);
-        t = std::clamp(t, std::min({da, db, dc}), std::max({da, db, dc}));
+        const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if (dn * dn < 0x1p-16 * nn * dd) {
+            auto depth = [&](const float* v) {
+                return ((v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1] + (v[2] - o[2]) * d[2]) / dd;
+            };
+            const double da = depth(a), db = depth(b), dc = depth(c);
+            t = std::clamp(t, std::min({da, db, dc}), std::max({da, db, dc}));
+        }
     } else {  // the ray in the triangle's plane: the sheared depth is all there is
         const float oz = r.o[r.kz];
         const float T = U * (r.sz * (a[r.kz] - oz)) + V * (r.sz * (b[r.kz] - oz)) + W * (r.sz * (c[r.kz] - oz));
