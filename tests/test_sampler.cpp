@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <string>
 #include <vector>
@@ -331,3 +332,91 @@ TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
         EXPECT_NE(next[d], forward[3][d]) << "index, dimension " << d;
     }
 }
+
+namespace {
+
+uint64_t bitsOf(double v) {
+    uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+}  // namespace
+
+// The numbers themselves, as a hash of their bits: a change to how they are computed (the
+// bundled draws, the hoisted first step of the hashes) must leave every image as it was.
+// The hash is of the draws of the sampler as it was before either (git 61f1222).
+TEST(Sampler, TheSequenceIsTheSameAsBefore) {
+    uint64_t h = 1469598103934665603ULL;  // FNV-1a over the bytes of every value
+    auto mix = [&](double v) {
+        const uint64_t b = bitsOf(v);
+        for (int i = 0; i < 8; ++i) {
+            h ^= (b >> (8 * i)) & 0xFF;
+            h *= 1099511628211ULL;
+        }
+    };
+    for (uint64_t seed : {0ULL, 1ULL, 0x123456789abcdefULL}) {
+        SamplerKeys keys(seed);
+        for (int p = 0; p < 40; ++p) {
+            const int x = (p * 7919) % 65536, y = (p * 104729) % 65536;
+            for (int s : {0, 1, 2, 3, 255, 1000, 65535, 1 << 20, 2147483647}) {
+                Sampler sampler(keys, x, y, s);
+                const Vec2 px = sampler.getPixel2D();
+                mix(px.x);
+                mix(px.y);
+                mix(sampler.get1D());
+                for (int k : {0, 1, 2, 7, 63, 64, 65, 200}) {
+                    sampler.startBounce(k);
+                    mix(sampler.get1D(Sampler::Bounce::LightChoice));
+                    const Vec2 a = sampler.get2D(Sampler::Bounce::LightPosition);
+                    mix(a.x);
+                    mix(a.y);
+                    mix(sampler.get1D(Sampler::Bounce::Lobe));
+                    const Vec2 b = sampler.get2D(Sampler::Bounce::Direction);
+                    mix(b.x);
+                    mix(b.y);
+                    mix(sampler.get1D(Sampler::Bounce::Roulette));
+                }
+            }
+        }
+    }
+    EXPECT_EQ(h, 0x746d069b360d6b7eULL);
+}
+
+#if defined(__SSE2__)
+// The four-lane functions (core/sobol02.h, lanes) are the scalar ones lane by lane.
+TEST(Sobol02, LanesAreTheScalarFunctions) {
+    uint32_t r = 12345;
+    auto next = [&] { return r = r * 747796405u + 2891336453u, r ^ (r >> 13); };
+    auto get = [](lanes::U32x4 v, int i) {
+        alignas(16) uint32_t a[4];
+        _mm_store_si128(reinterpret_cast<lanes::U32x4*>(a), v);
+        return a[i];
+    };
+    for (int t = 0; t < 20000; ++t) {
+        alignas(16) uint32_t v[4], k[4];
+        for (int i = 0; i < 4; ++i) {
+            v[i] = t < 4 ? uint32_t(-t) : next();  // 0, ~0 and neighbours too
+            k[i] = t < 8 ? uint32_t(t * 0x80000000u) : next();
+        }
+        const lanes::U32x4 V = _mm_load_si128(reinterpret_cast<const lanes::U32x4*>(v));
+        const lanes::U32x4 K = _mm_load_si128(reinterpret_cast<const lanes::U32x4*>(k));
+        const lanes::U32x4 mul = lanes::laineKarrasMultiplier(K);
+        const lanes::U32x4 lk = lanes::laineKarras(V, K, mul), keyed = lanes::laineKarrasKeyed(V, K, mul);
+        const lanes::U32x4 rev = lanes::reverseBits32(V), sub = lanes::subsetSums(V),
+                           sup = lanes::supersetSums(V);
+        alignas(16) double lo[2], hi[2];
+        _mm_store_pd(lo, lanes::toUnitLow(V));
+        _mm_store_pd(hi, lanes::toUnitHigh(V));
+        for (int i = 0; i < 4; ++i) {
+            ASSERT_EQ(get(mul, i), (k[i] >> 16) | 1u);
+            ASSERT_EQ(get(lk, i), laineKarras(v[i], k[i])) << v[i] << " " << k[i];
+            ASSERT_EQ(get(keyed, i), laineKarrasKeyed(v[i], k[i]));
+            ASSERT_EQ(get(rev, i), reverseBits32(v[i]));
+            ASSERT_EQ(get(sub, i), subsetSums(v[i]));
+            ASSERT_EQ(get(sup, i), supersetSums(v[i]));
+            ASSERT_EQ(bitsOf(i < 2 ? lo[i] : hi[i - 2]), bitsOf(toUnit(v[i])));
+        }
+    }
+}
+#endif
