@@ -33,7 +33,8 @@
 //                   position, 3 BSDF lobe, 4–5 BSDF direction, 6 Russian roulette
 // A bounce always owns its 7 dimensions, whether or not it draws them (a delta BSDF skips
 // next-event estimation, a point light needs no position), so roulette at bounce k is
-// dimension 9 + 7k whatever happened before.
+// dimension 9 + 7k whatever happened before. Sampler::camera draws dimensions 0–2 together and
+// Sampler::bounce a bounce's 7, the same numbers for a third to a half of the instructions.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -52,15 +53,46 @@ public:
         uint32_t pixel, sample;  // the scrambles of M and S
         uint32_t first, second;  // the Owen scrambles of the two coordinates
     };
+    // The keys of the camera's dimensions (0–2) and of a bounce's (slots 0, 1, 3, 4, 6), laid
+    // out for the lanes of Sampler::camera and Sampler::bounce (core/sobol02.h, lanes).
+    // Four Laine–Karras keys, their multipliers (key >> 16) | 1, and both with lanes 1 and 3
+    // moved to 0 and 2:
+    struct alignas(16) LaneKeys {
+        uint32_t key[4], keyOdds[4], mul[4], mulOdds[4];
+    };
+    struct alignas(16) CameraKeys {
+        LaneKeys hashes;    // of S under dimensions 0's and 2's scrambles, then of M
+        uint32_t first[4];  // the first coordinates' Owen scrambles: 0, 2, and two unused
+        uint32_t second;    // dimension 0's second coordinate's
+    };
+    struct alignas(16) BounceKeys {
+        LaneKeys sample, pixel;  // slots 0, 1, 3, 4: the scrambles of S, of M
+        LaneKeys first;          // the same slots' first coordinates' Owen scrambles
+        uint32_t rouletteKey[4], rouletteMul[4];  // slot 6's of S in lane 0, of M in lane 2
+        uint32_t rouletteFirst;  // slot 6's first coordinate's
+        uint32_t second[2];      // slots 1 and 4: the second coordinates'
+    };
+    static constexpr int kTabulatedBounces = 64;
+
     explicit SamplerKeys(uint64_t seed);
     Dimension operator[](int dimension) const {
         return size_t(dimension) < table_.size() ? table_[size_t(dimension)] : hashed(dimension);
     }
+    const CameraKeys& camera() const { return camera_; }
+    // Bounce `depth`'s keys: tabulated, or hashed into `scratch` for the deepest paths.
+    const BounceKeys& bounce(int depth, BounceKeys& scratch) const {
+        if (unsigned(depth) < unsigned(kTabulatedBounces)) return bounces_[size_t(depth)];
+        scratch = bounceKeys(depth);
+        return scratch;
+    }
 
 private:
     Dimension hashed(int dimension) const;
+    BounceKeys bounceKeys(int depth) const;
     uint64_t seedHash_;
     std::vector<Dimension> table_;
+    std::vector<BounceKeys> bounces_;
+    CameraKeys camera_;
 };
 
 class Sampler {
@@ -101,14 +133,40 @@ public:
     }
     int dimension() const { return dimension_; }
 
+    // The same numbers drawn together, bit for bit those of the draws above: the camera's
+    // (getPixel2D, then get1D for the wavelength) and all of bounce `depth`'s slots (after
+    // startBounce(depth), get1D/get2D of each Bounce slot). Each dimension hashes the same
+    // pixel and sample index under its own keys; drawn together, their hashes share the
+    // key-independent steps and run four lanes at a time (core/sobol02.h, lanes). They leave
+    // dimension() and the current bounce as they are.
+    struct CameraSample {
+        Vec2 pixel;         // dimensions 0, 1
+        double wavelength;  // dimension 2
+    };
+    struct BounceSample {
+        double lightChoice;  // slot 0
+        Vec2 lightPosition;  // slots 1, 2
+        double lobe;         // slot 3
+        Vec2 direction;      // slots 4, 5
+        double roulette;     // slot 6
+    };
+    CameraSample camera() const;
+    BounceSample bounce(int depth) const;
+
 private:
     // Inline below: a path draws some 30 of them, and as calls they were a tenth of its time.
-    uint32_t firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S reversed
+    uint32_t firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const;  // W: S hashed
+    // The Owen scramble of a 2D dimension's second coordinate, keyed by the pixel too.
+    uint32_t pixelKey(uint32_t second) const {
+        return uint32_t(mixBits((uint64_t(second) << 32) | reversedMorton_));
+    }
     double sample1D(int dimension) const;
     Vec2 sample2D(int dimension) const;
 
     const SamplerKeys* keys_;
-    uint32_t reversedMorton_, reversedSample_;
+    // M and S bit-reversed, as their scrambles begin, and through the first, key-independent
+    // step of every dimension's Laine–Karras hash (laineKarrasPremix).
+    uint32_t reversedMorton_, premixedMorton_, premixedSample_;
     int dimension_ = 0, bounce_ = kFirstBounceDimension;
 };
 
@@ -117,23 +175,22 @@ private:
 // reversing the 5-bit digit position complements it, which turns subsets into supersets. The
 // second coordinate's, P S, are subsetSums(W).
 inline uint32_t Sampler::firstFraction(const SamplerKeys::Dimension& k, uint32_t W) const {
-    return laineKarras(reversedMorton_, k.pixel) ^ supersetSums(W);
+    return laineKarrasKeyed(premixedMorton_, k.pixel) ^ supersetSums(W);
 }
 
 inline double Sampler::sample1D(int dimension) const {
     const SamplerKeys::Dimension k = (*keys_)[dimension];
-    return owenScrambledUnit(firstFraction(k, laineKarras(reversedSample_, k.sample)), k.first);
+    return owenScrambledUnit(firstFraction(k, laineKarrasKeyed(premixedSample_, k.sample)), k.first);
 }
 
 inline Vec2 Sampler::sample2D(int dimension) const {
     const SamplerKeys::Dimension k = (*keys_)[dimension];
-    const uint32_t W = laineKarras(reversedSample_, k.sample);
+    const uint32_t W = laineKarrasKeyed(premixedSample_, k.sample);
     // P S is the same in every pixel: its scramble is keyed by the pixel too, so that pixels do
     // not share their second coordinates (within a pixel a scramble keeps the net a net). The
     // key is a hash of both: one linear in the pixel would tie the dimensions together.
-    const uint32_t pixelKey = uint32_t(mixBits((uint64_t(k.second) << 32) | reversedMorton_));
     Vec2 u;
-    owenScrambledUnits(firstFraction(k, W), k.first, subsetSums(W), pixelKey, &u.x, &u.y);
+    owenScrambledUnits(firstFraction(k, W), k.first, subsetSums(W), pixelKey(k.second), &u.x, &u.y);
     return u;
 }
 

@@ -341,7 +341,69 @@ uint64_t bitsOf(double v) {
     return b;
 }
 
+// Seeds, pixels (corners of the 65536² range included), sample indices (0 to INT_MAX) and
+// depths (within the table of SamplerKeys, at its end, and far beyond it).
+const std::vector<uint64_t> kSeeds = {0, 1, 42, 0x123456789abcdefULL, ~0ULL};
+const std::vector<int> kIndices = {0, 1, 2, 3, 7, 255, 256, 1000, 65535, 1 << 20, 2147483647};
+const std::vector<int> kDepths = {0, 1, 2, 3, 8, 31, 62, 63, 64, 65, 100, 1000, 100000};
+std::vector<std::pair<int, int>> pixels() {
+    std::vector<std::pair<int, int>> p = {{0, 0}, {65535, 65535}, {65535, 0}, {0, 65535}, {1, 2}};
+    for (int i = 0; i < 20; ++i) p.push_back({(i * 7919 + 13) % 65536, (i * 104729 + 5) % 65536});
+    return p;
+}
+
 }  // namespace
+
+// The draws together (Sampler::camera, Sampler::bounce) are the draws one by one, bit for bit,
+// whatever the seed, pixel, index or depth, and leave the sampler's position alone.
+TEST(Sampler, BundledDrawsAreTheSingleDrawsBitForBit) {
+    for (uint64_t seed : kSeeds) {
+        const SamplerKeys keys(seed);
+        for (auto [x, y] : pixels())
+            for (int s : kIndices) {
+                Sampler single(keys, x, y, s), bundled(keys, x, y, s);
+                const Vec2 pixel = single.getPixel2D();
+                const double lambda = single.get1D();
+                const Sampler::CameraSample c = bundled.camera();
+                ASSERT_EQ(bitsOf(c.pixel.x), bitsOf(pixel.x)) << seed << " " << x << " " << y << " " << s;
+                ASSERT_EQ(bitsOf(c.pixel.y), bitsOf(pixel.y)) << seed << " " << x << " " << y << " " << s;
+                ASSERT_EQ(bitsOf(c.wavelength), bitsOf(lambda)) << seed << " " << x << " " << y << " " << s;
+                for (int depth : kDepths) {
+                    single.startBounce(depth);
+                    const double light = single.get1D(Sampler::Bounce::LightChoice);
+                    const Vec2 position = single.get2D(Sampler::Bounce::LightPosition);
+                    const double lobe = single.get1D(Sampler::Bounce::Lobe);
+                    const Vec2 direction = single.get2D(Sampler::Bounce::Direction);
+                    const double roulette = single.get1D(Sampler::Bounce::Roulette);
+                    const Sampler::BounceSample b = bundled.bounce(depth);
+                    const std::string at = std::to_string(seed) + " (" + std::to_string(x) + ", " +
+                                           std::to_string(y) + ") sample " + std::to_string(s) +
+                                           " depth " + std::to_string(depth);
+                    ASSERT_EQ(bitsOf(b.lightChoice), bitsOf(light)) << at;
+                    ASSERT_EQ(bitsOf(b.lightPosition.x), bitsOf(position.x)) << at;
+                    ASSERT_EQ(bitsOf(b.lightPosition.y), bitsOf(position.y)) << at;
+                    ASSERT_EQ(bitsOf(b.lobe), bitsOf(lobe)) << at;
+                    ASSERT_EQ(bitsOf(b.direction.x), bitsOf(direction.x)) << at;
+                    ASSERT_EQ(bitsOf(b.direction.y), bitsOf(direction.y)) << at;
+                    ASSERT_EQ(bitsOf(b.roulette), bitsOf(roulette)) << at;
+                }
+                EXPECT_EQ(bundled.dimension(), 0);
+            }
+    }
+    // Every sample index of a few pixels at the first bounces (all the bits of small indices).
+    const SamplerKeys keys(7);
+    for (int s = 0; s < 4096; ++s)
+        for (int depth = 0; depth < 3; ++depth) {
+            Sampler single(keys, 3, 5, s), bundled(keys, 3, 5, s);
+            single.startBounce(depth);
+            const Sampler::BounceSample b = bundled.bounce(depth);
+            ASSERT_EQ(bitsOf(b.lightChoice), bitsOf(single.get1D(Sampler::Bounce::LightChoice))) << s;
+            ASSERT_EQ(bitsOf(b.roulette), bitsOf(single.get1D(Sampler::Bounce::Roulette))) << s;
+            const Vec2 d = single.get2D(Sampler::Bounce::Direction);
+            ASSERT_EQ(bitsOf(b.direction.x), bitsOf(d.x)) << s;
+            ASSERT_EQ(bitsOf(b.direction.y), bitsOf(d.y)) << s;
+        }
+}
 
 // The numbers themselves, as a hash of their bits: a change to how they are computed (the
 // bundled draws, the hoisted first step of the hashes) must leave every image as it was.
