@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <string>
 #include <vector>
@@ -331,3 +332,153 @@ TEST(Sampler, ASampleDependsOnlyOnSeedPixelIndexAndDimension) {
         EXPECT_NE(next[d], forward[3][d]) << "index, dimension " << d;
     }
 }
+
+namespace {
+
+uint64_t bitsOf(double v) {
+    uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+// Seeds, pixels (corners of the 65536² range included), sample indices (0 to INT_MAX) and
+// depths (within the table of SamplerKeys, at its end, and far beyond it).
+const std::vector<uint64_t> kSeeds = {0, 1, 42, 0x123456789abcdefULL, ~0ULL};
+const std::vector<int> kIndices = {0, 1, 2, 3, 7, 255, 256, 1000, 65535, 1 << 20, 2147483647};
+const std::vector<int> kDepths = {0, 1, 2, 3, 8, 31, 62, 63, 64, 65, 100, 1000, 100000};
+std::vector<std::pair<int, int>> pixels() {
+    std::vector<std::pair<int, int>> p = {{0, 0}, {65535, 65535}, {65535, 0}, {0, 65535}, {1, 2}};
+    for (int i = 0; i < 20; ++i) p.push_back({(i * 7919 + 13) % 65536, (i * 104729 + 5) % 65536});
+    return p;
+}
+
+}  // namespace
+
+// The draws together (Sampler::camera, Sampler::bounce) are the draws one by one, bit for bit,
+// whatever the seed, pixel, index or depth, and leave the sampler's position alone.
+TEST(Sampler, BundledDrawsAreTheSingleDrawsBitForBit) {
+    for (uint64_t seed : kSeeds) {
+        const SamplerKeys keys(seed);
+        for (auto [x, y] : pixels())
+            for (int s : kIndices) {
+                Sampler single(keys, x, y, s), bundled(keys, x, y, s);
+                const Vec2 pixel = single.getPixel2D();
+                const double lambda = single.get1D();
+                const Sampler::CameraSample c = bundled.camera();
+                ASSERT_EQ(bitsOf(c.pixel.x), bitsOf(pixel.x)) << seed << " " << x << " " << y << " " << s;
+                ASSERT_EQ(bitsOf(c.pixel.y), bitsOf(pixel.y)) << seed << " " << x << " " << y << " " << s;
+                ASSERT_EQ(bitsOf(c.wavelength), bitsOf(lambda)) << seed << " " << x << " " << y << " " << s;
+                for (int depth : kDepths) {
+                    single.startBounce(depth);
+                    const double light = single.get1D(Sampler::Bounce::LightChoice);
+                    const Vec2 position = single.get2D(Sampler::Bounce::LightPosition);
+                    const double lobe = single.get1D(Sampler::Bounce::Lobe);
+                    const Vec2 direction = single.get2D(Sampler::Bounce::Direction);
+                    const double roulette = single.get1D(Sampler::Bounce::Roulette);
+                    const Sampler::BounceSample b = bundled.bounce(depth);
+                    const std::string at = std::to_string(seed) + " (" + std::to_string(x) + ", " +
+                                           std::to_string(y) + ") sample " + std::to_string(s) +
+                                           " depth " + std::to_string(depth);
+                    ASSERT_EQ(bitsOf(b.lightChoice), bitsOf(light)) << at;
+                    ASSERT_EQ(bitsOf(b.lightPosition.x), bitsOf(position.x)) << at;
+                    ASSERT_EQ(bitsOf(b.lightPosition.y), bitsOf(position.y)) << at;
+                    ASSERT_EQ(bitsOf(b.lobe), bitsOf(lobe)) << at;
+                    ASSERT_EQ(bitsOf(b.direction.x), bitsOf(direction.x)) << at;
+                    ASSERT_EQ(bitsOf(b.direction.y), bitsOf(direction.y)) << at;
+                    ASSERT_EQ(bitsOf(b.roulette), bitsOf(roulette)) << at;
+                }
+                EXPECT_EQ(bundled.dimension(), 0);
+            }
+    }
+    // Every sample index of a few pixels at the first bounces (all the bits of small indices).
+    const SamplerKeys keys(7);
+    for (int s = 0; s < 4096; ++s)
+        for (int depth = 0; depth < 3; ++depth) {
+            Sampler single(keys, 3, 5, s), bundled(keys, 3, 5, s);
+            single.startBounce(depth);
+            const Sampler::BounceSample b = bundled.bounce(depth);
+            ASSERT_EQ(bitsOf(b.lightChoice), bitsOf(single.get1D(Sampler::Bounce::LightChoice))) << s;
+            ASSERT_EQ(bitsOf(b.roulette), bitsOf(single.get1D(Sampler::Bounce::Roulette))) << s;
+            const Vec2 d = single.get2D(Sampler::Bounce::Direction);
+            ASSERT_EQ(bitsOf(b.direction.x), bitsOf(d.x)) << s;
+            ASSERT_EQ(bitsOf(b.direction.y), bitsOf(d.y)) << s;
+        }
+}
+
+// The numbers themselves, as a hash of their bits: a change to how they are computed (the
+// bundled draws, the hoisted first step of the hashes) must leave every image as it was.
+// The hash is of the draws of the sampler as it was before either (git 61f1222).
+TEST(Sampler, TheSequenceIsTheSameAsBefore) {
+    uint64_t h = 1469598103934665603ULL;  // FNV-1a over the bytes of every value
+    auto mix = [&](double v) {
+        const uint64_t b = bitsOf(v);
+        for (int i = 0; i < 8; ++i) {
+            h ^= (b >> (8 * i)) & 0xFF;
+            h *= 1099511628211ULL;
+        }
+    };
+    for (uint64_t seed : {0ULL, 1ULL, 0x123456789abcdefULL}) {
+        SamplerKeys keys(seed);
+        for (int p = 0; p < 40; ++p) {
+            const int x = (p * 7919) % 65536, y = (p * 104729) % 65536;
+            for (int s : {0, 1, 2, 3, 255, 1000, 65535, 1 << 20, 2147483647}) {
+                Sampler sampler(keys, x, y, s);
+                const Vec2 px = sampler.getPixel2D();
+                mix(px.x);
+                mix(px.y);
+                mix(sampler.get1D());
+                for (int k : {0, 1, 2, 7, 63, 64, 65, 200}) {
+                    sampler.startBounce(k);
+                    mix(sampler.get1D(Sampler::Bounce::LightChoice));
+                    const Vec2 a = sampler.get2D(Sampler::Bounce::LightPosition);
+                    mix(a.x);
+                    mix(a.y);
+                    mix(sampler.get1D(Sampler::Bounce::Lobe));
+                    const Vec2 b = sampler.get2D(Sampler::Bounce::Direction);
+                    mix(b.x);
+                    mix(b.y);
+                    mix(sampler.get1D(Sampler::Bounce::Roulette));
+                }
+            }
+        }
+    }
+    EXPECT_EQ(h, 0x746d069b360d6b7eULL);
+}
+
+#if defined(__SSE2__)
+// The four-lane functions (core/sobol02.h, lanes) are the scalar ones lane by lane.
+TEST(Sobol02, LanesAreTheScalarFunctions) {
+    uint32_t r = 12345;
+    auto next = [&] { return r = r * 747796405u + 2891336453u, r ^ (r >> 13); };
+    auto get = [](lanes::U32x4 v, int i) {
+        alignas(16) uint32_t a[4];
+        _mm_store_si128(reinterpret_cast<lanes::U32x4*>(a), v);
+        return a[i];
+    };
+    for (int t = 0; t < 20000; ++t) {
+        alignas(16) uint32_t v[4], k[4];
+        for (int i = 0; i < 4; ++i) {
+            v[i] = t < 4 ? uint32_t(-t) : next();  // 0, ~0 and neighbours too
+            k[i] = t < 8 ? uint32_t(t * 0x80000000u) : next();
+        }
+        const lanes::U32x4 V = _mm_load_si128(reinterpret_cast<const lanes::U32x4*>(v));
+        const lanes::U32x4 K = _mm_load_si128(reinterpret_cast<const lanes::U32x4*>(k));
+        const lanes::U32x4 mul = lanes::laineKarrasMultiplier(K);
+        const lanes::U32x4 lk = lanes::laineKarras(V, K, mul), keyed = lanes::laineKarrasKeyed(V, K, mul);
+        const lanes::U32x4 rev = lanes::reverseBits32(V), sub = lanes::subsetSums(V),
+                           sup = lanes::supersetSums(V);
+        alignas(16) double lo[2], hi[2];
+        _mm_store_pd(lo, lanes::toUnitLow(V));
+        _mm_store_pd(hi, lanes::toUnitHigh(V));
+        for (int i = 0; i < 4; ++i) {
+            ASSERT_EQ(get(mul, i), (k[i] >> 16) | 1u);
+            ASSERT_EQ(get(lk, i), laineKarras(v[i], k[i])) << v[i] << " " << k[i];
+            ASSERT_EQ(get(keyed, i), laineKarrasKeyed(v[i], k[i]));
+            ASSERT_EQ(get(rev, i), reverseBits32(v[i]));
+            ASSERT_EQ(get(sub, i), subsetSums(v[i]));
+            ASSERT_EQ(get(sup, i), supersetSums(v[i]));
+            ASSERT_EQ(bitsOf(i < 2 ? lo[i] : hi[i - 2]), bitsOf(toUnit(v[i])));
+        }
+    }
+}
+#endif
