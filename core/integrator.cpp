@@ -46,7 +46,7 @@ WorldRay PathIntegrator::leaving(const RestFrameHit& h, const Vec3& worldLook) c
 }
 
 PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths& cameraLambda,
-                                 Sampler& sampler, SnapshotCoverage* coverage) const {
+                                 const Sampler& sampler, SnapshotCoverage* coverage) const {
     const int n = cameraLambda.size();
     PathSample out{SampledSpectrum(n, 0.0), {}};
     SampledSpectrum& L = out.radiance;
@@ -66,7 +66,6 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
     LightSampler::AtReceiver receivers[2];
 
     for (int depth = 0;; ++depth) {
-        sampler.startBounce(depth);
         ConeHit found;
         ++out.rays;
         if (!visibility_.intersect(ray, &found, std::numeric_limits<double>::infinity(),
@@ -92,6 +91,8 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         // Step 4: emission of the body, at its own wavelengths.
         if (mat.isEmissive()) L += beta * emittedAtHit(v, prev);
         if (depth >= settings_.maxDepth) break;
+        // The bounce's random numbers, drawn together (core/sampler.h).
+        const Sampler::BounceSample u = sampler.bounce(depth);
 
         // Step 2: shade. Dispersion may leave the hero wavelength alone on the path.
         Bsdf bsdf = mat.bsdf(p.geometry, p.lambda, cameraLambda);
@@ -103,16 +104,15 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
         LightSampler::AtReceiver& here = receivers[depth & 1];
         if (nee) {
             lights_.at({h.event, p.frame}, &here);
-            L += beta * sampleDirectLight(v, here, bsdf, sampler, out.rays) * p.reemission;
+            L += beta * sampleDirectLight(v, here, bsdf, u, out.rays) * p.reemission;
         }
 
         // Step 3: sample a direction and leave the body's frame. A delta lobe reflects the
         // arriving wavelengths, which differ from the body's own only under the paper's rule.
-        double uc = sampler.get1D(Sampler::Bounce::Lobe);
-        Vec2 u = sampler.get2D(Sampler::Bounce::Direction);
-        auto bs = bsdf.sample(p.woLocal, uc, u.x, u.y);
+        auto bs = bsdf.sample(p.woLocal, u.lobe, u.direction.x, u.direction.y);
         if (bs && bs->delta && p.reemission != 1.0)
-            bs = mat.bsdf(p.geometry, p.received, cameraLambda).sample(p.woLocal, uc, u.x, u.y);
+            bs = mat.bsdf(p.geometry, p.received, cameraLambda)
+                     .sample(p.woLocal, u.lobe, u.direction.x, u.direction.y);
         if (!bs || bs->pdf <= 0 || bs->f.isBlack()) break;
         Vec3 wi = p.local.toWorld(bs->wi);
         beta *= bs->f * (std::abs(dot(wi, p.geometry.ns)) / bs->pdf);
@@ -132,7 +132,7 @@ PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths&
 
         if (depth + 1 >= settings_.rouletteDepth) {
             double q = std::max(0.05, 1 - beta.maxValue());
-            if (sampler.get1D(Sampler::Bounce::Roulette) < q) break;
+            if (u.roulette < q) break;
             beta *= 1 / (1 - q);
         }
     }
@@ -163,12 +163,12 @@ SampledSpectrum PathIntegrator::emittedAtHit(const PathVertex& v, const Previous
 
 SampledSpectrum PathIntegrator::sampleDirectLight(const PathVertex& v,
                                                   const LightSampler::AtReceiver& here,
-                                                  const Bsdf& bsdf, Sampler& sampler,
+                                                  const Bsdf& bsdf,
+                                                  const Sampler::BounceSample& u,
                                                   int& rays) const {
-    double u = sampler.get1D(Sampler::Bounce::LightChoice);
     const int n = v.shading.lambda.size();
     if (lights_.empty()) return SampledSpectrum(n, 0.0);
-    const LightSampler::Choice choice = lights_.sample(u, here);
+    const LightSampler::Choice choice = lights_.sample(u.lightChoice, here);
     const double pick = choice.probability;
     if (pick == 0) return SampledSpectrum(n, 0.0);
     const LightRef& ref = scene_.lights()[choice.light];
@@ -182,9 +182,10 @@ SampledSpectrum PathIntegrator::sampleDirectLight(const PathVertex& v,
     case LightType::Punctual:
         return directFromPunctual(v, scene_.punctualLights()[ref.index], bsdf, rays) * (1.0 / pick);
     case LightType::Triangle:
-        return directFromTriangle(v, scene_.triangleLights()[ref.index], pick, bsdf, sampler, rays);
+        return directFromTriangle(v, scene_.triangleLights()[ref.index], pick, bsdf,
+                                  u.lightPosition, rays);
     case LightType::Environment:
-        return directFromEnvironment(v, pick, bsdf, sampler, rays);
+        return directFromEnvironment(v, pick, bsdf, u.lightPosition, rays);
     }
     return SampledSpectrum(n, 0.0);
 }
@@ -210,11 +211,10 @@ SampledSpectrum PathIntegrator::directFromPunctual(const PathVertex& v, const Pu
 
 SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const TriangleLight& tl,
                                                    double pick, const Bsdf& bsdf,
-                                                   Sampler& sampler, int& rays) const {
+                                                   const Vec2& u, int& rays) const {
     const RestFrameHit& h = v.hit;
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
-    Vec2 u = sampler.get2D(Sampler::Bounce::LightPosition);
     const RestMesh& m = scene_.meshes()[tl.mesh];
     const Material& mat = scene_.materialOf(m);
     // Emitters are sampled in their rest frame, where they are static: a moving one only on
@@ -264,11 +264,10 @@ SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const Tr
 }
 
 SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, double pick,
-                                                      const Bsdf& bsdf, Sampler& sampler,
+                                                      const Bsdf& bsdf, const Vec2& u,
                                                       int& rays) const {
     const ShadingPoint& p = v.shading;
     SampledSpectrum zero(p.lambda.size(), 0.0);
-    Vec2 u = sampler.get2D(Sampler::Bounce::LightPosition);
     const Environment& sky = scene_.environment();
     // A map is sampled by its luminance in the world, where it rests, and its pdf converted to
     // the shading frame with dΩ ν² (physics.md 4.3). A uniform sky is sampled cosine-weighted

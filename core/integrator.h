@@ -74,7 +74,7 @@ public:
 
     // cameraLambda may have its secondary wavelengths terminated (dispersion). coverage, when
     // given, receives the snapshot statistics of the camera ray.
-    PathSample trace(const CameraRay& ray, SampledWavelengths& cameraLambda, Sampler& sampler,
+    PathSample trace(const CameraRay& ray, SampledWavelengths& cameraLambda, const Sampler& sampler,
                      SnapshotCoverage* coverage = nullptr) const;
 
 private:
@@ -101,14 +101,15 @@ private:
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
     // adds the rays it traced to `rays`. here: the light choice at v (LightSampler::at).
     SampledSpectrum sampleDirectLight(const PathVertex& v, const LightSampler::AtReceiver& here,
-                                      const Bsdf& bsdf, Sampler& sampler, int& rays) const;
+                                      const Bsdf& bsdf, const Sampler::BounceSample& u,
+                                      int& rays) const;
     SampledSpectrum directFromPunctual(const PathVertex& v, const PunctualLight& light,
                                        const Bsdf& bsdf, int& rays) const;
     SampledSpectrum directFromTriangle(const PathVertex& v, const TriangleLight& light,
-                                       double pickPdf, const Bsdf& bsdf, Sampler& sampler,
+                                       double pickPdf, const Bsdf& bsdf, const Vec2& u,
                                        int& rays) const;
     SampledSpectrum directFromEnvironment(const PathVertex& v, double pickPdf, const Bsdf& bsdf,
-                                          Sampler& sampler, int& rays) const;
+                                          const Vec2& u, int& rays) const;
 
     const Scene& scene_;
     const VisibilityStrategy& visibility_;

@@ -102,13 +102,13 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                         tileSamples += std::max(0, passStart + passSpp - from);
                         for (int s = from; s < passStart + passSpp; ++s) {
                             Sampler sampler(keys, ox + x, oy + y, s);
-                            Vec2 u = sampler.getPixel2D();
-                            double px = ox + x + u.x, py = oy + y + u.y;
+                            const Sampler::CameraSample u = sampler.camera();
+                            double px = ox + x + u.pixel.x, py = oy + y + u.pixel.y;
                             // The hero wavelength is the sampler's wavelength dimension, so it
                             // is stratified over every prefix of the pixel's samples and across
                             // pixels; the companions sit at fixed offsets from it.
-                            SampledWavelengths lambda = SampledWavelengths::sampleVisible(
-                                sampler.get1D(), settings.wavelengths);
+                            SampledWavelengths lambda =
+                                SampledWavelengths::sampleVisible(u.wavelength, settings.wavelengths);
                             // Snapshot statistics from each pixel's first sample of the
                             // range: the share of pixels with holes or smear (physics.md 5).
                             SnapshotCoverage cover;
