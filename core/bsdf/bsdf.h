@@ -20,7 +20,13 @@ public:
     double pdf(const Vec3& wo, const Vec3& wi) const {
         return std::visit([&](const auto& l) { return l.pdf(wo, wi); }, lobe_);
     }
-    // uc picks a lobe, (u1, u2) the direction.
+    // f(wo, wi) and pdf(wo, wi) together, the same values, for less than either alone costs
+    // twice (for the glTF model: the half vector, D, Λ and the Fresnel weight once).
+    BsdfValue evaluate(const Vec3& wo, const Vec3& wi) const {
+        return std::visit([&](const auto& l) { return l.evaluate(wo, wi); }, lobe_);
+    }
+    // uc picks a lobe, (u1, u2) the direction. A non-delta sample's f and pdf are evaluate()'s
+    // at its direction.
     std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const {
         return std::visit([&](const auto& l) { return l.sample(wo, uc, u1, u2); }, lobe_);
     }

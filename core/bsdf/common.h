@@ -18,6 +18,13 @@ struct BsdfSample {
     bool transmission = false;
 };
 
+// f(wo, wi) and the pdf with which sample() picks wi, evaluated together (Bsdf::evaluate): the
+// integrator needs both for every light sample (MIS), and they share most of their work.
+struct BsdfValue {
+    SampledSpectrum f;
+    double pdf = 0;
+};
+
 inline double cosTheta(const Vec3& w) { return w.z; }
 inline double absCosTheta(const Vec3& w) { return std::abs(w.z); }
 inline bool sameHemisphere(const Vec3& a, const Vec3& b) { return a.z * b.z > 0; }
@@ -38,6 +45,13 @@ inline Vec3 sampleCosineHemisphere(double u1, double u2) {
     }
     double x = r * std::cos(phi), y = r * std::sin(phi);
     return {x, y, std::sqrt(std::max(0.0, 1 - x * x - y * y))};
+}
+
+// Schlick's (1994) Fresnel weight (1 − cos θ)⁵, cos θ clamped to [0, 1], by multiplications
+// (std::pow through libm was a tenth of a glTF BSDF's evaluation, twice over).
+inline double schlickWeight(double cosTheta) {
+    const double x = std::clamp(1 - cosTheta, 0.0, 1.0), x2 = x * x;
+    return x2 * x2 * x;
 }
 
 // Unpolarised Fresnel reflectance of a smooth dielectric; eta = n_transmitted / n_incident,

@@ -12,6 +12,7 @@ struct DielectricBsdf {
 
     SampledSpectrum f(const Vec3&, const Vec3&) const { return SampledSpectrum(n, 0.0); }
     double pdf(const Vec3&, const Vec3&) const { return 0.0; }
+    BsdfValue evaluate(const Vec3&, const Vec3&) const { return {SampledSpectrum(n, 0.0), 0.0}; }
     std::optional<BsdfSample> sample(const Vec3& wo, double uc, double, double) const {
         double R = fresnelDielectric(cosTheta(wo), eta);
         double T = 1 - R;

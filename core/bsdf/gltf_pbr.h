@@ -33,54 +33,27 @@ struct GltfPbrBsdf {
     // Probability of sampling the specular lobe (a heuristic; correctness does not depend on it).
     double specularProbability() const { return 0.5 + 0.5 * metallic; }
 
-    SampledSpectrum schlick(double cosH) const {
-        double m = std::pow(std::clamp(1 - cosH, 0.0, 1.0), 5.0);
-        SampledSpectrum F(baseColor.size());
-        const double f90d = dielectricF90(), f90 = f90d + (1 - f90d) * metallic;
-        for (int i = 0; i < F.size(); ++i) {
-            double f0d = dielectricF0(i);
-            double f0 = f0d + (baseColor[i] - f0d) * metallic;
-            F[i] = f0 + (f90 - f0) * m;
-        }
-        return F;
-    }
-
     // Opaque part: two-sided (mirrored into the upper hemisphere of wo).
     SampledSpectrum f(Vec3 wo, Vec3 wi) const {
-        SampledSpectrum zero(baseColor.size(), 0.0);
-        if (wo.z < 0) {
-            wo.z = -wo.z;
-            wi.z = -wi.z;
-        }
-        if (wi.z <= 0 || wo.z <= 0) return zero;
-        Vec3 wm = normalize(wo + wi);
-        double cosH = dot(wo, wm);
-        SampledSpectrum F = schlick(cosH);
-        GgxDistribution d = ggx();
-        double spec = d.D(wm) * d.G(wo, wi) / (4 * wo.z * wi.z);
-        double md = std::pow(std::clamp(1 - cosH, 0.0, 1.0), 5.0);
-        const double f90d = dielectricF90();
-        SampledSpectrum out(baseColor.size());
-        for (int i = 0; i < out.size(); ++i) {
-            double fd = dielectricF0(i);
-            double Fdiel = fd + (f90d - fd) * md;
-            double diffuse = (1 - metallic) * (1 - Fdiel) * baseColor[i] * kInvPi;
-            out[i] = (1 - transmission) * (diffuse + F[i] * spec);
-        }
-        return out;
+        mirrorAbove(wo, wi);
+        if (wi.z <= 0 || wo.z <= 0) return SampledSpectrum(baseColor.size(), 0.0);
+        const Half h(wo, wi);
+        const GgxDistribution d = ggx();
+        return opaqueF(wo, wi, h, d.D(h.wm), d.lambda(wo), d.lambda(wi));
     }
     double pdf(Vec3 wo, Vec3 wi) const {
-        if (wo.z < 0) {
-            wo.z = -wo.z;
-            wi.z = -wi.z;
-        }
+        mirrorAbove(wo, wi);
         if (wi.z <= 0 || wo.z <= 0) return 0;
-        Vec3 wm = normalize(wo + wi);
-        double ps = specularProbability();
-        double pSpec = ggx().pdfVisible(wo, wm) / (4 * dot(wo, wm));
-        double pDiff = wi.z * kInvPi;
-        return (1 - transmission) * (ps * pSpec + (1 - ps) * pDiff);
+        const Half h(wo, wi);
+        const GgxDistribution d = ggx();
+        return opaquePdf(wo, wi, h, d.D(h.wm), d.lambda(wo));
     }
+    // Both, sharing the half vector, D, Λ(wo) and the Fresnel weight: bit for bit f() and pdf().
+    BsdfValue evaluate(Vec3 wo, Vec3 wi) const {
+        mirrorAbove(wo, wi);
+        return evaluateAbove(wo, wi);
+    }
+
     std::optional<BsdfSample> sample(Vec3 wo, double uc, double u1, double u2) const {
         if (uc < transmission) {
             DielectricBsdf glass{ior, baseColor.size()};
@@ -103,13 +76,65 @@ struct GltfPbrBsdf {
             wi = sampleCosineHemisphere(u1, u2);
         }
         if (wi.z <= 0) return std::nullopt;
-        if (flip) {
+        BsdfValue v = evaluateAbove(wo, wi);  // evaluate() of the unflipped directions
+        if (v.pdf <= 0) return std::nullopt;
+        if (flip) wi.z = -wi.z;
+        return BsdfSample{std::move(v.f), wi, v.pdf, false, false};
+    }
+
+private:
+    // wo into the upper hemisphere, wi with it.
+    static void mirrorAbove(Vec3& wo, Vec3& wi) {
+        if (wo.z < 0) {
             wo.z = -wo.z;
             wi.z = -wi.z;
         }
-        double p = pdf(wo, wi);
-        if (p <= 0) return std::nullopt;
-        return BsdfSample{f(wo, wi), wi, p, false, false};
+    }
+    struct Half {
+        Half(const Vec3& wo, const Vec3& wi) : wm(normalize(wo + wi)), cosH(dot(wo, wm)) {}
+        Vec3 wm;      // the half vector
+        double cosH;  // wo · wm
+    };
+    // With wo.z, wi.z > 0; D = D(wm), lambdaO = Λ(wo), lambdaI = Λ(wi).
+    SampledSpectrum opaqueF(const Vec3& wo, const Vec3& wi, const Half& h, double D,
+                            double lambdaO, double lambdaI) const {
+        const double spec = D * (1 / (1 + lambdaO + lambdaI)) / (4 * wo.z * wi.z);
+        const double m = schlickWeight(h.cosH);
+        // Schlick's Fresnel of the dielectric (F0 per wavelength, F90) and of the metal (F0 the
+        // base colour, F90 1), blended by metallic; the diffuse base under the dielectric.
+        const double f90d = dielectricF90(), f90 = f90d + (1 - f90d) * metallic;
+        auto value = [&](double f0d, double base) {
+            const double f0 = f0d + (base - f0d) * metallic;
+            const double F = f0 + (f90 - f0) * m;
+            const double Fdiel = f0d + (f90d - f0d) * m;
+            const double diffuse = (1 - metallic) * (1 - Fdiel) * base * kInvPi;
+            return (1 - transmission) * (diffuse + F * spec);
+        };
+        if (hasSpecular)
+            return SampledSpectrum::generate(baseColor.size(), [&](int i) {
+                return value(specularF0[i], baseColor[i]);
+            });
+        const double f0d = iorF0();
+        return SampledSpectrum::generate(baseColor.size(),
+                                         [&](int i) { return value(f0d, baseColor[i]); });
+    }
+    // The specular lobe's visible-normal pdf G1(wo) max(0, wo·wm) D(wm) / wo.z over the
+    // reflection's Jacobian 4 wo·wm, mixed with the cosine lobe.
+    double opaquePdf(const Vec3& wo, const Vec3& wi, const Half& h, double D, double lambdaO) const {
+        const double ps = specularProbability();
+        const double pSpec = (1 / (1 + lambdaO)) * std::max(0.0, h.cosH) * D / absCosTheta(wo) /
+                             (4 * h.cosH);
+        const double pDiff = wi.z * kInvPi;
+        return (1 - transmission) * (ps * pSpec + (1 - ps) * pDiff);
+    }
+    // Inlined into evaluate() and sample() alike: out of line, the values were computed one
+    // wavelength at a time instead of a block at a time (half as fast again).
+    __attribute__((always_inline)) BsdfValue evaluateAbove(const Vec3& wo, const Vec3& wi) const {
+        if (wi.z <= 0 || wo.z <= 0) return {SampledSpectrum(baseColor.size(), 0.0), 0.0};
+        const Half h(wo, wi);
+        const GgxDistribution d = ggx();
+        const double D = d.D(h.wm), lambdaO = d.lambda(wo);
+        return {opaqueF(wo, wi, h, D, lambdaO, d.lambda(wi)), opaquePdf(wo, wi, h, D, lambdaO)};
     }
 };
 

@@ -11,6 +11,9 @@ struct MirrorBsdf {
         return SampledSpectrum(reflectance.size(), 0.0);
     }
     double pdf(const Vec3&, const Vec3&) const { return 0.0; }
+    BsdfValue evaluate(const Vec3&, const Vec3&) const {
+        return {SampledSpectrum(reflectance.size(), 0.0), 0.0};
+    }
     std::optional<BsdfSample> sample(const Vec3& wo, double, double, double) const {
         Vec3 wi = reflectZ(wo);
         double c = absCosTheta(wi);
