@@ -236,8 +236,8 @@ SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const Tr
     FrameChange toWorld = emitterFrame.lookToWorld(lookLight);
     FrameChange incident = p.incident(toWorld.direction);
     Vec3 wi = incident.direction;
-    Vec3 wiLocal = p.toLocal(wi);
-    SampledSpectrum f = bsdf.f(p.woLocal, wiLocal) * std::abs(dot(wi, p.geometry.ns));
+    const BsdfValue b = bsdf.evaluate(p.woLocal, p.toLocal(wi));
+    SampledSpectrum f = b.f * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     // Visible when nothing lies between: an occlusion query from where the shadow ray starts
     // in the emitter's frame (the origin pushed off the receiver's surface in the shading
@@ -259,8 +259,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const Tr
     DopplerRule::Received r = doppler_.fromEmitter(p, m.group, toWorld, incident);
     SampledSpectrum Le = mat.emitted(y.uv, r.lambda) * r.factor;
     double lightPdf = pick * dist2 / (tl.area * cosY) * then(toWorld, incident).pdfFactor();
-    double bsdfPdf = bsdf.pdf(p.woLocal, wiLocal);
-    return f * Le * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
+    return f * Le * (settings_.lightSampling.ofLightSample(lightPdf, b.pdf) / lightPdf);
 }
 
 SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, double pick,
@@ -290,8 +289,8 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, doubl
         leave = p.outgoing(wi);
     }
     if (lightPdf <= 0) return zero;
-    Vec3 wiLocal = p.toLocal(wi);
-    SampledSpectrum f = bsdf.f(p.woLocal, wiLocal) * std::abs(dot(wi, p.geometry.ns));
+    const BsdfValue b = bsdf.evaluate(p.woLocal, p.toLocal(wi));
+    SampledSpectrum f = b.f * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     ++rays;
     if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
@@ -300,8 +299,7 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, doubl
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
     SampledSpectrum Lenv =
         sky.radiance(leave.direction, inDestination(p.lambda, leave)) * leave.radianceFactor();
-    double bsdfPdf = bsdf.pdf(p.woLocal, wiLocal);
-    return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, bsdfPdf) / lightPdf);
+    return f * Lenv * (settings_.lightSampling.ofLightSample(lightPdf, b.pdf) / lightPdf);
 }
 
 }  // namespace terrell
