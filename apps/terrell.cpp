@@ -7,7 +7,7 @@
 
 #include "apps/cli/commands.h"
 #include "apps/cli/study/study.h"
-#include "core/error.h"
+#include "util/error.h"
 
 namespace {
 const char* const kUsage =

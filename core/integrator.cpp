@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/error.h"
+#include "util/error.h"
 #include "core/scene.h"
 
 namespace terrell {

@@ -3,9 +3,9 @@
 #include <cstdio>
 
 #include "core/doppler_rule.h"
-#include "core/error.h"
 #include "core/scene.h"
 #include "core/visibility.h"
+#include "util/error.h"
 
 namespace terrell {
 

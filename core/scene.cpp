@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/error.h"
 #include "core/rest_frame_hit.h"
 #include "core/texture.h"
+#include "util/error.h"
 
 namespace terrell {
 

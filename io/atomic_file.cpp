@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include "core/error.h"
+#include "util/error.h"
 
 namespace terrell {
 

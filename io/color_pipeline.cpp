@@ -14,9 +14,9 @@
 #include <sstream>
 #include <utility>
 
-#include "core/data_path.h"
-#include "core/error.h"
 #include "io/one_line.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 

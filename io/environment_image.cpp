@@ -6,11 +6,11 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "core/error.h"
 #include "core/texture.h"
 #include "io/exr_reader.h"
 #include "io/messages.h"
 #include "io/one_line.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

@@ -19,8 +19,8 @@
 #include <cstring>
 #include <set>
 
-#include "core/error.h"
 #include "io/one_line.h"
+#include "util/error.h"
 
 namespace terrell {
 

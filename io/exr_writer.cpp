@@ -31,9 +31,9 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/one_line.h"
+#include "util/error.h"
 
 namespace terrell {
 

@@ -8,8 +8,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/error.h"
 #include "io/environment_image.h"
+#include "util/error.h"
 
 namespace terrell {
 

@@ -2,8 +2,8 @@
 
 #include <type_traits>
 
-#include "core/error.h"
 #include "io/spectral_channels.h"
+#include "util/error.h"
 
 namespace terrell {
 

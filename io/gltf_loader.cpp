@@ -20,7 +20,6 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
 #include "io/content_hash.h"
 #include "io/extras.h"
 #include "io/gltf/context.h"
@@ -32,6 +31,7 @@
 #include "io/messages.h"
 #include "io/one_line.h"
 #include "io/scene_folder.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

@@ -35,9 +35,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
 #include "io/color_pipeline.h"
 #include "io/exr_image.h"
+#include "util/error.h"
 
 namespace terrell {
 

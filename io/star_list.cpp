@@ -7,8 +7,8 @@
 #include <limits>
 #include <sstream>
 
-#include "core/error.h"
 #include "io/messages.h"
+#include "util/error.h"
 
 namespace terrell {
 

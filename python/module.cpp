@@ -6,10 +6,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "core/error.h"
 #include "io/exr_reader.h"
 #include "python/options.h"
 #include "python/render.h"
+#include "util/error.h"
 
 namespace py = pybind11;
 using namespace terrell;

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/data_path.h"
-#include "core/error.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace cie {

@@ -16,8 +16,8 @@
 #include <new>
 #include <vector>
 
-#include "core/data_path.h"
-#include "core/error.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

@@ -15,10 +15,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "core/data_path.h"
-#include "core/error.h"
 #include "spectral/cie.h"
 #include "spectral/rgb2spec.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/data_path.h"
+#include "util/data_path.h"
 
 namespace terrell::test {
 

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "core/data_path.h"
-#include "core/error.h"
 #include "io/color_pipeline.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 namespace fs = std::filesystem;
 using terrell::ColorPipeline;

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <string>
 
-#include "core/data_path.h"
 #include "io/color_pipeline.h"
 #include "spectral/cie.h"
 #include "spectral/spectrum.h"
+#include "util/data_path.h"
 
 using terrell::ColorPipeline;
 using terrell::Spectrum;

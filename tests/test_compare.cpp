@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "cli_runner.h"
-#include "core/data_path.h"
 #include "io/exr_reader.h"
 #include "io/exr_writer.h"
 #include "io/image_compare.h"
 #include "io/spectral_channels.h"
+#include "util/data_path.h"
 
 namespace terrell {
 namespace {

@@ -20,12 +20,12 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
 #include "io/exr_writer.h"
 #include "io/gltf_loader.h"
 #include "spectral/rgb_sampled.h"
 #include "tests/cli_runner.h"
 #include "tests/fixtures.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

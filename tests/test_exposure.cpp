@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "core/error.h"
 #include "io/color_pipeline.h"
 #include "io/exposure.h"
+#include "util/error.h"
 
 using namespace terrell;
 

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
 #include "io/exr_reader.h"
 #include "io/exr_writer.h"
+#include "util/error.h"
 
 namespace fs = std::filesystem;
 using terrell::ExrChannel;

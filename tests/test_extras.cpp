@@ -14,9 +14,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
 #include "io/content_hash.h"
 #include "io/extras.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
 #include "io/gltf_loader.h"
+#include "util/error.h"
 
 namespace terrell {
 namespace {

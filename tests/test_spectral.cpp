@@ -14,13 +14,13 @@
 #include <thread>
 #include <vector>
 
-#include "core/data_path.h"
-#include "core/error.h"
 #include "spectral/cie.h"
 #include "spectral/rgb2spec.h"
 #include "spectral/spectrum.h"
 #include "spectral/wavelengths.h"
 #include "tests/cie_oracle.h"
+#include "util/data_path.h"
+#include "util/error.h"
 
 using namespace terrell;
 using namespace terrell::test;

@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
 #include "core/starfield.h"
 #include "io/gltf_loader.h"
 #include "io/star_list.h"
 #include "tests/cie_oracle.h"
 #include "tests/cli_runner.h"
 #include "tests/fixtures.h"
+#include "util/error.h"
 
 namespace fs = std::filesystem;
 using namespace terrell;

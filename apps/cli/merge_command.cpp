@@ -7,10 +7,10 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/job/merge.h"
-#include "core/error.h"
 #include "io/color_pipeline.h"
 #include "io/exposure.h"
 #include "io/exr_writer.h"
+#include "util/error.h"
 
 namespace terrell::cli {
 

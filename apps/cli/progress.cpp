@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
+#include "util/error.h"
 
 namespace terrell::cli {
 

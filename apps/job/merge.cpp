@@ -6,9 +6,9 @@
 #include <optional>
 #include <tuple>
 
-#include "core/error.h"
 #include "io/exr_reader.h"
 #include "io/film_state.h"
+#include "util/error.h"
 
 namespace terrell {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <utility>
 
-#include "core/error.h"
 #include "core/vecmath.h"
+#include "util/error.h"
 
 namespace terrell {
 

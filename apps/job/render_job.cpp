@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "apps/job/scene_setup.h"
-#include "core/error.h"
 #include "core/visibility.h"
 #include "io/exposure.h"
 #include "io/exr_reader.h"
 #include "io/film_state.h"
 #include "spectral/photometry.h"
+#include "util/error.h"
 
 namespace terrell {
 

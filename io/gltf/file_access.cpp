@@ -7,8 +7,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/error.h"
 #include "io/scene_folder.h"
+#include "util/error.h"
 
 namespace terrell::gltf {
 namespace {

@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/error.h"
 #include "io/gltf_loader.h"
+#include "util/error.h"
 
 namespace {
 

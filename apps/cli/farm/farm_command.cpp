@@ -13,12 +13,12 @@
 #include "apps/cli/farm/slurm.h"
 #include "apps/cli/options.h"
 #include "apps/job/scene_setup.h"
-#include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/exr_reader.h"
 #include "io/exr_writer.h"
 #include "io/film_state.h"
 #include "io/gltf_loader.h"
+#include "util/error.h"
 
 namespace terrell::cli {
 

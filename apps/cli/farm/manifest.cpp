@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/job/render_job.h"
-#include "core/error.h"
 #include "io/atomic_file.h"
+#include "util/error.h"
 
 namespace terrell::cli::farm {
 

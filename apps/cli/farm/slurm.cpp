@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "core/error.h"
+#include "util/error.h"
 
 namespace terrell::cli::farm {
 

@@ -11,7 +11,6 @@
 #include <fstream>
 
 #include "apps/job/scene_setup.h"
-#include "core/data_path.h"
 #include "core/doppler_rule.h"
 #include "core/scene.h"
 #include "core/visibility.h"
@@ -20,6 +19,7 @@
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
 #include "spectral/rgb2spec.h"
+#include "util/data_path.h"
 
 namespace terrell::cli::study {
 
