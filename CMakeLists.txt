@@ -39,7 +39,11 @@ file(GLOB TERRELL_SOURCES CONFIGURE_DEPENDS
 # have to be rebuilt (and the table recomputed) whenever the renderer changes.
 set(TERRELL_CIE_SOURCES ${CMAKE_SOURCE_DIR}/spectral/cie.cpp ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
 list(REMOVE_ITEM TERRELL_SOURCES ${TERRELL_CIE_SOURCES})
+file(GLOB TERRELL_UTIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/util/*.cpp)
+add_library(terrell_util STATIC ${TERRELL_UTIL_SOURCES})
+target_include_directories(terrell_util PUBLIC ${CMAKE_SOURCE_DIR})
 add_library(terrell_cie STATIC ${TERRELL_CIE_SOURCES})
+target_link_libraries(terrell_cie PUBLIC terrell_util)
 target_include_directories(terrell_cie PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(terrell_cie PUBLIC
   TERRELL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"

@@ -1,34 +1,18 @@
 #include "io/star_list.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "io/messages.h"
+#include "util/csv.h"
 #include "util/error.h"
 
 namespace terrell {
 
 namespace {
-
-
-std::string trimmed(const std::string& s) {
-    const size_t a = s.find_first_not_of(" \t\r");
-    if (a == std::string::npos) return "";
-    return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
-}
-
-std::vector<std::string> fields(const std::string& line) {
-    std::vector<std::string> out;
-    std::string cell;
-    std::istringstream in(line);
-    while (std::getline(in, cell, ',')) out.push_back(trimmed(cell));
-    if (!line.empty() && line.back() == ',') out.emplace_back();
-    return out;
-}
 
 // The columns a star list may have; any other is ignored (names, catalogue numbers).
 enum Column { Ra, Dec, X, Y, Z, Vmag, Irradiance, Temperature, kColumns };
@@ -51,14 +35,11 @@ std::vector<StarDesc> parseStarCsv(const std::string& bytes, const std::string& 
     size_t headerFields = 0;
     bool haveHeader = false;
     std::istringstream in(bytes);
-    std::string raw;
-    long lineNo = 0;
-    while (std::getline(in, raw)) {
-        ++lineNo;
-        const std::string line = trimmed(raw);
-        if (line.empty() || line[0] == '#') continue;
-        const std::string at = "line " + std::to_string(lineNo);
-        const std::vector<std::string> cells = fields(line);
+    csv::Reader reader(in);
+    for (csv::Row row; reader.next(row);) {
+        const std::string& line = row.text;
+        const std::string at = "line " + std::to_string(row.line);
+        const std::vector<std::string>& cells = row.cells;
         if (!haveHeader) {
             for (size_t i = 0; i < cells.size(); ++i)
                 for (int k = 0; k < kColumns; ++k)
@@ -89,9 +70,8 @@ std::vector<StarDesc> parseStarCsv(const std::string& bytes, const std::string& 
             const std::string& cell = cells[size_t(column[k])];
             const std::string what = at + " column " + std::to_string(column[k] + 1) + " (" + kNames[k] +
                                      "): '" + cell + "': ";
-            char* end = nullptr;
-            const double x = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
-            if (cell.empty() || end != cell.c_str() + cell.size()) fail(what + "not a number");
+            double x = 0;
+            if (!csv::number(cell, x)) fail(what + "not a number");
             if (!std::isfinite(x)) fail(what + "must be finite");
             const Range& r = kRanges[k];
             if (x > r.hi || x < r.lo || (r.loOpen && x == r.lo))

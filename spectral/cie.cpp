@@ -3,14 +3,12 @@
 #include "spectral/cie.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "util/csv.h"
 #include "util/data_path.h"
 #include "util/error.h"
 
@@ -31,47 +29,32 @@ UniformTable loadUniformCsv(const std::string& file, int valueColumns) {
     if (!in) throw InputError("cannot open CIE table '" + path + "' (set TERRELL_DATA_DIR?)");
     UniformTable t;
     t.columns.assign(valueColumns, {});
-    std::string line;
-    int lineNo = 0;
-    bool sawData = false;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    bool firstRow = true, sawData = false;
+    csv::Reader reader(in);
+    for (csv::Row row; reader.next(row); firstRow = false) {
+        auto at = [&] { return "CIE table '" + path + "' line " + std::to_string(row.line); };
         std::vector<double> fields;
-        std::stringstream ss(line);
-        std::string field;
-        bool numeric = true;
-        while (std::getline(ss, field, ',')) {
-            const char* s = field.c_str();
-            char* end = nullptr;
-            errno = 0;
-            const double v = std::strtod(s, &end);
-            while (end && (*end == ' ' || *end == '\t')) ++end;
-            if (end == s || *end != '\0' || !std::isfinite(v)) {
-                numeric = false;
-                break;
-            }
+        for (const std::string& cell : row.cells) {
+            double v = 0;
+            if (!csv::number(cell, v) || !std::isfinite(v)) break;
             fields.push_back(v);
         }
-        if (!numeric) {
-            if (!sawData && lineNo == 1) continue;  // header line
-            throw InputError("CIE table '" + path + "' line " + std::to_string(lineNo) +
-                             ": not a number in '" + line + "'");
+        if (fields.size() != row.cells.size()) {
+            if (firstRow) continue;  // header line
+            throw InputError(at() + ": not a number in '" + row.text + "'");
         }
         if (int(fields.size()) != valueColumns + 1)
-            throw InputError("CIE table '" + path + "' line " + std::to_string(lineNo) +
-                             ": expected " + std::to_string(valueColumns + 1) + " columns");
+            throw InputError(at() + ": expected " + std::to_string(valueColumns + 1) + " columns");
         const double lambda = fields[0];
         if (!sawData) {
             t.first = lambda;
         } else if (std::abs(lambda - (t.first + t.size())) > 1e-6) {
-            throw InputError("CIE table '" + path + "' line " + std::to_string(lineNo) +
-                             ": wavelengths must be on a 1 nm grid");
+            throw InputError(at() + ": wavelengths must be on a 1 nm grid");
         }
         sawData = true;
         for (int c = 0; c < valueColumns; ++c) t.columns[c].push_back(fields[c + 1]);
     }
+    if (in.bad()) throw InputError("error reading CIE table '" + path + "'");
     if (t.size() < 2) throw InputError("CIE table '" + path + "' has no data");
     t.last = t.first + (t.size() - 1);
     return t;

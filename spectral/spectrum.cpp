@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 
 #include "spectral/cie.h"
 #include "spectral/rgb2spec.h"
+#include "util/csv.h"
 #include "util/data_path.h"
 #include "util/error.h"
 
@@ -328,22 +328,6 @@ void registerCounters(const std::shared_ptr<LookupCounters>& c) {
     }
 }
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r");
-    return s.substr(b, e - b + 1);
-}
-
-bool parseNumber(const std::string& s, double& out) {
-    const std::string t = trim(s);
-    if (t.empty()) return false;
-    char* end = nullptr;
-    errno = 0;
-    out = std::strtod(t.c_str(), &end);
-    return end == t.c_str() + t.size() && errno != ERANGE && std::isfinite(out);
-}
-
 enum class SpectrumKind { Constant, Blackbody, Sigmoid, Illuminant, Table, Sellmeier };
 
 }  // namespace
@@ -480,30 +464,19 @@ Spectrum Spectrum::fromCsv(const std::string& path, SpectrumRole role, std::stri
     std::ifstream in(path);
     if (!in) throw InputError("cannot open spectrum file '" + path + "'");
     std::vector<double> nm, values;
-    std::string line;
-    int lineNo = 0;
-    bool sawContent = false;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        const std::string t = trim(line);
-        if (t.empty() || t[0] == '#') continue;
-        const bool first = !sawContent;
-        sawContent = true;
-        const auto comma = t.find(',');
+    bool firstRow = true;
+    csv::Reader reader(in);
+    for (csv::Row row; reader.next(row); firstRow = false) {
         double l = 0, v = 0;
-        const bool ok = comma != std::string::npos && t.find(',', comma + 1) == std::string::npos &&
-                        parseNumber(t.substr(0, comma), l) && parseNumber(t.substr(comma + 1), v);
+        const bool ok = row.cells.size() == 2 && csv::number(row.cells[0], l) && std::isfinite(l) &&
+                        csv::number(row.cells[1], v) && std::isfinite(v);
+        auto at = [&] { return "spectrum file '" + path + "' line " + std::to_string(row.line); };
         if (!ok) {
-            if (first) continue;  // header line
-            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
-                             ": expected 'nm,value', got '" + t + "'");
+            if (firstRow) continue;  // header line
+            throw InputError(at() + ": expected 'nm,value', got '" + row.text + "'");
         }
-        if (!(l > 0))
-            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
-                             ": wavelength " + trim(t.substr(0, comma)) + " nm is not > 0");
-        if (!nm.empty() && !(l > nm.back()))
-            throw InputError("spectrum file '" + path + "' line " + std::to_string(lineNo) +
-                             ": wavelengths must be strictly ascending");
+        if (!(l > 0)) throw InputError(at() + ": wavelength " + row.cells[0] + " nm is not > 0");
+        if (!nm.empty() && !(l > nm.back())) throw InputError(at() + ": wavelengths must be strictly ascending");
         nm.push_back(l);
         values.push_back(v);
     }

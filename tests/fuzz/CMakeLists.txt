@@ -17,7 +17,7 @@ set(TERRELL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover
 
 # The loader: io/gltf_loader.cpp, its tinygltf side in io/gltf/, and the format-agnostic pieces
 # it shares (extras, messages, the scene-folder rule, the node tree and its velocities, the
-# environment map's image decoders and the star list it may name).
+# environment map's image decoders and the star list it may name, and util/'s CSV reader).
 file(GLOB TERRELL_FUZZ_LOADER_STAGES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/gltf/*.cpp)
 add_executable(fuzz_loader
   ${CMAKE_CURRENT_LIST_DIR}/fuzz_loader.cpp
@@ -37,7 +37,8 @@ add_executable(fuzz_loader
   ${CMAKE_SOURCE_DIR}/spectral/rgb2spec.cpp
   ${CMAKE_SOURCE_DIR}/spectral/rgb_sampled.cpp
   ${CMAKE_SOURCE_DIR}/spectral/spectrum.cpp
-  ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
+  ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp
+  ${CMAKE_SOURCE_DIR}/util/csv.cpp)
 target_include_directories(fuzz_loader PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(fuzz_loader PRIVATE
   TERRELL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
