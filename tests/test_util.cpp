@@ -1,17 +1,23 @@
-// util/: the CSV reader every table goes through (rows, cells, what is left out, numbers).
-// util/child_process is tested through the programs that use it (test_cli's bench, the study's
-// chart, tests/slurm).
+// util/: the CSV reader every table goes through (rows, cells, what is left out, numbers), and
+// the one way to run another program (its output, exit status, folder, and the errors of a
+// program that cannot be run). Its callers are tested as well: the bench (Bench.JsonSmoke), the
+// study's chart (test_study) and the farm (tests/slurm).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "util/child_process.h"
 #include "util/csv.h"
 
 namespace terrell {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::vector<csv::Row> allRows(const std::string& text) {
     std::istringstream in(text);
@@ -62,6 +68,52 @@ TEST(Csv, Numbers) {
     EXPECT_TRUE(csv::number("nan", x));
     EXPECT_TRUE(std::isnan(x));
     for (const char* bad : {"", "abc", "1.5x", "1 2", "--1"}) EXPECT_FALSE(csv::number(bad, x)) << bad;
+}
+
+TEST(ChildProcess, CapturesOutputAndExitStatus) {
+    const ChildResult r = runChild({"sh", "-c", "echo out; echo err >&2; exit 3"}, ChildOptions::captured());
+    EXPECT_TRUE(r.started) << r.error;
+    EXPECT_EQ(r.exitCode, 3);
+    EXPECT_EQ(r.output, "out\nerr\n");
+    EXPECT_GE(r.seconds, 0.0);
+    // Arguments are not shell syntax: a quote, a space and a $ reach the program as they are.
+    const ChildResult args = runChild({"/bin/echo", "it's", "a b", "$HOME"}, ChildOptions::captured());
+    EXPECT_EQ(args.exitCode, 0);
+    EXPECT_EQ(args.output, "it's a b $HOME\n");
+}
+
+TEST(ChildProcess, RunsInAFolder) {
+    const ChildResult r = runChild({"pwd"}, ChildOptions::captured("/usr"));
+    EXPECT_EQ(r.exitCode, 0) << r.error;
+    EXPECT_EQ(r.output, "/usr\n");
+    const ChildResult missing = runChild({"pwd"}, ChildOptions::captured("/no/such/folder"));
+    EXPECT_FALSE(missing.started);
+    EXPECT_NE(missing.error.find("/no/such/folder"), std::string::npos) << missing.error;
+}
+
+TEST(ChildProcess, SignalsAndProgramsThatCannotRun) {
+    const ChildResult killed = runChild({"sh", "-c", "kill -TERM $$"});
+    EXPECT_TRUE(killed.started);
+    EXPECT_EQ(killed.exitCode, -1);
+    EXPECT_EQ(killed.signal, 15);
+    // Not on PATH, not there, not executable, and executable but no program (exec fails).
+    const std::string dir = ::testing::TempDir(), text = dir + "/terrell_not_a_program",
+                      notExec = dir + "/terrell_not_executable";
+    for (const std::string& f : {text, notExec}) std::ofstream(f) << "not a program\n";
+    fs::permissions(text, fs::perms::owner_all);
+    fs::permissions(notExec, fs::perms::owner_read | fs::perms::owner_write);
+    for (const std::string& program : {std::string("terrell-no-such-program"), std::string("/no/such/program"),
+                                       notExec, text}) {
+        const ChildResult r = runChild({program, "x"}, ChildOptions::captured());
+        EXPECT_FALSE(r.started) << program;
+        EXPECT_EQ(r.exitCode, -1) << program;
+        EXPECT_EQ(r.error.rfind("cannot run '" + program + "': ", 0), 0u) << r.error;
+    }
+    fs::remove(text);
+    fs::remove(notExec);
+    EXPECT_FALSE(runChild({}).started);
+    EXPECT_EQ(findProgram("sh").find('/'), 0u);
+    EXPECT_EQ(findProgram("terrell-no-such-program"), "");
 }
 
 }  // namespace

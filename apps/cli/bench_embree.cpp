@@ -18,13 +18,13 @@
 #include <sstream>
 
 #include "apps/cli/bench.h"
-#include "apps/cli/bench_process.h"
 #include "apps/cli/bench_timing.h"
 #include "apps/job/scene_setup.h"
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "core/visibility.h"
 #include "io/gltf_loader.h"
+#include "util/child_process.h"
 
 namespace terrell::cli {
 
@@ -76,13 +76,14 @@ nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat) {
     std::string failure;
     Interleaved runs;
     const int embree = runs.addTimed([&] {
-        const ProcessRun run = runProcess(embreeArgs, fs::path(e.model).parent_path().string());
-        const double fps = reported(run.out, "BENCHMARK_RENDER_AVG");
+        const ChildResult run = runChild(embreeArgs, ChildOptions::captured(fs::path(e.model).parent_path().string()));
+        const double fps = reported(run.output, "BENCHMARK_RENDER_AVG");
         if (run.exitCode != 0 || fps <= 0) {
-            failure = "exit " + std::to_string(run.exitCode) + ": " + run.out.substr(0, 400);
+            failure = run.started ? "exit " + std::to_string(run.exitCode) + ": " + run.output.substr(0, 400)
+                                  : run.error;
             return 0.0;
         }
-        embreeRays.push_back(reported(run.out, "BENCHMARK_RENDER_MRAYPS_AVG"));
+        embreeRays.push_back(reported(run.output, "BENCHMARK_RENDER_MRAYPS_AVG"));
         return 1.0 / fps;  // seconds per frame
     });
     const int ours = runs.addTimed([&] {

@@ -13,13 +13,13 @@
 #include <optional>
 
 #include "apps/cli/bench.h"
-#include "apps/cli/bench_process.h"
 #include "apps/cli/bench_timing.h"
 #include "apps/cli/commands.h"
 #include "apps/job/render_options.h"
 #include "apps/job/scene_setup.h"
 #include "core/visibility.h"
 #include "spectral/rgb2spec.h"
+#include "util/child_process.h"
 
 namespace terrell::cli {
 
@@ -93,8 +93,9 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
     auto processOn = [&](int threads) {
         std::vector<std::string> a = processArgs;
         a.insert(a.end(), {"--threads", std::to_string(threads)});
-        const ProcessRun run = runProcess(a);
-        if (run.exitCode != 0) throw std::runtime_error("bench: terrell render failed: " + run.out);
+        const ChildResult run = runChild(a, ChildOptions::captured());
+        if (run.exitCode != 0)
+            throw std::runtime_error("bench: terrell render failed: " + (run.started ? run.output : run.error));
         return run.seconds;
     };
 
@@ -115,7 +116,7 @@ nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repe
     const int process2 = runs.addTimed([&] { return processOn(2); });
     // The floor under every whole-process figure: exec, the dynamic linker loading Embree, OCIO,
     // OpenEXR and TBB, and exit, with nothing read or built.
-    const int launch = runs.addTimed([&] { return runProcess({selfPath(), "--version"}).seconds; });
+    const int launch = runs.addTimed([&] { return runChild({selfPath(), "--version"}, ChildOptions::captured()).seconds; });
     runs.run(repeat);
     std::error_code ignored;
     fs::remove(exr, ignored);

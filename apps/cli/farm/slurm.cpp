@@ -1,17 +1,15 @@
 #include "apps/cli/farm/slurm.h"
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <sstream>
 
+#include "util/child_process.h"
 #include "util/error.h"
 
 namespace terrell::cli::farm {
 
 namespace {
 
-// Single quotes for the shell: 'it'\''s'.
+// Single quotes for the batch scripts' bash: 'it'\''s'.
 std::string quoted(const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -19,20 +17,18 @@ std::string quoted(const std::string& s) {
 }
 
 struct Output {
+    bool started = false;  // false: the program is not installed (not on PATH)
     int status = -1;
     std::string text;
 };
 
-// Runs a shell command line, stdout and stderr together.
-Output run(const std::string& command) {
+// Runs a Slurm command (no shell), stdout and stderr together.
+Output run(const std::vector<std::string>& argv) {
+    const ChildResult c = runChild(argv, ChildOptions::captured());
     Output o;
-    std::FILE* p = popen((command + " 2>&1").c_str(), "r");
-    if (!p) return o;
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
-    int st = pclose(p);
-    o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    o.started = c.started;
+    o.status = c.exitCode;
+    o.text = c.output;
     while (!o.text.empty() && (o.text.back() == '\n' || o.text.back() == '\r')) o.text.pop_back();
     return o;
 }
@@ -73,11 +69,11 @@ std::string finishScript(const Manifest& m, const SlurmOptions& o) {
 }
 
 std::string sbatch(const std::string& script, const std::vector<std::string>& options) {
-    std::string cmd = "sbatch --parsable";
-    for (const std::string& opt : options) cmd += " " + quoted(opt);
-    cmd += " " + quoted(script);
-    Output out = run(cmd);
-    if (out.status == 127) throw InputError("sbatch: not found: is Slurm installed on this machine?");
+    std::vector<std::string> argv = {"sbatch", "--parsable"};
+    argv.insert(argv.end(), options.begin(), options.end());
+    argv.push_back(script);
+    Output out = run(argv);
+    if (!out.started) throw InputError("sbatch: not found: is Slurm installed on this machine?");
     // --parsable prints "JOBID" or "JOBID;CLUSTER".
     const std::string id = out.text.substr(0, out.text.find(';'));
     if (out.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
@@ -92,7 +88,7 @@ std::map<std::string, std::string> squeueStates(const std::vector<std::string>& 
     // One job at a time: squeue refuses the whole list when one id has left its memory.
     for (const std::string& job : jobIds) {
         // --array lists each array task on its own line ("123_4").
-        Output out = run("squeue --noheader --array --format='%i %T' --jobs=" + quoted(job));
+        Output out = run({"squeue", "--noheader", "--array", "--format=%i %T", "--jobs=" + job});
         if (out.status != 0) continue;
         std::istringstream lines(out.text);
         std::string id, state;
@@ -101,6 +97,6 @@ std::map<std::string, std::string> squeueStates(const std::vector<std::string>& 
     return states;
 }
 
-void scancel(const std::string& jobId) { run("scancel " + quoted(jobId)); }
+void scancel(const std::string& jobId) { run({"scancel", jobId}); }
 
 }  // namespace terrell::cli::farm

@@ -1,8 +1,6 @@
 #include "apps/cli/study/study.h"
 
-#include <sys/wait.h>
 #include <tbb/global_control.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
 #include "spectral/rgb2spec.h"
+#include "util/child_process.h"
 #include "util/data_path.h"
 
 namespace terrell::cli::study {
@@ -209,21 +208,10 @@ void Study::chart(const std::string& kind, const std::string& csv, const std::st
     std::vector<std::string> args = {python, script, kind, path(csv), path("chart"),
                                      "--cie", dataPath("cie1931_2deg_360_830_1nm.csv"),
                                      "--title", title};
-    std::fflush(stdout);
-    pid_t pid = fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execvp(argv[0], argv.data());
-        _exit(127);
-    }
-    int status = 0;
-    if (pid < 0 || waitpid(pid, &status, 0) < 0)
-        throw InputError("chart: cannot run " + python);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw InputError("chart: " + script + " failed (exit " +
-                         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+    const ChildResult run = runChild(args);
+    if (!run.started) throw InputError("chart: " + run.error);
+    if (run.exitCode != 0)
+        throw InputError("chart: " + script + " failed (exit " + std::to_string(run.exitCode) +
                          "); it needs Debian's python3-matplotlib (apt-get install -y "
                          "python3-matplotlib), or pass --no-chart; the CSV is in " + path(csv));
 }
