@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "apps/cli/bench.h"
-#include "apps/cli/bench_timing.h"
+#include "apps/cli/bench/bench.h"
+#include "apps/cli/bench/timing.h"
 #include "core/camera.h"
 #include "core/film.h"
 #include "core/renderer.h"

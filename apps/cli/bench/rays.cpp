@@ -18,8 +18,8 @@
 #include <functional>
 #include <limits>
 
-#include "apps/cli/bench.h"
-#include "apps/cli/bench_timing.h"
+#include "apps/cli/bench/bench.h"
+#include "apps/cli/bench/timing.h"
 #include "core/bsdf/common.h"
 #include "core/sampler.h"
 #include "core/scene.h"

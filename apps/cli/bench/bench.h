@@ -1,6 +1,6 @@
 // The parts of `terrell bench` (bench_command.cpp runs them and writes bench.json). Each prints
 // its table and returns its results for the JSON; every time is a median of `repeat`
-// interleaved runs (bench_timing.h).
+// interleaved runs (timing.h).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,7 +12,7 @@
 
 namespace terrell::cli {
 
-// Traversal (bench_rays.cpp): the camera's primary rays, and secondary rays generated as
+// Traversal (rays.cpp): the camera's primary rays, and secondary rays generated as
 // diffuse bounces off the primary hits of the scene at rest (`still`).
 std::vector<WorldRay> primaryRays(const Camera& camera, int width, int height, int spp, uint64_t seed);
 std::vector<WorldRay> secondaryRays(const Model& still, const std::vector<WorldRay>& primary);
@@ -27,11 +27,11 @@ nlohmann::json benchWatertight(const std::string& what, const Model& still, cons
 nlohmann::json benchRays(const std::string& what, const Model& model, const std::vector<WorldRay>& rays,
                          int repeat);
 
-// Start-up, threads and memory (bench_startup.cpp) of `terrell render renderArgs...`. Must run
+// Start-up, threads and memory (startup.cpp) of `terrell render renderArgs...`. Must run
 // first in the process: the tables are timed cold and the memory is the first build's.
 nlohmann::json benchStartup(const std::vector<std::string>& renderArgs, int repeat);
 
-// Embree's tutorial path tracer against terrell on its replica (bench_embree.cpp).
+// Embree's tutorial path tracer against terrell on its replica (embree.cpp).
 struct EmbreeTutorial {
     std::string replica;                   // data/scenes/cornell-embree.gltf
     std::string pathtracer = "pathtracer"; // embree-tools
@@ -39,7 +39,7 @@ struct EmbreeTutorial {
 };
 nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat);
 
-// Many bodies, each with its own velocity: the cost of velocity groups (bench_swarm.cpp),
+// Many bodies, each with its own velocity: the cost of velocity groups (swarm.cpp),
 // k = 1, 4, ... up to maxBodies.
 nlohmann::json benchSwarm(int repeat, int maxBodies);
 

@@ -1,14 +1,14 @@
 // terrell bench: throughput measured in one run, every figure the median of --repeat runs
-// interleaved with the runs of the other kinds (bench_timing.h), reported as ratios (these
+// interleaved with the runs of the other kinds (timing.h), reported as ratios (these
 // machines are noisy; absolute numbers are only indicative) and written to bench.json:
-//   1. start-up of a render, 1 thread against 2, memory per triangle (bench_startup.cpp);
+//   1. start-up of a render, 1 thread against 2, memory per triangle (startup.cpp);
 //   2. bare Embree traversal against our visibility query, on primary and on secondary rays
-//      (bench_rays.cpp);
+//      (rays.cpp);
 //   3. the full path tracer, static scene against moving, exact model against the paper's;
 //   4. for a moving scene, the paper's snapshot fusion over a range of δ: time against accuracy
 //      (pixels that see another object than under the exact model), its holes and smear;
-//   5. many velocity groups (bench_swarm.cpp) and Embree's tutorial path tracer against terrell
-//      on its replica scene (bench_embree.cpp).
+//   5. many velocity groups (swarm.cpp) and Embree's tutorial path tracer against terrell
+//      on its replica scene (embree.cpp).
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -16,8 +16,8 @@
 #include <fstream>
 #include <memory>
 
-#include "apps/cli/bench.h"
-#include "apps/cli/bench_timing.h"
+#include "apps/cli/bench/bench.h"
+#include "apps/cli/bench/timing.h"
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/job/scene_setup.h"

@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <optional>
 
-#include "apps/cli/bench.h"
-#include "apps/cli/bench_timing.h"
+#include "apps/cli/bench/bench.h"
+#include "apps/cli/bench/timing.h"
 #include "apps/cli/commands.h"
 #include "apps/job/render_options.h"
 #include "apps/job/scene_setup.h"

@@ -17,8 +17,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "apps/cli/bench.h"
-#include "apps/cli/bench_timing.h"
+#include "apps/cli/bench/bench.h"
+#include "apps/cli/bench/timing.h"
 #include "apps/job/scene_setup.h"
 #include "core/renderer.h"
 #include "core/scene.h"
