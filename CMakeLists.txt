@@ -32,36 +32,89 @@ if(TERRELL_SANITIZE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-file(GLOB TERRELL_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/core/*.cpp ${CMAKE_SOURCE_DIR}/core/*/*.cpp
-  ${CMAKE_SOURCE_DIR}/spectral/*.cpp ${CMAKE_SOURCE_DIR}/io/*.cpp ${CMAKE_SOURCE_DIR}/io/*/*.cpp)
-# Colour matching and wavelength sampling stand alone, so the table optimiser below does not
-# have to be rebuilt (and the table recomputed) whenever the renderer changes.
-set(TERRELL_CIE_SOURCES ${CMAKE_SOURCE_DIR}/spectral/cie.cpp ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
-list(REMOVE_ITEM TERRELL_SOURCES ${TERRELL_CIE_SOURCES})
+# --- The floors ---------------------------------------------------------------------------------
+# The sources are stacked in floors, each a library that may use only the floors below it:
+#   util → spectral → core → io → apps/job → apps/cli (terrell) and python (the module).
+# An include that climbs a floor fails the build: each floor compiles against an include root
+# of its own in the build tree (floors/NAME), holding links to its own folder and the folders
+# below it only, and the source tree itself is not on its include path. So `#include
+# "core/scene.h"` in spectral/ is "No such file or directory". (The test suite and the fuzzer
+# include from the source tree: they test every floor.)
+set(TERRELL_FLOORS ${CMAKE_BINARY_DIR}/floors)
+# terrell_floor(NAME FOLDER...): ${TERRELL_FLOORS}/NAME/FOLDER -> the source folder, for each.
+function(terrell_floor name)
+  foreach(folder ${ARGN})
+    set(link ${TERRELL_FLOORS}/${name}/${folder})
+    get_filename_component(parent ${link} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${link} SYMBOLIC)
+  endforeach()
+endfunction()
+terrell_floor(util util)
+terrell_floor(spectral util spectral)
+terrell_floor(core util spectral core)
+terrell_floor(io util spectral core io)
+terrell_floor(job util spectral core io apps/job)
+terrell_floor(cli util spectral core io apps/job apps/cli)
+terrell_floor(python util spectral core io apps/job python)
+# terrell_on_floor(TARGET NAME): TARGET's sources see floor NAME and the system's headers only.
+function(terrell_on_floor target name)
+  target_include_directories(${target} PRIVATE ${TERRELL_FLOORS}/${name})
+endfunction()
+# A header that climbs and is only ever included from above would pass the roots (the including
+# floor's root finds it), so the rule is also read from the sources, whenever one changes.
+file(GLOB_RECURSE TERRELL_FLOOR_FILES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/util/*.[hc]* ${CMAKE_SOURCE_DIR}/spectral/*.[hc]* ${CMAKE_SOURCE_DIR}/core/*.[hc]*
+  ${CMAKE_SOURCE_DIR}/io/*.[hc]* ${CMAKE_SOURCE_DIR}/apps/*.[hc]* ${CMAKE_SOURCE_DIR}/python/*.[hc]*)
+add_custom_command(OUTPUT ${TERRELL_FLOORS}/checked
+  COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_floors.sh ${CMAKE_SOURCE_DIR} ${TERRELL_FLOORS}/checked
+  DEPENDS ${TERRELL_FLOOR_FILES} ${CMAKE_SOURCE_DIR}/tools/check_floors.sh
+  COMMENT "Checking that no include climbs a floor")
+add_custom_target(floors DEPENDS ${TERRELL_FLOORS}/checked)
+
 file(GLOB TERRELL_UTIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/util/*.cpp)
 add_library(terrell_util STATIC ${TERRELL_UTIL_SOURCES})
-target_include_directories(terrell_util PUBLIC ${CMAKE_SOURCE_DIR})
-add_library(terrell_cie STATIC ${TERRELL_CIE_SOURCES})
-target_link_libraries(terrell_cie PUBLIC terrell_util)
-target_include_directories(terrell_cie PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(terrell_cie PUBLIC
+terrell_on_floor(terrell_util util)
+add_dependencies(terrell_util floors)
+# util/data_path.h: the shipped data in the source tree, the generated table in the build tree.
+target_compile_definitions(terrell_util PUBLIC
   TERRELL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
   TERRELL_GENERATED_DIR="${CMAKE_BINARY_DIR}/data")
 
-add_library(terrell_lib STATIC ${TERRELL_SOURCES})
+# spectral/ is two libraries: colour matching and wavelength sampling (terrell_cie) stand alone,
+# so the table optimiser below does not have to be rebuilt (and the table recomputed) whenever
+# the rest changes.
+set(TERRELL_CIE_SOURCES ${CMAKE_SOURCE_DIR}/spectral/cie.cpp ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
+add_library(terrell_cie STATIC ${TERRELL_CIE_SOURCES})
+terrell_on_floor(terrell_cie spectral)
+target_link_libraries(terrell_cie PUBLIC terrell_util)
+file(GLOB TERRELL_SPECTRAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/spectral/*.cpp)
+list(REMOVE_ITEM TERRELL_SPECTRAL_SOURCES ${TERRELL_CIE_SOURCES})
+add_library(terrell_spectral STATIC ${TERRELL_SPECTRAL_SOURCES})
+terrell_on_floor(terrell_spectral spectral)
+target_link_libraries(terrell_spectral PUBLIC terrell_cie)
+
+file(GLOB TERRELL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp ${CMAKE_SOURCE_DIR}/core/*/*.cpp)
+add_library(terrell_core STATIC ${TERRELL_CORE_SOURCES})
+terrell_on_floor(terrell_core core)
+target_link_libraries(terrell_core PUBLIC terrell_spectral embree TBB::tbb)
 # The group tree's SIMD tests promise the bits of its scalar test; a fused multiply-add (which
 # GCC forms wherever the target has FMA, e.g. -march=native) in one but not the other breaks it.
 # The watertight triangle test (core/watertight_triangle.h, in core/bvh.cpp) needs each edge
 # function rounded the same way in both triangles of an edge, which a contraction breaks too.
 set_source_files_properties(core/visibility/group_tree.cpp core/bvh.cpp tests/test_watertight.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_link_libraries(terrell_lib PUBLIC terrell_cie
-  embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PNG::PNG PkgConfig::OCIO PkgConfig::LCMS2)
+
+file(GLOB TERRELL_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.cpp ${CMAKE_SOURCE_DIR}/io/*/*.cpp)
+add_library(terrell_io STATIC ${TERRELL_IO_SOURCES})
+terrell_on_floor(terrell_io io)
+target_link_libraries(terrell_io PUBLIC terrell_core
+  OpenEXR::OpenEXR TinyGLTF::TinyGLTF PNG::PNG PkgConfig::OCIO PkgConfig::LCMS2)
 
 # The Jakob & Hanika 2019 RGB -> spectrum coefficient table, computed by our own optimiser
 # at build time (~20 s on 2 cores) instead of shipping a 9 MB binary in the repository.
 add_executable(rgb2spec_opt apps/rgb2spec_opt.cpp)
+terrell_on_floor(rgb2spec_opt spectral)
 target_link_libraries(rgb2spec_opt PRIVATE terrell_cie TBB::tbb)
 set(TERRELL_RGB2SPEC_TABLE ${CMAKE_BINARY_DIR}/data/rgb2spec_srgb.bin)
 add_custom_command(OUTPUT ${TERRELL_RGB2SPEC_TABLE}
@@ -75,11 +128,13 @@ add_custom_target(rgb2spec_table ALL DEPENDS ${TERRELL_RGB2SPEC_TABLE})
 # command line and the Python module alike.
 file(GLOB TERRELL_JOB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/job/*.cpp)
 add_library(terrell_job STATIC ${TERRELL_JOB_SOURCES})
-target_link_libraries(terrell_job PUBLIC terrell_lib)
+terrell_on_floor(terrell_job job)
+target_link_libraries(terrell_job PUBLIC terrell_io)
 
 file(GLOB TERRELL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp
   ${CMAKE_SOURCE_DIR}/apps/cli/*/*.cpp)
 add_executable(terrell apps/terrell.cpp ${TERRELL_CLI_SOURCES})
+terrell_on_floor(terrell cli)
 target_compile_definitions(terrell PRIVATE TERRELL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terrell PRIVATE terrell_job)
 add_dependencies(terrell rgb2spec_table)
@@ -90,6 +145,8 @@ if(TERRELL_TESTS)
   include(GoogleTest)
   file(GLOB TERRELL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(terrell_tests ${TERRELL_TEST_SOURCES})
+  # The tests reach every floor, from the source tree.
+  target_include_directories(terrell_tests PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(terrell_tests PRIVATE terrell_job GTest::gtest GTest::gtest_main)
   target_compile_definitions(terrell_tests PRIVATE
     TERRELL_CLI="$<TARGET_FILE:terrell>"
@@ -106,6 +163,9 @@ if(TERRELL_TESTS)
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/study_plot_test.sh ${CMAKE_SOURCE_DIR}/apps/study_plot.py
             ${CMAKE_SOURCE_DIR}/data/cie1931_2deg_360_830_1nm.csv)
   set_tests_properties(StudyPlot.ChartsAndErrors PROPERTIES TIMEOUT 300)
+  # An include that climbs a floor is "No such file or directory" in every floor's root.
+  add_test(NAME Floors.AClimbingIncludeIsNotFound
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/floors/check.sh ${CMAKE_CXX_COMPILER} ${TERRELL_FLOORS})
   # `terrell bench` at tiny sizes: bench.json parses and has every section (no timings checked).
   add_test(NAME Bench.JsonSmoke
     COMMAND bash ${CMAKE_SOURCE_DIR}/tools/bench_smoke.sh $<TARGET_FILE:terrell> ${CMAKE_SOURCE_DIR})

@@ -10,6 +10,7 @@ pybind11_add_module(terrell_py module.cpp image.cpp options.cpp render.cpp scene
 set_target_properties(terrell_py PROPERTIES OUTPUT_NAME terrell
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(terrell_py PRIVATE TERRELL_VERSION="${PROJECT_VERSION}")
+terrell_on_floor(terrell_py python)
 target_link_libraries(terrell_py PRIVATE terrell_job)
 add_dependencies(terrell_py rgb2spec_table)
 

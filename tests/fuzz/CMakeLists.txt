@@ -4,8 +4,9 @@
 # and run by tests/fuzz/run.sh BUILD_DIR SECONDS.
 #
 # The loader's own sources are compiled straight into the fuzzer with the fuzzer and sanitizer
-# flags, rather than reusing terrell_lib, so the code under test is instrumented whatever
-# TERRELL_SANITIZE says. tinygltf itself is Debian's shared library (not instrumented).
+# flags, rather than reusing the floors' libraries (terrell_io and below), so the code under
+# test is instrumented whatever TERRELL_SANITIZE says. tinygltf itself is Debian's shared
+# library (not instrumented).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "TERRELL_FUZZ needs Clang (libFuzzer); fuzz_loader is not built with "
                   "${CMAKE_CXX_COMPILER_ID}. Configure with CC=clang CXX=clang++.")
