@@ -4,8 +4,9 @@
 # and run by tests/fuzz/run.sh BUILD_DIR SECONDS.
 #
 # The loader's own sources are compiled straight into the fuzzer with the fuzzer and sanitizer
-# flags, rather than reusing terrell_lib, so the code under test is instrumented whatever
-# TERRELL_SANITIZE says. tinygltf itself is Debian's shared library (not instrumented).
+# flags, rather than reusing the floors' libraries (terrell_io and below), so the code under
+# test is instrumented whatever TERRELL_SANITIZE says. tinygltf itself is Debian's shared
+# library (not instrumented).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "TERRELL_FUZZ needs Clang (libFuzzer); fuzz_loader is not built with "
                   "${CMAKE_CXX_COMPILER_ID}. Configure with CC=clang CXX=clang++.")
@@ -17,7 +18,7 @@ set(TERRELL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover
 
 # The loader: io/gltf_loader.cpp, its tinygltf side in io/gltf/, and the format-agnostic pieces
 # it shares (extras, messages, the scene-folder rule, the node tree and its velocities, the
-# environment map's image decoders and the star list it may name).
+# environment map's image decoders and the star list it may name, and util/'s CSV reader).
 file(GLOB TERRELL_FUZZ_LOADER_STAGES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/gltf/*.cpp)
 add_executable(fuzz_loader
   ${CMAKE_CURRENT_LIST_DIR}/fuzz_loader.cpp
@@ -37,7 +38,8 @@ add_executable(fuzz_loader
   ${CMAKE_SOURCE_DIR}/spectral/rgb2spec.cpp
   ${CMAKE_SOURCE_DIR}/spectral/rgb_sampled.cpp
   ${CMAKE_SOURCE_DIR}/spectral/spectrum.cpp
-  ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp)
+  ${CMAKE_SOURCE_DIR}/spectral/wavelengths.cpp
+  ${CMAKE_SOURCE_DIR}/util/csv.cpp)
 target_include_directories(fuzz_loader PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(fuzz_loader PRIVATE
   TERRELL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
