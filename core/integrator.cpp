@@ -41,8 +41,14 @@ double PathIntegrator::skyPdf(double pick, const ShadingPoint& p, const Vec3& wi
     return pick * sky.pdf(leave.direction) / leave.pdfFactor();
 }
 
-WorldRay PathIntegrator::leaving(const RestFrameHit& h, const Vec3& worldLook) const {
-    return visibility_.spawn(h, worldLook, visibility_.bvhLook(h.group, worldLook));
+WorldRay PathIntegrator::leaving(const PathVertex& v, const Vec3& worldLook,
+                                 const FrameChange& incident) const {
+    // Where the body is shaded in its BVH's frame (the exact model, or the world in both), the
+    // shadow ray's direction there is the incident one the light sample has worked out.
+    const Boost& bvh = visibility_.bvhFrame(v.hit.group);
+    const bool same = &bvh == v.shading.frame || (bvh.isIdentity() && v.shading.frame->isIdentity());
+    return visibility_.spawn(v.hit, worldLook,
+                             same ? incident : visibility_.bvhLook(v.hit.group, worldLook));
 }
 
 PathSample PathIntegrator::trace(const CameraRay& cameraRay, SampledWavelengths& cameraLambda,
@@ -203,7 +209,8 @@ SampledSpectrum PathIntegrator::directFromPunctual(const PathVertex& v, const Pu
     SampledSpectrum f = bsdf.f(p.woLocal, p.toLocal(wi)) * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     ++rays;
-    if (visibility_.occluded(leaving(h, in.look), in.distance * (1 - 1e-7), h.pathLength)) return zero;
+    if (visibility_.occluded(leaving(v, in.look, fc), in.distance * (1 - 1e-7), h.pathLength))
+        return zero;
     SampledSpectrum E = light.spectrum().sample(inSource(p.lambda, fc)) *
                         (in.falloff * fc.receivedIrradianceFactor());
     return f * E;
@@ -247,7 +254,7 @@ SampledSpectrum PathIntegrator::directFromTriangle(const PathVertex& v, const Tr
     // plane, not along the ray: the offset origin's ray meets the plane ε (n_x·n_y)/cos θ_y
     // from the sampled point, which at grazing incidence is far more than any fixed length
     // along the ray.
-    WorldRay shadow = leaving(h, toWorld.direction);
+    WorldRay shadow = leaving(v, toWorld.direction, incident);
     Vec3 from = m.group == h.group ? shadow.originBvh : x;
     double stop = surfaceOffset(std::max(maxAbs(from), maxAbs(y.position) + m.triangleExtent(tl.prim)));
     double across = dot(lookLight, y.normal);  // cos θ_y, signed
@@ -272,16 +279,17 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, doubl
     // the shading frame with dΩ ν² (physics.md 4.3). A uniform sky is sampled cosine-weighted
     // about the normal on the viewer's side, in the shading frame: the pdf there is known
     // whatever the aberration of the sky.
-    Vec3 wi;             // shading frame
-    double lightPdf;     // shading frame
-    FrameChange leave;   // wi into the world: the world look, ρ = ν_world/ν_shading
+    Vec3 wi;               // shading frame
+    double lightPdf;       // shading frame
+    FrameChange leave;     // wi into the world: the world look, ρ = ν_world/ν_shading
+    FrameChange incident;  // that world look seen in the shading frame, for the shadow ray
     if (sky.isMap()) {
         const Environment::Sample s = sky.sample(u);
         if (s.pdf <= 0) return zero;
-        const FrameChange in = p.incident(s.look);
-        wi = in.direction;
-        leave = {s.look, 1.0 / in.rho};
-        lightPdf = pick * s.pdf * in.pdfFactor();
+        incident = p.incident(s.look);
+        wi = incident.direction;
+        leave = {s.look, 1.0 / incident.rho};
+        lightPdf = pick * s.pdf * incident.pdfFactor();
     } else {
         Vec3 nSide = viewerSideNormal(p);
         wi = Frame(nSide).toWorld(sampleCosineHemisphere(u.x, u.y));
@@ -293,8 +301,9 @@ SampledSpectrum PathIntegrator::directFromEnvironment(const PathVertex& v, doubl
     SampledSpectrum f = b.f * std::abs(dot(wi, p.geometry.ns));
     if (f.isBlack()) return zero;
     ++rays;
-    if (visibility_.occluded(leaving(v.hit, leave.direction), std::numeric_limits<double>::infinity(),
-                             v.hit.pathLength))
+    if (!sky.isMap()) incident = p.incident(leave.direction);
+    if (visibility_.occluded(leaving(v, leave.direction, incident),
+                             std::numeric_limits<double>::infinity(), v.hit.pathLength))
         return zero;
     // The world's sky seen from the shading frame: L λ⁵ invariant (physics.md 4.3).
     SampledSpectrum Lenv =

@@ -96,8 +96,9 @@ private:
     // world pdf converted to p's frame.
     double skyPdf(double pick, const ShadingPoint& p, const Vec3& wi, const FrameChange& leave) const;
     SampledSpectrum emittedAtHit(const PathVertex& v, const PreviousVertex& prev) const;
-    // A shadow ray leaving v's surface along world look direction worldLook.
-    WorldRay leaving(const RestFrameHit& h, const Vec3& worldLook) const;
+    // A shadow ray leaving v's surface along world look direction worldLook, which the shading
+    // frame sees as `incident` (ShadingPoint::incident).
+    WorldRay leaving(const PathVertex& v, const Vec3& worldLook, const FrameChange& incident) const;
     // Each returns the unweighted contribution (to be multiplied by the path throughput) and
     // adds the rays it traced to `rays`. here: the light choice at v (LightSampler::at).
     SampledSpectrum sampleDirectLight(const PathVertex& v, const LightSampler::AtReceiver& here,

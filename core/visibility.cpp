@@ -10,6 +10,11 @@
 
 namespace terrell {
 
+const Boost& VisibilityStrategy::bvhFrame(int group) const {
+    static const Boost world;
+    return bvhHoldsRestShapes_ ? scene_.groups()[size_t(group)].boost() : world;
+}
+
 void VisibilityStrategy::restFrameHit(const WorldRay& ray, const ConeHit& hit, double pathLength,
                                       RestFrameHit* out) const {
     const RestMesh& m = scene_.meshes()[hit.mesh];

@@ -86,8 +86,13 @@ public:
         restFrameHit(ray, hit, pathLength, &h);
         return h;
     }
+    // The frame group `group`'s BVH is in: its rest frame where the BVH holds the rest shape,
+    // the world where it holds a world shape.
+    const Boost& bvhFrame(int group) const;
     // A world look direction seen in the BVH frame of group `group`, with ρ = ν_BVH/ν_world.
-    virtual FrameChange bvhLook(int group, const Vec3& worldLook) const = 0;
+    FrameChange bvhLook(int group, const Vec3& worldLook) const {
+        return bvhFrame(group).lookToRest(worldLook);
+    }
     // A ray leaving h along world direction worldLook (bvhLook its direction in h's BVH),
     // pushed off the surface by h.offset on the side it leaves by.
     WorldRay spawn(const RestFrameHit& h, const Vec3& worldLook, const FrameChange& bvhLook) const;

@@ -55,10 +55,6 @@ void LightConeVisibility::inRestFrame(const WorldRay& ray, int g, Vec3* origin,
     *origin = boost.toRest(ray.origin).x;
 }
 
-FrameChange LightConeVisibility::bvhLook(int group, const Vec3& worldLook) const {
-    return scene_.groups()[group].boost().lookToRest(worldLook);
-}
-
 bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sMax, double,
                                     SnapshotCoverage*) const {
     bool found = false;

@@ -24,7 +24,6 @@ public:
                    SnapshotCoverage* coverage) const override;
     bool occluded(const WorldRay& ray, double sMax, double pathLength) const override;
     bool samplesMovingEmitters() const override { return true; }
-    FrameChange bvhLook(int group, const Vec3& worldLook) const override;
 
 private:
     // The ray in group g's rest frame.

@@ -29,7 +29,6 @@ public:
     bool intersect(const WorldRay& ray, ConeHit* hit, double sMax, double pathLength,
                    SnapshotCoverage* coverage) const override;
     bool occluded(const WorldRay& ray, double sMax, double pathLength) const override;
-    FrameChange bvhLook(int, const Vec3& worldLook) const override { return {worldLook, 1.0}; }
 
 private:
     Vec3 bvhPoint(const RestMesh& m, const Vec3& rest) const override { return shape_.point(m, rest); }

@@ -17,7 +17,6 @@ public:
     bool intersect(const WorldRay& ray, ConeHit* hit, double sMax, double pathLength,
                    SnapshotCoverage* coverage) const override;
     bool occluded(const WorldRay& ray, double sMax, double pathLength) const override;
-    FrameChange bvhLook(int, const Vec3& worldLook) const override { return {worldLook, 1.0}; }
     const SnapshotParameters* snapshots() const override { return &params_; }
 
 private:
