@@ -11,20 +11,16 @@ const Boost kWorld;  // the identity: shading in the world frame
 
 class ExactDoppler final : public DopplerRule {
 public:
-    explicit ExactDoppler(const Scene& scene) : DopplerRule(scene, false) {}
+    explicit ExactDoppler(const Scene& scene) : DopplerRule(scene, true, false) {}
     const char* name() const override { return "exact"; }
-
-private:
-    const Boost& shadingFrame(int g) const override { return scene_.groups()[g].boost(); }
 };
 
 class PaperDoppler final : public DopplerRule {
 public:
-    explicit PaperDoppler(const Scene& scene) : DopplerRule(scene, true) {}
+    explicit PaperDoppler(const Scene& scene) : DopplerRule(scene, false, true) {}
     const char* name() const override { return "paper"; }
 
 private:
-    const Boost& shadingFrame(int) const override { return kWorld; }
     Vec3 shadingNormal(int g, const Vec3& n) const override {
         return sfarti2009::normal(n, scene_.groups()[g].boost().beta());  // (2.5), (2.6)
     }
@@ -35,15 +31,16 @@ private:
 
 class NoDoppler final : public DopplerRule {
 public:
-    explicit NoDoppler(const Scene& scene) : DopplerRule(scene, false) {}
+    explicit NoDoppler(const Scene& scene) : DopplerRule(scene, false, false) {}
     const char* name() const override { return "none"; }
     FrameChange fromCamera(const CameraRay& ray) const override { return {ray.direction, 1.0}; }
-
-private:
-    const Boost& shadingFrame(int) const override { return kWorld; }
 };
 
 }  // namespace
+
+const Boost& DopplerRule::shadingFrame(int group) const {
+    return inRestFrame_ ? scene_.groups()[size_t(group)].boost() : kWorld;
+}
 
 void DopplerRule::enter(const RestFrameHit& h, const SampledWavelengths& worldLambda,
                         SampledSpectrum& throughput, ShadingPoint* out) const {

@@ -57,18 +57,20 @@ public:
     virtual FrameChange fromCamera(const CameraRay& ray) const { return ray.toWorld(); }
 
 protected:
-    // reshapes: the rule overrides shadingNormal and reemission (the paper's). Those of the
-    // others are the identity, which enter() and fromEmitter() then take as it is instead of
-    // asking for it (virtual calls at every bounce).
-    DopplerRule(const Scene& scene, bool reshapes) : scene_(scene), reshapes_(reshapes) {}
+    // inRestFrame: bodies are shaded in their rest frames (else in the world). reshapes: the
+    // rule overrides shadingNormal and reemission (the paper's). Those of the others are the
+    // identity, which enter() and fromEmitter() then take as it is instead of asking for it
+    // (virtual calls at every bounce).
+    DopplerRule(const Scene& scene, bool inRestFrame, bool reshapes)
+        : scene_(scene), inRestFrame_(inRestFrame), reshapes_(reshapes) {}
     // The frame group g's bodies are shaded in: their rest frame or the world (identity).
-    virtual const Boost& shadingFrame(int group) const = 0;
+    const Boost& shadingFrame(int group) const;
     virtual Vec3 shadingNormal(int group, const Vec3& restNormal) const { return restNormal; }
     // Factor of re-emission towards a receiver in world direction towardsReceiver.
     virtual double reemission(int group, const Vec3& towardsReceiver) const { return 1.0; }
 
     const Scene& scene_;
-    const bool reshapes_;
+    const bool inRestFrame_, reshapes_;
 };
 
 std::unique_ptr<DopplerRule> makeDopplerRule(const Scene& scene, DopplerModel model);
