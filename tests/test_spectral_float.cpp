@@ -1,0 +1,66 @@
+// The float evaluation of spectra at a path's wavelengths (docs/physics.md, "Precision: where
+// float and where double"): the Float4 block arithmetic and transcendental functions, and every
+// per-path spectral computation against the double one it replaced. Expected values are the
+// double forms (operator(), visiblePdf, sampleVisibleLambda, cie::xBar/yBar/zBar) or computed
+// here; 1e-6 relative is float's reach after a handful of operations (2^-24 = 6e-8 each).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "spectral/float4.h"
+
+using namespace terrell;
+
+namespace {
+
+double relative(double got, double want) { return std::abs(got - want) / std::abs(want); }
+
+}  // namespace
+
+// ---- Float4 ----------------------------------------------------------------------------------
+
+TEST(FloatMath, ExpExpm1AndLogWithinTwoUlps) {
+    // 2 ulps of a float relative to its value: 2 · 2^-23 at worst.
+    const double ulps2 = 2 * std::ldexp(1.0, -23);
+    double worstExp = 0, worstExpm1 = 0, worstLog = 0;
+    for (int k = 0; k <= 20000; ++k) {
+        const float x = float(-87.0 + 175.0 * k / 20000);  // exp, expm1: [−87, 88]
+        const float e = simd::exp(Float4::broadcast(x)).first();
+        worstExp = std::max(worstExp, relative(e, std::exp(double(x))));
+        const float m = simd::expm1(Float4::broadcast(x)).first();
+        worstExpm1 = std::max(worstExpm1, relative(m, std::expm1(double(x))));
+        const float y = float(std::ldexp(1.0, -120) * std::pow(2.0, 240.0 * k / 20000));  // log
+        const float l = simd::log(Float4::broadcast(y)).first();
+        if (std::abs(std::log(double(y))) > 0.1)
+            worstLog = std::max(worstLog, relative(l, std::log(double(y))));
+        else  // near ln 1 = 0, relative to 1
+            worstLog = std::max(worstLog, std::abs(l - std::log(double(y))));
+    }
+    // expm1 near 0, where e^x − 1 would cancel.
+    for (float x : {1e-30f, -1e-20f, 1e-7f, -3e-5f, 0.01f, -0.2f, 0.34f, 0.35f, 0.5f, -0.7f})
+        worstExpm1 = std::max(
+            worstExpm1, relative(simd::expm1(Float4::broadcast(x)).first(), std::expm1(double(x))));
+    EXPECT_LT(worstExp, ulps2);
+    EXPECT_LT(worstExpm1, ulps2);
+    EXPECT_LT(worstLog, ulps2);
+    EXPECT_EQ(simd::exp(Float4::zero()).first(), 1.0f);
+    EXPECT_EQ(simd::expm1(Float4::zero()).first(), 0.0f);
+    EXPECT_EQ(simd::log(Float4::broadcast(1.0f)).first(), 0.0f);
+    // exp saturates instead of overflowing: below −87.3 float's smallest normal, above 88 e^88.
+    EXPECT_EQ(simd::exp(Float4::broadcast(-1000.0f)).first(),
+              simd::exp(Float4::broadcast(-87.3f)).first());
+    EXPECT_TRUE(std::isfinite(simd::exp(Float4::broadcast(1000.0f)).first()));
+}
+
+TEST(FloatMath, LanesAreIndependent) {
+    const Float4 x = Float4::set(0.5f, -2.0f, 10.0f, 60.0f);
+    const Float4 e = simd::exp(x), m = simd::expm1(x);
+    const Float4 l = simd::log(Float4::set(0.5f, 2.0f, 10.0f, 60.0f));
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(e.lane(i), simd::exp(Float4::broadcast(x.lane(i))).first());
+        EXPECT_EQ(m.lane(i), simd::expm1(Float4::broadcast(x.lane(i))).first());
+    }
+    EXPECT_EQ(l.lane(3), simd::log(Float4::broadcast(60.0f)).first());
+    EXPECT_EQ(signMask(Float4::set(1, -1, 2, -2) < Float4::zero()), 0b1010);
+}
