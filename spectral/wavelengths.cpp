@@ -66,14 +66,14 @@ SampledWavelengths SampledWavelengths::sampleVisible(double u, int n) {
     const VisibleConstants& c = visible();
     SampledWavelengths w;
     w.n_ = n;
-    detail::fillValues(w.lambda_, n, 0.0);
-    detail::fillValues(w.pdf_, n, 0.0);
+    detail::fillValues(w.lambda_, n, 0.0f);
+    detail::fillValues(w.pdf_, n, 0.0f);
     for (int i = 0; i < n; ++i) {
         // v = tanh(a(λ − λ0)) directly from the CDF, and 1/cosh² = 1 − tanh²: no cosh needed.
         const double v = c.tanhMin + std::min(std::max(rotated(u, i, n), 0.0), 1.0) * c.tanhRange;
         const double lambda = kCentre + atanhFast(v) / kA;
-        w.lambda_[i] = std::min(std::max(lambda, kLambdaMin), kLambdaMax);
-        w.pdf_[i] = c.norm * (1.0 - v * v);
+        w.lambda_[i] = float(std::min(std::max(lambda, kLambdaMin), kLambdaMax));
+        w.pdf_[i] = float(c.norm * (1.0 - v * v));
     }
     return w;
 }
@@ -83,34 +83,26 @@ SampledWavelengths SampledWavelengths::sampleUniform(double u, int n, double lo,
     if (!(hi > lo)) throw std::invalid_argument("SampledWavelengths::sampleUniform: hi <= lo");
     SampledWavelengths w;
     w.n_ = n;
-    detail::fillValues(w.lambda_, n, 0.0);
-    detail::fillValues(w.pdf_, n, 0.0);
-    const double pdf = 1.0 / (hi - lo);
+    detail::fillValues(w.lambda_, n, 0.0f);
+    detail::fillValues(w.pdf_, n, 0.0f);
+    const float pdf = float(1.0 / (hi - lo));
     for (int i = 0; i < n; ++i) {
-        w.lambda_[i] = lo + rotated(u, i, n) * (hi - lo);
+        w.lambda_[i] = float(lo + rotated(u, i, n) * (hi - lo));
         w.pdf_[i] = pdf;
     }
     return w;
 }
 
 SampledSpectrum SampledWavelengths::pdf() const {
-    SampledSpectrum p(n_);
-    for (int i = 0; i < n_; ++i) p[i] = pdf_[i];
-    return p;
+    return SampledSpectrum::generateBlocks(n_, [&](int b) { return pdfBlock(b); });
 }
 
 void SampledWavelengths::terminateSecondary() {
     if (terminated_) return;
     terminated_ = true;
     if (n_ <= 1) return;
-    for (int i = 1; i < n_; ++i) pdf_[i] = 0.0;
-    pdf_[0] /= n_;
-}
-
-SampledWavelengths SampledWavelengths::scaled(double factor) const {
-    SampledWavelengths w = *this;
-    detail::forUsedValues(n_, [&](int i) { w.lambda_[i] *= factor; });
-    return w;
+    for (int i = 1; i < n_; ++i) pdf_[i] = 0.0f;
+    pdf_[0] /= float(n_);
 }
 
 }  // namespace terrell

@@ -33,16 +33,20 @@ public:
         detail::copyValues(pdf_, o.pdf_, n_);
         return *this;
     }
-    // Uniform on [lo, hi] (tests; also the reference estimator).
+    // Uniform on [lo, hi] (tests; also the reference estimator). λ = lo + u_i (hi − lo) in
+    // double, rounded to float once; pdf 1/(hi − lo).
     static SampledWavelengths sampleUniform(double u, int n, double lo = kLambdaMin,
                                             double hi = kLambdaMax);
-    static double visiblePdf(double lambda);      // 0 outside [360, 830]
+    static double visiblePdf(double lambda);      // 0 outside [360, 830]; double, for setup
     static double sampleVisibleLambda(double u);  // closed-form inverse CDF of visiblePdf
 
     int size() const { return n_; }
-    double operator[](int i) const { return lambda_[i]; }
-    double pdf(int i) const { return pdf_[i]; }
+    float operator[](int i) const { return lambda_[i]; }
+    float pdf(int i) const { return pdf_[i]; }
     SampledSpectrum pdf() const;
+    // Block b of the wavelengths and of the pdfs (lanes 4b .. 4b + 3; pdf 0 past n).
+    Float4 lambdaBlock(int b) const { return Float4::load(lambda_ + detail::kValueBlock * b); }
+    Float4 pdfBlock(int b) const { return Float4::load(pdf_ + detail::kValueBlock * b); }
 
     // Dispersion: only the hero can follow a wavelength-dependent direction; the others are
     // dropped and the hero's pdf divided by n so the estimator stays unbiased (pbrt-v4).
@@ -51,15 +55,26 @@ public:
     void terminateSecondary();
     bool secondaryTerminated() const { return terminated_; }
 
-    // The same path seen in another frame: every λ multiplied by `factor` (λ_rest = D λ).
-    // pdfs and the terminated flag are kept.
-    SampledWavelengths scaled(double factor) const;
+    // The same path seen in another frame: every λ multiplied by `factor` (λ_rest = D λ),
+    // converted to float once: one multiply per block. pdfs and the terminated flag are kept.
+    SampledWavelengths scaled(double factor) const {
+        SampledWavelengths w;
+        w.n_ = n_;
+        w.terminated_ = terminated_;
+        const Float4 f = Float4::broadcast(float(factor));
+        detail::forUsedBlocks(n_, [&](int b) {
+            (lambdaBlock(b) * f).store(w.lambda_ + detail::kValueBlock * b);
+            pdfBlock(b).store(w.pdf_ + detail::kValueBlock * b);
+        });
+        return w;
+    }
 
 private:
+    // The blocks in use are set (sampled_spectrum.h, detail); pdf_ is 0 in [n, roundUp(n)).
+    alignas(16) float lambda_[kMaxWavelengths];
+    alignas(16) float pdf_[kMaxWavelengths];
     int n_ = 0;
     bool terminated_ = false;
-    double lambda_[kMaxWavelengths];  // the blocks in use are set (sampled_spectrum.h, detail)
-    double pdf_[kMaxWavelengths];
 };
 
 }  // namespace terrell

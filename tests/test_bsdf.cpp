@@ -91,7 +91,8 @@ TEST(Bsdf, DielectricWeightsByHand) {
     EXPECT_FALSE(r->transmission);
     EXPECT_TRUE(t->transmission);
     EXPECT_NEAR(r->pdf, 0.04, 1e-12);
-    EXPECT_NEAR(r->f[0] * std::abs(r->wi.z) / r->pdf, 1.0, 1e-12);
-    EXPECT_NEAR(t->f[0] * std::abs(t->wi.z) / t->pdf, 1 / 2.25, 1e-12);
+    // f is a float spectrum (physics.md, "Precision"): to float's 1e-6, not double's 1e-12.
+    EXPECT_NEAR(r->f[0] * std::abs(r->wi.z) / r->pdf, 1.0, 1e-6);
+    EXPECT_NEAR(t->f[0] * std::abs(t->wi.z) / t->pdf, 1 / 2.25, 1e-6 / 2.25);
     EXPECT_NEAR(t->wi.z, -1.0, 1e-12);
 }

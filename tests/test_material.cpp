@@ -141,7 +141,7 @@ TEST(Material, SpecularExtensionScalesTheDielectricFresnel) {
     Bsdf b = noSpecular.bsdf(g, rest, camera);
     for (double theta : {0.1, 0.7, 1.3}) {
         SampledSpectrum f = b.f({0, 0, 1}, {std::sin(theta), 0, std::cos(theta)});
-        EXPECT_NEAR(f[0], 0.5 / kPi, 1e-9) << theta;
+        EXPECT_NEAR(f[0], 0.5 / kPi, 1e-6 * 0.5 / kPi) << theta;  // a float spectrum
     }
     MaterialDesc smooth = base;
     smooth.roughness = 0.05;

@@ -85,7 +85,8 @@ TEST(Models, PaperMirrorIsNeverShifted) {
                                                Vec3(0, 0, -1), kLambdas);
             for (size_t i = 0; i < kLambdas.size(); ++i) {
                 double expected = reflectance(kLambdas[i]) * src(kLambdas[i]);
-                EXPECT_NEAR(L[i], expected, 1e-9 * expected) << name(g) << " beta " << b;
+                // Radiance is a float spectrum (physics.md, "Precision"): 1e-6, not 1e-9.
+                EXPECT_NEAR(L[i], expected, 1e-6 * expected) << name(g) << " beta " << b;
             }
         }
 }
@@ -98,7 +99,7 @@ TEST(Models, ModelsAgreeForMirrorMovingInItsPlane) {
         Scene scene(mirrorBeforeSource(Vec3(0.8, 0, 0), src, Spectrum::constant(1.0)));
         std::vector<double> a = traceModel(scene, ModelSettings::named("lorentz"), look, kLambdas);
         std::vector<double> b = traceModel(scene, ModelSettings::named("sfarti2009"), look, kLambdas);
-        for (size_t i = 0; i < kLambdas.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9 * a[i]);
+        for (size_t i = 0; i < kLambdas.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * a[i]);  // float
     }
 }
 
@@ -127,7 +128,8 @@ TEST(Models, EmitterSeenDirectlyFollowsTheDopplerRuleUnderEveryGeometry) {
                 EXPECT_NEAR(first.doppler, D, 1e-9) << label(m);
                 for (size_t i = 0; i < kLambdas.size(); ++i) {
                     double expected = std::pow(D, power) * planck(D * kLambdas[i], T) / peak;
-                    EXPECT_NEAR(L[i], expected, 1e-8 * expected) << label(m) << " " << kLambdas[i];
+                    // Float radiance (physics.md, "Precision"): 1e-6, not 1e-8.
+                    EXPECT_NEAR(L[i], expected, 1e-6 * expected) << label(m) << " " << kLambdas[i];
                 }
             }
     // (3.8) at ψ = 90°: the paper's blue shift γ, where exact relativity has the red shift 1/γ.

@@ -2,8 +2,10 @@
 // or an independent world-frame solution computed in the test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/visibility/light_cone.h"
 #include "fixtures.h"
@@ -47,7 +49,8 @@ TEST(Relativity, BlackbodySeenAsBlackbodyOfDT) {
         std::vector<double> L = traceRay(scene, {0, Vec3()}, c.look, kLambdas);
         for (size_t i = 0; i < kLambdas.size(); ++i) {
             double expected = planck(kLambdas[i], D * T) / peak;
-            EXPECT_NEAR(L[i], expected, 1e-9 * expected)
+            // Radiance is a float spectrum (physics.md, "Precision"): 1e-6, not 1e-9.
+            EXPECT_NEAR(L[i], expected, 1e-6 * expected)
                 << "beta " << c.beta.x << "," << c.beta.y << "," << c.beta.z << " D " << D
                 << " lambda " << kLambdas[i];
         }
@@ -61,8 +64,8 @@ TEST(Relativity, BlackbodySeenAsBlackbodyOfDT) {
             X += Lg[i] * cie::xBar(l); Y += Lg[i] * cie::yBar(l); Z += Lg[i] * cie::zBar(l);
             Xr += b * cie::xBar(l); Yr += b * cie::yBar(l); Zr += b * cie::zBar(l);
         }
-        EXPECT_NEAR(X / (X + Y + Z), Xr / (Xr + Yr + Zr), 1e-9);
-        EXPECT_NEAR(Y / (X + Y + Z), Yr / (Xr + Yr + Zr), 1e-9);
+        EXPECT_NEAR(X / (X + Y + Z), Xr / (Xr + Yr + Zr), 1e-6 * Xr / (Xr + Yr + Zr));
+        EXPECT_NEAR(Y / (X + Y + Z), Yr / (Xr + Yr + Zr), 1e-6 * Yr / (Xr + Yr + Zr));
     }
 }
 
@@ -78,7 +81,7 @@ TEST(Relativity, TransverseDopplerIsRedShiftOneOverGamma) {
         EXPECT_NEAR(first.doppler, 1 / gamma, 1e-12);
         for (size_t i = 0; i < kLambdas.size(); ++i) {
             double expected = planck(kLambdas[i], T / gamma) / peak;
-            EXPECT_NEAR(L[i], expected, 1e-9 * expected);
+            EXPECT_NEAR(L[i], expected, 1e-6 * expected);  // float radiance
         }
     }
 }
@@ -101,8 +104,21 @@ TEST(Relativity, HeadOnMirrorShiftsByRAndRadianceByRToTheFifth) {
         double R = (1 + b) / (1 - b);
         std::vector<double> L = traceRay(scene, {0, Vec3()}, Vec3(0, 0, -1), kLambdas);
         for (size_t i = 0; i < kLambdas.size(); ++i) {
-            double expected = std::pow(R, 5) * src(R * kLambdas[i]);
-            EXPECT_NEAR(L[i], expected, 1e-9 * expected) << "beta " << b << " lambda " << kLambdas[i];
+            // Radiance and wavelengths are float (physics.md, "Precision"). The radiance is held
+            // to 1e-6 of the closed form, taken over the wavelengths the path can carry: its λ is
+            // rounded at two frame changes (mirror in, mirror out), each a float factor and a
+            // float product, so it is known to 4 · 2^-24 relative — and deep in the source's Wien
+            // tail (receding, 380–760 nm come from 42–220 nm of the 3000 K source, x = c₂/(λT)
+            // from 114 down to 22) a relative change δ of λ changes the radiance by (x − 5) δ.
+            // Nothing is asked below float's smallest normal number (receding at 0.8, 380 nm is
+            // 7e-46, below even float's smallest subnormal).
+            const double eps = 4 * std::ldexp(1.0, -24), tiny = std::numeric_limits<float>::min();
+            const double a = std::pow(R, 5) * src(R * kLambdas[i] * (1 - eps));
+            const double c = std::pow(R, 5) * src(R * kLambdas[i] * (1 + eps));
+            EXPECT_GE(L[i], std::min(a, c) * (1 - 1e-6) - tiny)
+                << "beta " << b << " lambda " << kLambdas[i];
+            EXPECT_LE(L[i], std::max(a, c) * (1 + 1e-6) + tiny)
+                << "beta " << b << " lambda " << kLambdas[i];
         }
     }
 }
@@ -123,7 +139,7 @@ TEST(Relativity, MirrorMovingInItsPlaneIsUnshifted) {
             Scene scene(std::move(d));
             std::vector<double> L = traceRay(scene, {0, Vec3()}, look, kLambdas);
             for (size_t i = 0; i < kLambdas.size(); ++i)
-                EXPECT_NEAR(L[i], src(kLambdas[i]), 1e-9 * src(kLambdas[i]));
+                EXPECT_NEAR(L[i], src(kLambdas[i]), 1e-6 * src(kLambdas[i]));  // float radiance
         }
     }
 }

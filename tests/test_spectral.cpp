@@ -177,8 +177,11 @@ TEST(Wavelengths, CompanionsAreRotatedInTheWarpedDomain) {
         double ui = u + i / 4.0;
         if (ui >= 1) ui -= 1;
         const double l = SampledWavelengths::sampleVisibleLambda(ui);
-        EXPECT_NEAR(w[i], l, 1e-9) << i;
-        EXPECT_NEAR(w.pdf(i), 0.0039398042 * visibleShape(l), 1e-9) << i;
+        // Wavelengths and pdfs are float (physics.md, "Precision"): λ to 1e-6 of the double
+        // inverse CDF; the pdf is the density of the λ returned, to 1e-6 of the closed form.
+        EXPECT_NEAR(w[i], l, 1e-6 * l) << i;
+        const double p = 0.0039398042 * visibleShape(w[i]);
+        EXPECT_NEAR(w.pdf(i), p, 1e-6 * p) << i;
         EXPECT_EQ(w.pdf()[i], w.pdf(i));
     }
     EXPECT_FALSE(w.secondaryTerminated());
@@ -187,7 +190,7 @@ TEST(Wavelengths, CompanionsAreRotatedInTheWarpedDomain) {
     const double expect[4] = {600, 700, 400, 500};
     for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(uni[i], expect[i], 1e-9);
-        EXPECT_NEAR(uni.pdf(i), 1.0 / 400, 1e-15);
+        EXPECT_NEAR(uni.pdf(i), 1.0 / 400, 1e-6 / 400);  // a float
     }
 }
 
@@ -218,7 +221,7 @@ TEST(Wavelengths, ScaledMultipliesEveryWavelengthAndKeepsPdfs) {
     SampledWavelengths w = SampledWavelengths::sampleVisible(0.1, 4);
     const SampledWavelengths s = w.scaled(4.36);
     for (int i = 0; i < 4; ++i) {
-        EXPECT_NEAR(s[i], 4.36 * w[i], 1e-9);
+        EXPECT_NEAR(s[i], 4.36 * w[i], 1e-6 * 4.36 * w[i]);  // float wavelengths
         EXPECT_EQ(s.pdf(i), w.pdf(i));
     }
     EXPECT_FALSE(s.secondaryTerminated());
@@ -271,10 +274,13 @@ TEST(Cie, ToXYZSkipsZeroPdf) {
     const XYZ all = cie::toXYZ(l, w);
     double ysum = 0;
     for (int i = 0; i < 4; ++i) ysum += cie::yBar(w[i]) * 470.0;
-    EXPECT_NEAR(all.y, ysum / 4 / cie::yIntegral(), 1e-12);
+    // toXYZ works in float (physics.md, "Precision"): 1e-6, not 1e-12.
+    const double want = ysum / 4 / cie::yIntegral();
+    EXPECT_NEAR(all.y, want, 1e-6 * want);
     w.terminateSecondary();
     const XYZ hero = cie::toXYZ(l, w);
-    EXPECT_NEAR(hero.y, cie::yBar(w[0]) * 470.0 / cie::yIntegral(), 1e-12);
+    const double wantHero = cie::yBar(w[0]) * 470.0 / cie::yIntegral();
+    EXPECT_NEAR(hero.y, wantHero, 1e-6 * wantHero);
 }
 
 // ---- spectral estimator --------------------------------------------------------------------
@@ -609,7 +615,10 @@ TEST(Spectrum, DefaultIsZeroAndScaledScales) {
     EXPECT_TRUE(c4.isConstant());
     EXPECT_TRUE(c.scaled(0.0).isBlack());
     const SampledSpectrum v = Spectrum::blackbody(3000).scaled(2.0).sample(w);
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(v[i], 2.0 * planckNormalised(w[i], 3000), 1e-9);
+    for (int i = 0; i < 4; ++i) {  // sample() is float (physics.md, "Precision"): 1e-6, not 1e-9
+        const double want = 2.0 * planckNormalised(w[i], 3000);
+        EXPECT_NEAR(v[i], want, 1e-6 * want);
+    }
 }
 
 TEST(Spectrum, ConcurrentLookupsAreCountedExactly) {

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "spectral/float4.h"
+#include "spectral/wavelengths.h"
 
 using namespace terrell;
 
@@ -63,4 +65,67 @@ TEST(FloatMath, LanesAreIndependent) {
     }
     EXPECT_EQ(l.lane(3), simd::log(Float4::broadcast(60.0f)).first());
     EXPECT_EQ(signMask(Float4::set(1, -1, 2, -2) < Float4::zero()), 0b1010);
+}
+
+// ---- SampledSpectrum -------------------------------------------------------------------------
+
+TEST(SampledSpectrum, BlockOperatorsAreTheElementwiseFloatOperations) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    for (int n : {1, 3, 4, 5, 8, 13, 16}) {
+        SampledSpectrum a(n), b(n);
+        for (int i = 0; i < n; ++i) {
+            a[i] = u(rng);
+            b[i] = i % 3 == 0 ? 0.0f : u(rng);
+        }
+        const double s = 1.2345678901234;  // a double scalar is rounded to float once
+        const float sf = float(s);
+        const SampledSpectrum sum = a + b, diff = a - b, prod = a * b, scaled = a * s,
+                              scaled2 = s * a;
+        SampledSpectrum acc = a, quot = a, zero(n, 0.0);
+        acc += b;
+        acc -= a;
+        acc *= b;
+        acc *= s;
+        quot.safeDivide(b);
+        zero.safeDivide(b);
+        double max = a[0], mean = 0;
+        for (int i = 0; i < n; ++i) {
+            EXPECT_EQ(sum[i], a[i] + b[i]) << n << " " << i;
+            EXPECT_EQ(diff[i], a[i] - b[i]);
+            EXPECT_EQ(prod[i], a[i] * b[i]);
+            EXPECT_EQ(scaled[i], a[i] * sf);
+            EXPECT_EQ(scaled2[i], sf * a[i]);
+            EXPECT_EQ(acc[i], ((a[i] + b[i]) - a[i]) * b[i] * sf);
+            EXPECT_EQ(quot[i], b[i] != 0.0f ? a[i] / b[i] : 0.0f);
+            EXPECT_EQ(zero[i], 0.0f);  // 0/0 is 0
+            max = std::max(max, double(a[i]));
+            mean += a[i];
+        }
+        EXPECT_EQ(a.maxValue(), max);
+        EXPECT_NEAR(a.average(), mean / n, 1e-12);
+        EXPECT_EQ(sum.size(), n);
+        // The rest of the last block is set by the constructors: 0.
+        const SampledSpectrum c(n, 2.5);
+        for (int i = n; i < (n + 3) / 4 * 4; ++i) EXPECT_EQ(c[i], 0.0f) << n << " " << i;
+        EXPECT_FALSE(c.isBlack());
+        EXPECT_TRUE(SampledSpectrum(n, 0.0).isBlack());
+    }
+    static_assert(alignof(SampledSpectrum) >= 16, "a block is an aligned SSE register");
+}
+
+// ---- wavelengths ----------------------------------------------------------------------------
+
+TEST(Wavelengths, ScaledIsOneFloatMultiplyAndCopiesMoveTheBlocksInUse) {
+    for (int n : {1, 4, 6, 16}) {
+        const SampledWavelengths w = SampledWavelengths::sampleVisible(0.37, n);
+        const double D = 1.7320508075688772;
+        const SampledWavelengths s = w.scaled(D), c = w;
+        for (int i = 0; i < n; ++i) {
+            EXPECT_EQ(s[i], w[i] * float(D));
+            EXPECT_EQ(s.pdf(i), w.pdf(i));
+            EXPECT_EQ(c[i], w[i]);
+            EXPECT_EQ(c.pdf(i), w.pdf(i));
+        }
+    }
 }

@@ -132,7 +132,9 @@ TEST(Stars, OneStarAtRestLandsInItsPixelWithIrradianceOverPixelSolidAngle) {
         SampledWavelengths one = SampledWavelengths::sampleUniform(0.0, 1, lambda, lambda + 1);
         SampledSpectrum L(1, 0.0);
         stars.addRadiance(17, 4, one, L);
-        EXPECT_NEAR(L[0], starIrradiance(lambda, eV, T) / ph.pixelSolidAngle(d), 1e-9 * L[0]) << lambda;
+        // L is a float spectrum (physics.md, "Precision"): 1e-6, not 1e-9.
+        EXPECT_NEAR(L[0], starIrradiance(lambda, eV, T) / ph.pixelSolidAngle(d), 1e-6 * L[0])
+            << lambda;
         SampledSpectrum none(1, 0.0);
         stars.addRadiance(16, 4, one, none);
         EXPECT_EQ(none[0], 0.0);

@@ -98,7 +98,8 @@ TEST(Study, StabilityProbesEveryFailureMode) {
         if (l.rfind("in-plane mirror,", 0) == 0) {
             const std::vector<std::string> c = cells(l);
             ASSERT_EQ(c.size(), 10u);
-            EXPECT_NEAR(std::stod(c[8]), 1.0, 1e-9) << l;
+            // The spectra are float (physics.md, "Precision"): 1e-6, not 1e-9.
+            EXPECT_NEAR(std::stod(c[8]), 1.0, 1e-6) << l;
         }
 }
 
