@@ -17,7 +17,9 @@ class SampledWavelengths {
 public:
     // Visible-importance sampling, pdf ∝ 1/cosh²(0.0072 (λ − 538)) on [360, 830]; u in [0, 1),
     // 1 <= n <= kMaxWavelengths (std::invalid_argument otherwise). pdf(i) is the density of
-    // wavelength i alone; cie::toXYZ averages the n estimates.
+    // wavelength i alone, visiblePdfOf(λ_i) of the float λ_i returned (so the estimator is
+    // unbiased whatever the rounding of λ); cie::toXYZ averages the n estimates. In float, four
+    // wavelengths at a time (physics.md, "Precision: where float and where double").
     static SampledWavelengths sampleVisible(double u, int n);
 
     SampledWavelengths() = default;
@@ -39,6 +41,9 @@ public:
                                             double hi = kLambdaMax);
     static double visiblePdf(double lambda);      // 0 outside [360, 830]; double, for setup
     static double sampleVisibleLambda(double u);  // closed-form inverse CDF of visiblePdf
+    // The density sampleVisible gives a wavelength λ in [360, 830]: visiblePdf in the float
+    // formula sampleVisible evaluates, norm · 4t/(1 + t)², t = e^{2a(λ − 538)}, bit for bit.
+    static float visiblePdfOf(float lambda);
 
     int size() const { return n_; }
     float operator[](int i) const { return lambda_[i]; }

@@ -182,6 +182,7 @@ TEST(Wavelengths, CompanionsAreRotatedInTheWarpedDomain) {
         EXPECT_NEAR(w[i], l, 1e-6 * l) << i;
         const double p = 0.0039398042 * visibleShape(w[i]);
         EXPECT_NEAR(w.pdf(i), p, 1e-6 * p) << i;
+        EXPECT_EQ(w.pdf(i), SampledWavelengths::visiblePdfOf(w[i])) << i;
         EXPECT_EQ(w.pdf()[i], w.pdf(i));
     }
     EXPECT_FALSE(w.secondaryTerminated());

@@ -116,6 +116,33 @@ TEST(SampledSpectrum, BlockOperatorsAreTheElementwiseFloatOperations) {
 
 // ---- wavelengths ----------------------------------------------------------------------------
 
+// The estimator divides by pdf(i); it is unbiased when pdf(i) is the density of the λ_i it
+// returns, whatever the rounding of λ_i: visiblePdfOf, in the float formula, bit for bit.
+TEST(Wavelengths, SampleVisiblePdfIsTheDensityOfTheWavelengthReturned) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    double worstLambda = 0, worstPdf = 0;
+    for (int k = 0; k < 20000; ++k) {
+        const int n = 1 + k % kMaxWavelengths;
+        const double u = k == 0 ? 0.0 : k == 1 ? std::nextafter(1.0, 0.0) : u01(rng);
+        const SampledWavelengths w = SampledWavelengths::sampleVisible(u, n);
+        ASSERT_EQ(w.size(), n);
+        for (int i = 0; i < n; ++i) {
+            double ui = u + double(i) / n;
+            ui -= std::floor(ui);
+            const double l = SampledWavelengths::sampleVisibleLambda(ui);
+            ASSERT_GE(w[i], kLambdaMin);
+            ASSERT_LE(w[i], kLambdaMax);
+            ASSERT_EQ(w.pdf(i), SampledWavelengths::visiblePdfOf(w[i]));
+            worstLambda = std::max(worstLambda, relative(w[i], l));
+            worstPdf = std::max(worstPdf, relative(w.pdf(i), SampledWavelengths::visiblePdf(w[i])));
+        }
+        for (int i = n; i < (n + 3) / 4 * 4; ++i) EXPECT_EQ(w.pdf(i), 0.0f);  // past n: no weight
+    }
+    EXPECT_LT(worstLambda, 1e-6);
+    EXPECT_LT(worstPdf, 1e-6);
+}
+
 TEST(Wavelengths, ScaledIsOneFloatMultiplyAndCopiesMoveTheBlocksInUse) {
     for (int n : {1, 4, 6, 16}) {
         const SampledWavelengths w = SampledWavelengths::sampleVisible(0.37, n);
