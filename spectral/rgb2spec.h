@@ -24,6 +24,8 @@
 #include <cstdint>
 #include <string>
 
+#include "spectral/float4.h"
+
 namespace terrell {
 
 inline constexpr char kRgb2SpecMagic[8] = {'T', 'R', 'L', 'R', '2', 'S', 'P', 'C'};
@@ -47,6 +49,43 @@ inline double sigmoid(double x) {
 
 inline double evalSigmoidPolynomial(const SigmoidCoefficients& c, double lambda) {
     return sigmoid((c.c0 * lambda + c.c1) * lambda + c.c2);
+}
+
+// The same polynomial for the float evaluation at a path's wavelengths (Spectrum::sample,
+// sampleRgbReflectance): x = (c0 d + c1) d + c2 in d = λ − centre, the coefficients re-centred
+// in double on the parabola's vertex −c1/(2 c0) (held to 360–830 nm; 550 nm for a line). In λ
+// itself the terms c0 λ² and c1 λ of a saturated colour are hundreds where x is of order 1 and
+// cancel: float would err by up to 1.5e-5 in S (pure green). About the vertex x = c0 d² +
+// x_vertex has no linear term and errs by a few ulps of |c0 d²| + |x_vertex|: 3e-7 in S on
+// 360–830 nm, about 1e-6 at worst (tests/test_spectral_float.cpp).
+struct SigmoidFloat {
+    float c0 = 0, c1 = 0, c2 = 0, centre = 550.0f;
+};
+inline SigmoidFloat centred(const SigmoidCoefficients& c) {
+    double m = 550.0;
+    if (c.c0 != 0 && std::isfinite(c.c0) && std::isfinite(c.c1)) {
+        const double vertex = -c.c1 / (2 * c.c0);
+        m = vertex > 360.0 ? (vertex < 830.0 ? vertex : 830.0) : 360.0;
+    }
+    m = double(float(m));  // the centre the float evaluation subtracts, exactly
+    // c0 λ² + c1 λ + c2 with λ = d + m; ±inf (greys 0 and 1) stay in c2 (c0 = c1 = 0).
+    return {float(c.c0), float(2.0 * c.c0 * m + c.c1), float((c.c0 * m + c.c1) * m + c.c2),
+            float(m)};
+}
+
+// sigmoid(x) in float, stable as the double one: ½ (1 − |x|/√(1+x²)) = 1/(2 s (s + |x|)),
+// s = √(1 + x²), for the side that would cancel; 0 and 1 for |x| beyond 1.3e19 and ±inf.
+inline Float4 sigmoid(Float4 x) {
+    const Float4 one = Float4::broadcast(1.0f);
+    const Float4 s = sqrt(one + x * x);
+    const Float4 low = Float4::broadcast(0.5f) / (s * (s + abs(x)));
+    return select(x < Float4::zero(), low, one - low);
+}
+
+inline Float4 evalSigmoidPolynomial(const SigmoidFloat& c, Float4 lambda) {
+    const Float4 d = lambda - Float4::broadcast(c.centre);
+    return sigmoid((Float4::broadcast(c.c0) * d + Float4::broadcast(c.c1)) * d +
+                   Float4::broadcast(c.c2));
 }
 
 // Sigmoid coefficients of a linear Rec.709 reflectance; r, g, b should be in [0, 1] (they are

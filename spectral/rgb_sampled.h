@@ -16,4 +16,10 @@ inline double rec709Luminance(double r, double g, double b) {
 // CIE D65 scaled so that its luminance ∫ D65 ȳ / ∫ ȳ is 1.
 double d65UnitLuminance(double lambda);
 
+namespace detail {
+// The same at four wavelengths, in float: the table Spectrum::rgbIlluminant's spectra share
+// (spectrum.cpp), 0 outside 300–830 nm.
+Float4 d65UnitLuminance4(Float4 lambda);
+}  // namespace detail
+
 }  // namespace terrell

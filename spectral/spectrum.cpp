@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "spectral/cie.h"
 #include "spectral/rgb2spec.h"
+#include "spectral/rgb_sampled.h"
 
 namespace terrell {
 namespace {
@@ -55,6 +56,70 @@ struct TableData {
         const double f = (lambda - nm[i]) / (nm[i + 1] - nm[i]);
         return v[i] + f * (v[i + 1] - v[i]);
     }
+
+    // The float form for sample() (physics.md, "Precision"): segment i as (v_i, v_{i+1} − v_i),
+    // so that a lookup is one pair of loads per wavelength; the position on a uniform grid
+    // (λ − first)/step, the segment and its fraction for four wavelengths at once. Non-uniform
+    // tables search each wavelength in double.
+    std::vector<float> segments;  // 2 (n − 1) floats
+    float firstF = 0, lastF = 0, stepF = 1, frontValue = 0, backValue = 0;
+    float lastNode = 0, lastSegment = 0;
+
+    void prepareFloat() {
+        const std::size_t n = nm.size();
+        segments.clear();
+        for (std::size_t i = 0; i + 1 < n; ++i) {
+            segments.push_back(float(v[i]));
+            segments.push_back(float(v[i + 1] - v[i]));
+        }
+        firstF = float(nm.front());
+        lastF = float(nm.back());
+        stepF = n >= 2 ? float((nm.back() - nm.front()) / double(n - 1)) : 1.0f;
+        frontValue = float(v.front());
+        backValue = float(v.back());
+        lastNode = float(n - 1);
+        lastSegment = n >= 2 ? float(n - 2) : 0.0f;
+    }
+
+    // The mask of the wavelengths inside the data (NaN is outside), as eval's `outside` negated.
+    Float4 inside4(Float4 lambda) const {
+        return (lambda >= Float4::broadcast(firstF)) & (lambda <= Float4::broadcast(lastF));
+    }
+    // Values at the four wavelengths of `lambda`; outside the data the edge's (or 0 for
+    // emission), as eval's.
+    Float4 eval4(Float4 lambda) const {
+        const Float4 inside = inside4(lambda);
+        Float4 value;
+        if (nm.size() == 1) {
+            value = Float4::broadcast(frontValue);
+        } else if (uniform) {
+            const Float4 x =
+                min(max((lambda - Float4::broadcast(firstF)) / Float4::broadcast(stepF),
+                        Float4::zero()),
+                    Float4::broadcast(lastNode));  // NaN: 0
+            const Float4 i =
+                min(simd::toFloat(simd::truncateToInt(x)), Float4::broadcast(lastSegment));
+            alignas(16) std::int32_t k[4];
+            simd::store(simd::truncateToInt(i), k);
+            const float* s = segments.data();
+            const Float4 a = Float4::set(s[2 * k[0]], s[2 * k[1]], s[2 * k[2]], s[2 * k[3]]);
+            const Float4 d =
+                Float4::set(s[2 * k[0] + 1], s[2 * k[1] + 1], s[2 * k[2] + 1], s[2 * k[3] + 1]);
+            value = a + (x - i) * d;
+        } else {
+            alignas(16) float l[4], r[4];
+            lambda.store(l);
+            for (int j = 0; j < 4; ++j) {
+                bool o;
+                r[j] = float(eval(double(l[j]), o));
+            }
+            value = Float4::load(r);
+        }
+        if (zeroOutside) return value & inside;
+        const Float4 edge = select(lambda < Float4::broadcast(firstF),
+                                   Float4::broadcast(frontValue), Float4::broadcast(backValue));
+        return select(inside, value, edge);
+    }
 };
 
 std::shared_ptr<const TableData> makeTable(std::vector<double> nm, std::vector<double> values,
@@ -90,6 +155,7 @@ std::shared_ptr<const TableData> makeTable(std::vector<double> nm, std::vector<d
     }
     t->nm = std::move(nm);
     t->v = std::move(values);
+    t->prepareFloat();
     return t;
 }
 
@@ -101,6 +167,7 @@ constexpr double kXPeak = kSecondRadiation / kWien;  // c₂ / (λ_peak T) ≈ 4
 
 struct PeakConstants {
     double expm1 = std::expm1(kXPeak), logExpm1 = std::log(std::expm1(kXPeak));
+    float bbConstant = float(std::expm1(kXPeak) / std::pow(kXPeak, 5));  // K of the float form
 };
 const PeakConstants& peak() {
     static const PeakConstants p;
@@ -120,6 +187,31 @@ inline double blackbodyNormalised(double lambda, double kelvin, const PeakConsta
     return r2 * r2 * r * (p.expm1 / std::expm1(x));
 }
 
+// The float form for sample(), four wavelengths at once: with x = c₂/(λT) and λ_peak/λ = x/x_p,
+// K x⁵/(e^x − 1), K = (e^{x_p} − 1)/x_p⁵. x = x_h + x_l comes from a division in double
+// (c2OverT = c₂/T): in e^x its rounding would be multiplied by x (8e-7 relative at x = 15), so
+// e^x − 1 is E(x_h) + (E(x_h) + 1) x_l and x⁵ is x_h⁴ (x_h + 5 x_l): within 4e-7 of the double
+// form wherever the value is a normal float (tests/test_spectral_float.cpp). e^x overflows
+// float beyond x = 88, so there the value is K x⁵/(e^{88} − 1) · e^{88 − x_h} (1 − x_l), as
+// exact down to float's smallest normal, 1.2e-38, near x = 107 (subnormal beyond, 0 past
+// x ≈ 125).
+// 0 for λ <= 0, NaN and x = 0 (λ T infinite), as the double form.
+inline Float4 blackbodyNormalised4(Float4 lambda, double c2OverT, float k) {
+    Float4 xh, xl;
+    simd::divideInDouble(c2OverT, lambda, &xh, &xl);
+    const Float4 valid = (lambda > Float4::zero()) & (xh > Float4::zero());
+    const Float4 limit = Float4::broadcast(88.0f), one = Float4::broadcast(1.0f);
+    const Float4 xt = min(xh, Float4::broadcast(200.0f));  // beyond, x⁵ e^{−x} is 0 in float
+    const Float4 xc = min(xt, limit);
+    const Float4 lo = xl & (xh <= Float4::broadcast(200.0f));  // xl is NaN where x_h is infinite
+    const Float4 inRange = xh <= limit;
+    const Float4 e = simd::expm1(xc);
+    const Float4 em1 = e + (e + one) * (lo & inRange);
+    const Float4 x2 = xt * xt;
+    const Float4 v = Float4::broadcast(k) * (x2 * x2) * (xt + Float4::broadcast(5.0f) * lo) / em1;
+    return (v * simd::exp(xc - xt) * (one - andNot(inRange, lo))) & valid;
+}
+
 // ---- BK7 -----------------------------------------------------------------------------------
 
 constexpr double kBk7Min = 300.0, kBk7Max = 2500.0;
@@ -130,6 +222,18 @@ inline double sellmeierBk7(double lambdaNm) {
     const double n2 = 1.0 + 1.03961212 * l2 / (l2 - 0.00600069867) +
                       0.231792344 * l2 / (l2 - 0.0200179144) + 1.01046945 * l2 / (l2 - 103.560653);
     return std::sqrt(n2);
+}
+
+inline Float4 sellmeierBk7(Float4 lambdaNm) {
+    const Float4 l =
+        min(max(lambdaNm, Float4::broadcast(float(kBk7Min))), Float4::broadcast(float(kBk7Max))) *
+        Float4::broadcast(1e-3f);  // μm; NaN: 300 nm
+    const Float4 l2 = l * l;
+    auto term = [&](float b, float c) {
+        return Float4::broadcast(b) * l2 / (l2 - Float4::broadcast(c));
+    };
+    return sqrt(Float4::broadcast(1.0f) + term(1.03961212f, 0.00600069867f) +
+                term(0.231792344f, 0.0200179144f) + term(1.01046945f, 103.560653f));
 }
 
 // Supremum over λ > 0 of the sigmoid polynomial.
@@ -144,6 +248,14 @@ double sigmoidSup(const SigmoidCoefficients& c) {
 struct D65Normalised {
     std::shared_ptr<const TableData> table;
 };
+const D65Normalised& d65Normalised();
+}  // namespace
+
+namespace detail {
+Float4 d65UnitLuminance4(Float4 lambda) { return d65Normalised().table->eval4(lambda); }
+}  // namespace detail
+
+namespace {
 const D65Normalised& d65Normalised() {
     static const D65Normalised d = [] {
         std::vector<double> nm, v;
@@ -357,7 +469,41 @@ struct Spectrum::Impl : LookupCounters {
     double kelvin = 0;            // Blackbody
     SigmoidCoefficients coeffs;   // Sigmoid, Illuminant
     double illuminantScale = 0;   // Illuminant: 2m
+    // The float forms sample() evaluates (physics.md, "Precision"), set with the above.
+    SigmoidFloat coeffsF;  // Sigmoid, Illuminant: centred(coeffs)
+    double c2OverT = 0;    // Blackbody: c₂ / T
+    void setCoefficients(const SigmoidCoefficients& c) {
+        coeffs = c;
+        coeffsF = centred(c);
+    }
     std::shared_ptr<const TableData> table;  // Table; Illuminant: D65 normalised to Y = 1
+
+    // How many of the wavelengths are outside the data (counted kinds; 0 for the others), in
+    // float, four at a time, as eval would report them.
+    unsigned outsideCount(const SampledWavelengths& l) const {
+        static constexpr unsigned char kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+        const int n = l.size();
+        unsigned outside = 0;
+        auto add = [&](Float4 inside, int b) {
+            outside += kBits[signMask(andNot(inside, simd::lanesBelow(n, b)))];
+        };
+        switch (kind) {
+        case SpectrumKind::Illuminant:
+        case SpectrumKind::Table:
+            detail::forUsedBlocks(n, [&](int b) { add(table->inside4(l.lambdaBlock(b)), b); });
+            break;
+        case SpectrumKind::Sellmeier:
+            detail::forUsedBlocks(n, [&](int b) {
+                const Float4 x = l.lambdaBlock(b);
+                add((x >= Float4::broadcast(float(kBk7Min))) &
+                        (x <= Float4::broadcast(float(kBk7Max))),
+                    b);
+            });
+            break;
+        default: break;
+        }
+        return outside;
+    }
 
     // Value at λ without counting; `out` reports a lookup outside the data range.
     double eval(double lambda, bool& out) const {
@@ -405,6 +551,7 @@ Spectrum Spectrum::blackbody(double kelvin, double scale) {
     std::snprintf(name, sizeof name, "blackbody %g K", kelvin);
     auto impl = newImpl<Impl>(SpectrumKind::Blackbody, name, false);
     impl->kelvin = kelvin;
+    impl->c2OverT = kSecondRadiation / kelvin;
     impl->role = SpectrumRole::Emission;
     Spectrum s;
     s.impl_ = std::move(impl);
@@ -419,7 +566,7 @@ Spectrum Spectrum::rgbReflectance(double r, double g, double b) {
     b = clamp01(b);
     if (r == g && g == b) return constant(r);  // the sigmoid of a grey is exactly constant
     auto impl = newImpl<Impl>(SpectrumKind::Sigmoid, "", false);
-    impl->coeffs = rgbToSigmoid(r, g, b);
+    impl->setCoefficients(rgbToSigmoid(r, g, b));
     impl->role = SpectrumRole::Reflectance;
     Spectrum s;
     s.impl_ = std::move(impl);
@@ -438,7 +585,7 @@ Spectrum Spectrum::rgbIlluminant(double r, double g, double b) {
                                             ") is not finite");
     auto impl = newImpl<Impl>(SpectrumKind::Illuminant, "rgb illuminant", true);
     impl->illuminantScale = 2 * m;
-    impl->coeffs = rgbToSigmoid(r / (2 * m), g / (2 * m), b / (2 * m));
+    impl->setCoefficients(rgbToSigmoid(r / (2 * m), g / (2 * m), b / (2 * m)));
     impl->table = d65Normalised().table;
     impl->role = SpectrumRole::Emission;
     registerCounters(impl);
@@ -543,62 +690,58 @@ double Spectrum::operator()(double lambda) const {
     return std::min(v * scale_, ceiling_);
 }
 
+// In float, four wavelengths at a time (physics.md, "Precision: where float and where double"):
+// one switch on the kind, then one Float4 kernel per block of wavelengths; scale and ceiling
+// converted to float once (min(ceiling, v) keeps a NaN v, as std::min(v, ceiling) did). Lookups
+// are counted as operator() counts them, one per wavelength. Every case returns its blocks as
+// built: no copy of the result.
 SampledSpectrum Spectrum::sample(const SampledWavelengths& lambdas) const {
     const int n = lambdas.size();
-    SampledSpectrum out(n, 0.0);
-    if (!impl_) return out;
+    if (!impl_) return SampledSpectrum(n, 0.0);
     const Impl& im = *impl_;
-    const double s = scale_;
-    int outside = 0;
+    if (im.counted) im.count(static_cast<unsigned long long>(n), im.outsideCount(lambdas));
+    const Float4 ceiling = Float4::broadcast(float(ceiling_));  // +inf: none
+    auto blocks = [&](auto kernel) {
+        return SampledSpectrum::generateBlocks(
+            n, [&](int b) { return min(ceiling, kernel(lambdas.lambdaBlock(b))); });
+    };
     switch (im.kind) {
-    case SpectrumKind::Constant:
-        for (int i = 0; i < n; ++i) out[i] = im.value * s;
-        break;
+    case SpectrumKind::Constant: {
+        const Float4 v = Float4::broadcast(float(im.value * scale_));
+        return blocks([&](Float4) { return v; });
+    }
     case SpectrumKind::Blackbody: {
-        const PeakConstants& p = peak();
-        for (int i = 0; i < n; ++i) out[i] = s * blackbodyNormalised(lambdas[i], im.kelvin, p);
-        break;
+        const Float4 s = Float4::broadcast(float(scale_));
+        const double c2OverT = im.c2OverT;
+        const float k = peak().bbConstant;
+        return blocks([&](Float4 l) { return s * blackbodyNormalised4(l, c2OverT, k); });
     }
-    case SpectrumKind::Sigmoid:
-        for (int i = 0; i < n; ++i) out[i] = s * evalSigmoidPolynomial(im.coeffs, lambdas[i]);
-        break;
-    case SpectrumKind::Illuminant:
-        for (int i = 0; i < n; ++i) {
-            bool o;
-            const double d = im.table->eval(lambdas[i], o);
-            outside += o;
-            out[i] = s * im.illuminantScale * evalSigmoidPolynomial(im.coeffs, lambdas[i]) * d;
-        }
-        break;
-    case SpectrumKind::Table:
-        for (int i = 0; i < n; ++i) {
-            bool o;
-            out[i] = s * im.table->eval(lambdas[i], o);
-            outside += o;
-        }
-        break;
-    case SpectrumKind::Sellmeier:
-        for (int i = 0; i < n; ++i) {
-            outside += !(lambdas[i] >= kBk7Min && lambdas[i] <= kBk7Max);
-            out[i] = s * sellmeierBk7(lambdas[i]);
-        }
-        break;
+    case SpectrumKind::Sigmoid: {
+        const Float4 s = Float4::broadcast(float(scale_));
+        return blocks([&](Float4 l) { return s * evalSigmoidPolynomial(im.coeffsF, l); });
     }
-    if (im.counted) im.count(static_cast<unsigned long long>(n), static_cast<unsigned long long>(outside));
-    if (ceiling_ < std::numeric_limits<double>::infinity())
-        for (int i = 0; i < n; ++i) out[i] = std::min(out[i], ceiling_);
-    return out;
+    case SpectrumKind::Illuminant: {
+        const Float4 s = Float4::broadcast(float(scale_ * im.illuminantScale));
+        const TableData& t = *im.table;
+        return blocks(
+            [&](Float4 l) { return s * evalSigmoidPolynomial(im.coeffsF, l) * t.eval4(l); });
+    }
+    case SpectrumKind::Table: {
+        const Float4 s = Float4::broadcast(float(scale_));
+        const TableData& t = *im.table;
+        return blocks([&](Float4 l) { return s * t.eval4(l); });
+    }
+    case SpectrumKind::Sellmeier: {
+        const Float4 s = Float4::broadcast(float(scale_));
+        return blocks([&](Float4 l) { return s * sellmeierBk7(l); });
+    }
+    }
+    return SampledSpectrum(n, 0.0);
 }
 
 void Spectrum::countLookups(const SampledWavelengths& lambdas) const {
     if (!impl_ || !impl_->counted) return;
-    unsigned long long outside = 0;
-    for (int i = 0; i < lambdas.size(); ++i) {
-        bool o;
-        impl_->eval(lambdas[i], o);
-        outside += o;
-    }
-    impl_->count(static_cast<unsigned long long>(lambdas.size()), outside);
+    impl_->count(static_cast<unsigned long long>(lambdas.size()), impl_->outsideCount(lambdas));
 }
 
 bool Spectrum::isConstant() const {

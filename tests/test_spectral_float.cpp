@@ -6,10 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "spectral/float4.h"
+#include "spectral/rgb2spec.h"
+#include "spectral/rgb_sampled.h"
+#include "spectral/spectrum.h"
 #include "spectral/wavelengths.h"
 
 using namespace terrell;
@@ -17,6 +23,13 @@ using namespace terrell;
 namespace {
 
 double relative(double got, double want) { return std::abs(got - want) / std::abs(want); }
+
+// Wavelengths λ0, λ0 + step, ... (float, as a path carries them), in one set of n.
+SampledWavelengths evenly(double first, double last, int n) {
+    // sampleUniform's companions sit at lo + (i/n)(hi − lo): an even grid from `first`.
+    const double hi = first + (last - first) * n / std::max(1, n - 1);
+    return SampledWavelengths::sampleUniform(0.0, n, first, n > 1 ? hi : first + 1);
+}
 
 }  // namespace
 
@@ -153,6 +166,111 @@ TEST(Wavelengths, ScaledIsOneFloatMultiplyAndCopiesMoveTheBlocksInUse) {
             EXPECT_EQ(s.pdf(i), w.pdf(i));
             EXPECT_EQ(c[i], w[i]);
             EXPECT_EQ(c.pdf(i), w.pdf(i));
+        }
+    }
+}
+
+// ---- Spectrum::sample against operator() ----------------------------------------------------
+
+TEST(Spectrum, SampleIsTheDoubleSpectrumToFloatPrecision) {
+    struct Case {
+        const char* what;
+        Spectrum s;
+        double lo, hi;
+        bool reflectance;  // values in [0, 1]: held to 1e-6 absolute (see below)
+    };
+    const std::vector<Case> cases = {
+        {"constant", Spectrum::constant(0.37).scaled(3.0), 300, 900, false},
+        {"blackbody 3000 K", Spectrum::blackbody(3000, 2.0), 200, 5000, false},
+        {"blackbody 6500 K", Spectrum::blackbody(6500), 100, 3000, false},
+        {"blackbody 1e5 K", Spectrum::blackbody(1e5), 10, 1e4, false},
+        {"table", Spectrum::table({400, 500, 650}, {0.2, 0.8, 0.5}, SpectrumRole::Reflectance, "f"),
+         350, 700, false},
+        {"uniform table",
+         Spectrum::table({400, 405, 410, 415, 420}, {0.1, 0.4, 0.3, 0.9, 0.6},
+                         SpectrumRole::Emission, "u"),
+         395, 425, false},
+        {"D65", Spectrum::cieIlluminant("D65"), 290, 840, false},
+        {"BK7", Spectrum::sellmeierBK7(), 250, 3000, false},
+        {"rgb illuminant", Spectrum::rgbIlluminant(2.0, 1.0, 0.5), 300, 830, false},
+        {"rgb illuminant blue", Spectrum::rgbIlluminant(0.05, 0.1, 0.9), 300, 830, false},
+        {"rgb red", Spectrum::rgbReflectance(1, 0, 0), 200, 2000, true},
+        {"rgb green", Spectrum::rgbReflectance(0, 1, 0), 200, 2000, true},
+        {"rgb blue", Spectrum::rgbReflectance(0, 0, 1), 200, 2000, true},
+        {"rgb yellow", Spectrum::rgbReflectance(0.999, 0.998, 0.001), 200, 2000, true},
+        {"rgb paint", Spectrum::rgbReflectance(0.75, 0.12, 0.1), 200, 2000, true},
+        {"rgb clamped", Spectrum::rgbReflectance(0.8, 0.2, 0.1).clampedTo(0.5), 360, 830, true},
+    };
+    for (const Case& c : cases) {
+        double worst = 0;
+        for (int k = 0; k < 500; ++k) {
+            const double first = c.lo + (c.hi - c.lo) * k / 500.0;
+            const SampledWavelengths w = evenly(first, first + (c.hi - c.lo) / 500.0, 5);
+            const SampledSpectrum v = c.s.sample(w);
+            for (int i = 0; i < 5; ++i) {
+                const double want = c.s(double(w[i]));
+                // A sigmoid's x = c0 d² + x_vertex errs by a few float ulps of its terms, which
+                // sigmoid'(x) ≤ ¼ turns into 1e-6 absolute where S is near ½ (rgb2spec.h).
+                const double err = c.reflectance ? std::abs(v[i] - want)
+                                   : want > 1e-6 * c.s.maxValue()
+                                       ? relative(v[i], want)
+                                       : std::abs(v[i] - want) / c.s.maxValue();
+                worst = std::max(worst, err);
+            }
+        }
+        EXPECT_LT(worst, 1e-6) << c.what;
+    }
+}
+
+TEST(Spectrum, FloatSampleCountsLookupsAsOperatorDoes) {
+    const Spectrum t =
+        Spectrum::table({400, 500, 650}, {0.2, 0.8, 0.5}, SpectrumRole::Emission, "float counts");
+    const Spectrum u = Spectrum::table({300, 400, 500, 600, 700}, {1, 2, 3, 4, 5},
+                                       SpectrumRole::Emission, "float counts uniform");
+    const Spectrum bk7 = Spectrum::sellmeierBK7();
+    const Spectrum rgb = Spectrum::rgbIlluminant(1.0, 0.5, 0.2);
+    for (const Spectrum* s : {&t, &u, &bk7, &rgb}) {
+        for (int n : {1, 3, 4, 7, 16}) {
+            const SampledWavelengths w = evenly(200, 3000, n);  // both sides of every table
+            const auto before = s->stats();
+            s->sample(w);
+            const auto mid = s->stats();
+            for (int i = 0; i < n; ++i) (*s)(double(w[i]));
+            const auto after = s->stats();
+            EXPECT_EQ(mid.lookups - before.lookups, unsigned(n)) << mid.name;
+            EXPECT_EQ(mid.outside - before.outside, after.outside - mid.outside)
+                << mid.name << " n " << n;
+        }
+    }
+    // Zero outside an emission table, edge values of a reflectance one, in float as in double.
+    const Spectrum r =
+        Spectrum::table({400, 500, 650}, {0.2, 0.8, 0.5}, SpectrumRole::Reflectance, "edges");
+    const SampledWavelengths w =
+        SampledWavelengths::sampleUniform(0.0, 4, 100, 900);  // 100 300 500 700
+    const SampledSpectrum e = t.sample(w), h = r.sample(w);
+    EXPECT_EQ(e[0], 0.0f);
+    EXPECT_EQ(e[3], 0.0f);
+    EXPECT_EQ(h[0], 0.2f);
+    EXPECT_EQ(h[1], 0.2f);
+    EXPECT_EQ(h[3], 0.5f);
+}
+
+// Textured colours are the same spectra as the Spectrum objects of their RGB.
+TEST(Spectrum, TexturedRgbIsTheSpectrumOfItsRgb) {
+    const SampledWavelengths w = evenly(360, 830, 16);
+    for (auto c : {std::array<double, 3>{0.8, 0.2, 0.1},
+                   {0.1, 0.6, 0.3},
+                   {0.3, 0.3, 0.3},
+                   {1, 1, 1},
+                   {0, 0, 0}}) {
+        const SampledSpectrum a = sampleRgbReflectance(c[0], c[1], c[2], w);
+        const SampledSpectrum b = Spectrum::rgbReflectance(c[0], c[1], c[2]).sample(w);
+        const SampledSpectrum e = sampleRgbIlluminant(4 * c[0], 4 * c[1], 4 * c[2], w);
+        const Spectrum ill = Spectrum::rgbIlluminant(4 * c[0], 4 * c[1], 4 * c[2]);
+        for (int i = 0; i < 16; ++i) {
+            EXPECT_NEAR(a[i], b[i], 1e-6) << i;
+            const double want = ill(double(w[i]));
+            EXPECT_NEAR(e[i], want, 1e-6 * std::max(want, 1e-3)) << i;
         }
     }
 }
