@@ -80,8 +80,25 @@ UniformTable loadUniformCsv(const std::string& file, int valueColumns) {
 struct CmfTables {
     UniformTable cmf;
     double yIntegral = 0;
+    // The same table in float for toXYZ, (x̄, ȳ, z̄, 0) per nm: one aligned block per node, so
+    // that one wavelength's three matching functions are interpolated as one Float4.
+    struct alignas(16) Node {
+        float v[4];
+    };
+    std::vector<Node> nodes;
+    float first = 0;
+    int lastSegment = 0;                   // the index of the last node but one
+    float norm[kMaxWavelengths + 1] = {};  // 1/(n ∫ȳ) for n wavelengths
     CmfTables() : cmf(loadUniformCsv("cie1931_2deg_360_830_1nm.csv", 3)) {
         for (double v : cmf.columns[1]) yIntegral += v;  // 1 nm sum
+        nodes.resize(std::size_t(cmf.size()));
+        for (int i = 0; i < cmf.size(); ++i)
+            nodes[std::size_t(i)] = {{float(cmf.columns[0][std::size_t(i)]),
+                                      float(cmf.columns[1][std::size_t(i)]),
+                                      float(cmf.columns[2][std::size_t(i)]), 0.0f}};
+        first = float(cmf.first);
+        lastSegment = cmf.size() - 2;
+        for (int n = 1; n <= kMaxWavelengths; ++n) norm[n] = float(1.0 / (n * yIntegral));
     }
 };
 
@@ -123,29 +140,43 @@ double yBar(double lambda) { return cmfColumn(1, lambda); }
 double zBar(double lambda) { return cmfColumn(2, lambda); }
 double yIntegral() { return cmfTables().yIntegral; }
 
+// In float, four wavelengths at a time for the positions and weights, then one Float4 (x̄, ȳ, z̄)
+// per wavelength; the n terms are summed in float (relative 1e-7 for n <= 16, far below the
+// Monte Carlo noise; the film sums the samples in double, core/film.cpp).
 XYZ toXYZ(const SampledSpectrum& radiance, const SampledWavelengths& lambdas) {
     const CmfTables& tables = cmfTables();
-    const UniformTable& t = tables.cmf;
-    XYZ r;
     const int n = lambdas.size();
-    for (int k = 0; k < n; ++k) {
-        const double pdf = lambdas.pdf(k);
-        if (pdf == 0.0) continue;
-        int i;
-        double f;
-        if (!locate(t, lambdas[k], i, f)) continue;
-        const double w = radiance[k] / pdf;
-        r.x += w * interp(t.columns[0], i, f);
-        r.y += w * interp(t.columns[1], i, f);
-        r.z += w * interp(t.columns[2], i, f);
-    }
-    if (n > 0) {
-        const double norm = 1.0 / (n * tables.yIntegral);
-        r.x *= norm;
-        r.y *= norm;
-        r.z *= norm;
-    }
-    return r;
+    if (n <= 0) return {};
+    const CmfTables::Node* nodes = tables.nodes.data();
+    const Float4 first = Float4::broadcast(tables.first), zero = Float4::zero();
+    const Float4 lastNode = Float4::broadcast(float(tables.lastSegment + 1));
+    const Float4 lastSegment = Float4::broadcast(float(tables.lastSegment));
+    const Float4 lastLambda = Float4::broadcast(float(tables.cmf.last));
+    Float4 sum = zero;
+    detail::forUsedBlocks(n, [&](int b) {
+        const Float4 l = lambdas.lambdaBlock(b), pdf = lambdas.pdfBlock(b);
+        // Skipped (weight 0): zero pdf, outside the table, past n. NaN λ is outside.
+        const Float4 use =
+            (pdf != zero) & (l >= first) & (l <= lastLambda) & simd::lanesBelow(n, b);
+        const Float4 w = (radiance.block(b) / pdf) & use;
+        // x in [0, last node]: NaN gives 0 (max returns its second operand).
+        const Float4 x = min(max(l - first, zero), lastNode);
+        const Float4 i = min(simd::toFloat(simd::truncateToInt(x)), lastSegment);
+        const Float4 f = x - i;
+        alignas(16) float fl[4], wl[4];
+        alignas(16) std::int32_t il[4];
+        f.store(fl);
+        w.store(wl);
+        simd::store(simd::truncateToInt(i), il);
+        for (int j = 0; j < 4; ++j) {
+            const Float4 a = Float4::load(nodes[il[j]].v), c = Float4::load(nodes[il[j] + 1].v);
+            sum += Float4::broadcast(wl[j]) * (a + Float4::broadcast(fl[j]) * (c - a));
+        }
+    });
+    sum *= Float4::broadcast(tables.norm[std::min(n, kMaxWavelengths)]);
+    alignas(16) float s[4];
+    sum.store(s);
+    return {s[0], s[1], s[2]};
 }
 
 double d65(double lambda) {

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "spectral/cie.h"
 #include "spectral/float4.h"
 #include "spectral/rgb2spec.h"
 #include "spectral/rgb_sampled.h"
@@ -273,4 +274,43 @@ TEST(Spectrum, TexturedRgbIsTheSpectrumOfItsRgb) {
             EXPECT_NEAR(e[i], want, 1e-6 * std::max(want, 1e-3)) << i;
         }
     }
+}
+
+// ---- CIE --------------------------------------------------------------------------------------
+
+TEST(Cie, ToXYZInFloatIsTheDoubleSumToFloatPrecision) {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    for (int n : {1, 2, 4, 5, 16}) {
+        double worst = 0;
+        for (int k = 0; k < 2000; ++k) {
+            SampledWavelengths w = SampledWavelengths::sampleVisible(u01(rng), n);
+            if (k % 7 == 0) w.terminateSecondary();
+            SampledSpectrum L(n);
+            for (int i = 0; i < n; ++i) L[i] = float(0.1 + 10 * u01(rng));
+            const XYZ got = cie::toXYZ(L, w);
+            double x = 0, y = 0, z = 0;
+            for (int i = 0; i < n; ++i) {
+                if (w.pdf(i) == 0) continue;
+                const double f = double(L[i]) / double(w.pdf(i));
+                x += f * cie::xBar(w[i]);
+                y += f * cie::yBar(w[i]);
+                z += f * cie::zBar(w[i]);
+            }
+            const double norm = 1.0 / (n * cie::yIntegral());
+            // Each matching function is held to 1e-6 of the largest of the three (z̄ vanishes
+            // in the red, where its relative error is that of a difference of table values).
+            const double scale = std::max({x, y, z}) * norm;
+            worst =
+                std::max({worst, std::abs(got.x - x * norm) / scale,
+                          std::abs(got.y - y * norm) / scale, std::abs(got.z - z * norm) / scale});
+        }
+        EXPECT_LT(worst, 1e-6) << n;
+    }
+    // Outside the table, NaN-free: zero.
+    SampledWavelengths far = SampledWavelengths::sampleUniform(0.0, 4, 900, 1300);
+    const XYZ none = cie::toXYZ(SampledSpectrum(4, 1.0), far);
+    EXPECT_EQ(none.x, 0.0);
+    EXPECT_EQ(none.y, 0.0);
+    EXPECT_EQ(none.z, 0.0);
 }
