@@ -95,8 +95,9 @@ TEST(Bsdf, DielectricWeightsByHand) {
     EXPECT_FALSE(r->transmission);
     EXPECT_TRUE(t->transmission);
     EXPECT_NEAR(r->pdf, 0.04, 1e-12);
-    EXPECT_NEAR(r->f[0] * std::abs(r->wi.z) / r->pdf, 1.0, 1e-12);
-    EXPECT_NEAR(t->f[0] * std::abs(t->wi.z) / t->pdf, 1 / 2.25, 1e-12);
+    // f is a float spectrum (physics.md, "Precision"): to float's 1e-6, not double's 1e-12.
+    EXPECT_NEAR(r->f[0] * std::abs(r->wi.z) / r->pdf, 1.0, 1e-6);
+    EXPECT_NEAR(t->f[0] * std::abs(t->wi.z) / t->pdf, 1 / 2.25, 1e-6 / 2.25);
     EXPECT_NEAR(t->wi.z, -1.0, 1e-12);
 }
 
@@ -195,8 +196,9 @@ TEST(Bsdf, EvaluateIsFAndPdfBitForBit) {
         }
 }
 
-// The glTF model against its formulas as they were, std::pow and all: within 10⁻¹² relative
-// (the pdf, which never used pow, bit for bit).
+// The glTF model against its formulas as they were, std::pow and all: within float's rounding
+// of its value, 10⁻⁶ relative (f is a float spectrum, physics.md 11; the pdf, which never used
+// pow, bit for bit).
 TEST(Bsdf, GltfEvaluateIsTheModelAsItWas) {
     std::mt19937_64 rng(12);
     double worst = 0;
@@ -217,13 +219,14 @@ TEST(Bsdf, GltfEvaluateIsTheModelAsItWas) {
                     const BsdfValue v = pbr.evaluate(wo, wi);
                     ASSERT_EQ(bitsOf(v.pdf), bitsOf(pdf));
                     for (int i = 0; i < f.size(); ++i) {
-                        ASSERT_NEAR(v.f[i], f[i], 1e-12 * std::abs(f[i]))
+                        ASSERT_NEAR(v.f[i], f[i], 1e-6 * std::abs(f[i]))
                             << roughness << " " << metallic;
-                        if (f[i] != 0) worst = std::max(worst, std::abs(v.f[i] / f[i] - 1));
+                        if (f[i] != 0)
+                            worst = std::max(worst, std::abs(double(v.f[i]) / f[i] - 1));
                     }
                 }
             }
-    EXPECT_LT(worst, 1e-14);
+    EXPECT_LT(worst, 1e-6);
 }
 
 // Schlick's weight by multiplications is (1 − c)⁵ to a few ulps (three roundings against
