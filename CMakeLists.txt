@@ -32,6 +32,30 @@ if(TERRELL_SANITIZE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# --- Build flags (measured in docs/development.md 3, "Build flags") ----------------------------
+# -fno-semantic-interposition: the code is position-independent (it goes into the Python module
+#   too), and without this GCC must assume that any exported function may be replaced when the
+#   program is loaded, so it neither inlines nor clones one inside its own file.
+# -fno-math-errno: maths functions need not set errno (nothing here reads errno after one), so
+#   sqrt and its kin are single instructions with no library call for the error case. Every result
+#   stays IEEE and the images bit for bit the same: no -ffast-math, and no -fno-trapping-math
+#   (measured: more instructions, not fewer).
+add_compile_options(-fno-semantic-interposition -fno-math-errno)
+# Link-time optimisation, in Release builds only: not under the sanitizers (RelWithDebInfo) nor
+# in the fuzzer's build. No -march: the binary runs on any x86-64, and what wants AVX2 chooses it
+# at run time (core/visibility/group_tree.cpp).
+option(TERRELL_LTO "Link-time optimisation in Release builds" ON)
+if(TERRELL_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT TERRELL_SANITIZE AND NOT TERRELL_FUZZ)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT TERRELL_IPO OUTPUT TERRELL_IPO_ERROR LANGUAGES CXX)
+  if(TERRELL_IPO)
+    # Also what pybind11 follows for the Python module, instead of its own -flto.
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "No link-time optimisation: ${TERRELL_IPO_ERROR}")
+  endif()
+endif()
+
 # --- The floors ---------------------------------------------------------------------------------
 # The sources are stacked in floors, each a library that may use only the floors below it:
 #   util → spectral → core → io → apps/job → apps/cli (terrell) and python (the module).
