@@ -27,13 +27,15 @@ inline int usedValues(int n) { return kValueBlock * usedBlocks(n); }
 // The blocks in use. The first is outside the loop: the usual four wavelengths are one block
 // and no loop, and a copy loop that GCC would turn into a call of memcpy (10 instructions and a
 // call for 16 bytes, half a million times a render) only runs for more than four.
+// Always inlined, as are copyValues and generateBlocks: with link-time optimisation GCC's
+// whole-program limits otherwise leave them as calls (2.7 % of a render's instructions).
 template <class F>
-inline void forUsedBlocks(int n, F f) {
+[[gnu::always_inline]] inline void forUsedBlocks(int n, F f) {
     if (n <= 0) return;
     f(0);
     for (int b = 1, e = usedBlocks(n); b < e; ++b) f(b);
 }
-inline void copyValues(float* dst, const float* src, int n) {
+[[gnu::always_inline]] inline void copyValues(float* dst, const float* src, int n) {
     forUsedBlocks(n,
                   [&](int b) { Float4::load(src + kValueBlock * b).store(dst + kValueBlock * b); });
 }
@@ -72,7 +74,7 @@ public:
     }
     // Blocks f(b), b < usedBlocks(n) (a Float4 each: lanes 4b .. 4b + 3).
     template <class F>
-    static SampledSpectrum generateBlocks(int n, F f) {
+    [[gnu::always_inline]] static SampledSpectrum generateBlocks(int n, F f) {
         SampledSpectrum r;
         r.n_ = n;
         detail::forUsedBlocks(n, [&](int b) { f(b).store(r.v_ + detail::kValueBlock * b); });
