@@ -126,8 +126,21 @@ target_link_libraries(terrell_core PUBLIC terrell_spectral embree TBB::tbb)
 # GCC forms wherever the target has FMA, e.g. -march=native) in one but not the other breaks it.
 # The watertight triangle test (core/watertight_triangle.h, in core/bvh.cpp) needs each edge
 # function rounded the same way in both triangles of an edge, which a contraction breaks too.
+# When the target has FMA they also stay out of link-time optimisation: GCC inlines across files
+# there, and a function of these files inlined into one built with contraction is contracted
+# (with -march=x86-64-v3 and LTO the group tree's bit-for-bit test failed). The baseline x86-64
+# has no FMA, so nothing can be contracted and they are optimised with the rest.
+set(TERRELL_CONTRACT_OFF -ffp-contract=off)
+if(CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  include(CheckCXXSourceCompiles)
+  check_cxx_source_compiles("#if !defined(__FMA__) && !defined(__FMA4__)\n#error no FMA\n#endif\nint main() {}"
+    TERRELL_TARGET_HAS_FMA)
+  if(TERRELL_TARGET_HAS_FMA)
+    list(APPEND TERRELL_CONTRACT_OFF -fno-lto)
+  endif()
+endif()
 set_source_files_properties(core/visibility/group_tree.cpp core/bvh.cpp tests/test_watertight.cpp
-  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  PROPERTIES COMPILE_OPTIONS "${TERRELL_CONTRACT_OFF}")
 
 file(GLOB TERRELL_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.cpp ${CMAKE_SOURCE_DIR}/io/*/*.cpp)
 add_library(terrell_io STATIC ${TERRELL_IO_SOURCES})
