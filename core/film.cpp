@@ -21,9 +21,10 @@ AovSet AovSet::parse(const std::string& list) {
         else if (name == "object") a.object = true;
         else if (name == "doppler") a.doppler = true;
         else if (name == "time") a.time = true;
+        else if (name == "stderr") a.stderror = true;
         else
             throw InputError("--aov: '" + name +
-                             "': unknown AOV (known: alpha, depth, normal, object, doppler, time)");
+                             "': unknown AOV (known: alpha, depth, normal, object, doppler, time, stderr)");
     }
     return a;
 }
@@ -39,6 +40,7 @@ std::string AovSet::names() const {
     add(object, "object");
     add(doppler, "doppler");
     add(time, "time");
+    add(stderror, "stderr");
     return s;
 }
 
@@ -102,7 +104,7 @@ Film::Film(int imageWidth, int imageHeight, AovSet aovs, SpectralBins bins, Pixe
       aovs_(aovs),
       bins_(bins),
       pixels_(size_t(width_) * height_),
-      spectral_(size_t(width_) * height_ * size_t(bins.count()), 0.0) {}
+      spectral_(size_t(width_) * height_ * size_t(bins.count()) * kReplicates, 0.0) {}
 
 unsigned Film::minSamples() const {
     unsigned m = pixels_.empty() ? 0 : pixels_[0].samples;
@@ -133,8 +135,15 @@ void Film::restore(const State& st) {
         p.time = at(st.time, i) * p.hits;
         p.normal = Vec3(at(st.normalX, i), at(st.normalY, i), at(st.normalZ, i)) * double(p.hits);
         p.object = st.object.empty() ? -1 : int(std::lround(st.object[i]));
-        for (int k = 0; k < nb; ++k)
-            spectral_[i * nb + k] = double(st.spectral[k][i]) * p.samples * (bins_.hi(k) - bins_.lo(k));
+        // A pixel holds the samples [first, first + n): its replicates' counts follow.
+        for (int r = 0; r < kReplicates; ++r) {
+            const unsigned nr = replicateCount(r, st.firstSample, int(p.samples));
+            p.replicateSamples[r] = nr;
+            for (int c = 0; c < 3; ++c) p.replicate[r][c] = double(st.replicateXyz[r][3 * i + c]) * nr;
+            for (int k = 0; k < nb; ++k)
+                spectral_[(i * nb + k) * kReplicates + r] =
+                    double(st.replicateSpectral[r][k][i]) * nr * (bins_.hi(k) - bins_.lo(k));
+        }
     }
 }
 
@@ -157,37 +166,150 @@ void Film::accumulate(const Film& later) {
             p.doppler += q.doppler;
             p.time += q.time;
             p.normal += q.normal;
-            for (int k = 0; k < nb; ++k) spectral_[i * nb + k] += later.spectral_[j * nb + k];
+            for (int r = 0; r < kReplicates; ++r) {
+                for (int c = 0; c < 3; ++c) p.replicate[r][c] += q.replicate[r][c];
+                p.replicateSamples[r] += q.replicateSamples[r];
+            }
+            for (int k = 0; k < nb * kReplicates; ++k)
+                spectral_[i * nb * kReplicates + k] += later.spectral_[j * nb * kReplicates + k];
         }
 }
 
-void Film::addSpectrum(int x, int y, const SampledSpectrum& L, const SampledWavelengths& lambda) {
+void Film::addSpectrum(int x, int y, int sampleIndex, const SampledSpectrum& L, const SampledWavelengths& lambda) {
     const int n = bins_.count();
     if (n == 0) return;
-    double* sums = &spectral_[(size_t(y) * width_ + x) * size_t(n)];
+    double* sums = &spectral_[(size_t(y) * width_ + x) * size_t(n) * kReplicates + size_t(replicateOf(sampleIndex))];
     for (int i = 0; i < lambda.size(); ++i) {
         if (lambda.pdf(i) <= 0) continue;
         int k = bins_.binOf(lambda[i]);
-        if (k >= 0) sums[k] += L[i] / (lambda.pdf(i) * lambda.size());
+        if (k >= 0) sums[size_t(k) * kReplicates] += L[i] / (lambda.pdf(i) * lambda.size());
     }
 }
 
+double Film::spectralSum(size_t pixel, int bin) const {
+    const double* sums = &spectral_[(pixel * bins_.count() + size_t(bin)) * kReplicates];
+    double sum = 0;
+    for (int r = 0; r < kReplicates; ++r) sum += sums[r];
+    return sum;
+}
+
 std::vector<float> Film::spectral(int bin) const {
-    const int n = bins_.count();
     const double width = bins_.hi(bin) - bins_.lo(bin);
     std::vector<float> out(pixels_.size());
     for (size_t i = 0; i < pixels_.size(); ++i) {
         unsigned samples = pixels_[i].samples;
-        out[i] = samples ? float(spectral_[i * n + bin] / (samples * width)) : 0.0f;
+        out[i] = samples ? float(spectralSum(i, bin) / (samples * width)) : 0.0f;
     }
     return out;
 }
 
-void Film::addSample(int x, int y, const XYZ& xyz, const FirstHit& first) {
+namespace {
+
+// The estimated covariance of the mean of replicates with `counts` samples and `sums` (of dim
+// components each), docs/physics.md 12; returns R', the replicates that hold samples.
+template <int dim>
+int meanCovariance(const double (*sums)[dim], const unsigned* counts, double* mean, double (*cov)[dim]) {
+    int used = 0;
+    double n = 0;
+    for (int c = 0; c < dim; ++c) mean[c] = 0;
+    for (int r = 0; r < kReplicates; ++r) {
+        if (counts[r] == 0) continue;
+        ++used;
+        n += counts[r];
+        for (int c = 0; c < dim; ++c) mean[c] += sums[r][c];
+    }
+    for (int a = 0; a < dim; ++a)
+        for (int b = 0; b < dim; ++b) cov[a][b] = 0;
+    if (used == 0) return 0;
+    for (int c = 0; c < dim; ++c) mean[c] /= n;
+    if (used < 2) return used;
+    for (int r = 0; r < kReplicates; ++r) {
+        if (counts[r] == 0) continue;
+        const double w = (counts[r] / n) * (counts[r] / n);
+        double d[dim];
+        for (int c = 0; c < dim; ++c) d[c] = sums[r][c] / counts[r] - mean[c];
+        for (int a = 0; a < dim; ++a)
+            for (int b = 0; b < dim; ++b) cov[a][b] += w * d[a] * d[b];
+    }
+    const double scale = double(used) / (used - 1);
+    for (int a = 0; a < dim; ++a)
+        for (int b = 0; b < dim; ++b) cov[a][b] *= scale;
+    return used;
+}
+
+}  // namespace
+
+Film::PixelError Film::error(int x, int y) const {
+    const Pixel& p = pixels_[size_t(y) * width_ + x];
+    double mean[3], cov[3][3];
+    PixelError e;
+    e.replicates = meanCovariance<3>(p.replicate, p.replicateSamples, mean, cov);
+    e.mean = XYZ{mean[0], mean[1], mean[2]};
+    const double packed[6] = {cov[0][0], cov[1][1], cov[2][2], cov[0][1], cov[0][2], cov[1][2]};
+    std::copy(packed, packed + 6, e.covariance);
+    for (int r = 0; r < kReplicates; ++r) {
+        const unsigned n = p.replicateSamples[r];
+        e.replicateSamples[r] = n;
+        if (n) e.replicateMean[r] = XYZ{p.replicate[r][0] / n, p.replicate[r][1] / n, p.replicate[r][2] / n};
+    }
+    return e;
+}
+
+std::vector<float> Film::standardError(int axis) const {
+    std::vector<float> out(pixels_.size());
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) {
+            const PixelError e = error(x, y);
+            out[size_t(y) * width_ + x] = e.replicates < 2 ? 0.0f : float(std::sqrt(e.covariance[axis]));
+        }
+    return out;
+}
+
+double Film::spectralStandardError(size_t pixel, int bin) const {
+    double sums[kReplicates][1];
+    const double* s = &spectral_[(pixel * bins_.count() + size_t(bin)) * kReplicates];
+    for (int r = 0; r < kReplicates; ++r) sums[r][0] = s[r];
+    double mean[1], var[1][1];
+    if (meanCovariance<1>(sums, pixels_[pixel].replicateSamples, mean, var) < 2) return 0;
+    return std::sqrt(var[0][0]) / (bins_.hi(bin) - bins_.lo(bin));
+}
+
+std::vector<float> Film::spectralStandardError(int bin) const {
+    std::vector<float> out(pixels_.size());
+    for (size_t i = 0; i < pixels_.size(); ++i) out[i] = float(spectralStandardError(i, bin));
+    return out;
+}
+
+std::vector<float> Film::replicateXyz(int r) const {
+    std::vector<float> out(pixels_.size() * 3);
+    for (size_t i = 0; i < pixels_.size(); ++i) {
+        const Pixel& p = pixels_[i];
+        const double w = p.replicateSamples[r] ? 1.0 / p.replicateSamples[r] : 0.0;
+        for (int c = 0; c < 3; ++c) out[3 * i + c] = float(p.replicate[r][c] * w);
+    }
+    return out;
+}
+
+std::vector<float> Film::replicateSpectral(int r, int bin) const {
+    const double width = bins_.hi(bin) - bins_.lo(bin);
+    std::vector<float> out(pixels_.size());
+    for (size_t i = 0; i < pixels_.size(); ++i) {
+        const unsigned n = pixels_[i].replicateSamples[r];
+        out[i] = n ? float(spectral_[(i * bins_.count() + size_t(bin)) * kReplicates + size_t(r)] / (n * width)) : 0.0f;
+    }
+    return out;
+}
+
+void Film::addSample(int x, int y, int sampleIndex, const XYZ& xyz, const FirstHit& first) {
     Pixel& p = pixels_[size_t(y) * width_ + x];
     p.X += xyz.x;
     p.Y += xyz.y;
     p.Z += xyz.z;
+    const int r = replicateOf(sampleIndex);
+    p.replicate[r][0] += xyz.x;
+    p.replicate[r][1] += xyz.y;
+    p.replicate[r][2] += xyz.z;
+    ++p.replicateSamples[r];
     if (first.hit) {
         if (p.hits == 0) p.object = first.object;  // the first sample's node: deterministic
         ++p.hits;

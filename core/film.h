@@ -6,14 +6,15 @@
 #include <vector>
 
 #include "core/integrator.h"
+#include "core/replicates.h"
 #include "spectral/cie.h"
 
 namespace terrell {
 
 struct AovSet {
     bool alpha = false, depth = false, normal = false, object = false, doppler = false,
-         time = false;
-    // "alpha,depth,normal,object,doppler,time"; throws InputError on an unknown name.
+         time = false, stderror = false;
+    // "alpha,depth,normal,object,doppler,time,stderr"; throws InputError on an unknown name.
     static AovSet parse(const std::string& list);
     std::string names() const;
 };
@@ -71,10 +72,13 @@ public:
     unsigned minSamples() const;
     const AovSet& aovs() const { return aovs_; }
     const SpectralBins& bins() const { return bins_; }
-    void addSample(int x, int y, const XYZ& xyz, const FirstHit& first);
+    // Sample `sampleIndex` of pixel (x, y): its estimate goes to the pixel's sums and to those
+    // of its replicate (core/replicates.h).
+    void addSample(int x, int y, int sampleIndex, const XYZ& xyz, const FirstHit& first);
     // The spectral estimate of one sample (after addSample for the same sample): each
     // wavelength's L/pdf, averaged over the path's wavelengths as cie::toXYZ does, into its bin.
-    void addSpectrum(int x, int y, const SampledSpectrum& radiance, const SampledWavelengths& lambda);
+    void addSpectrum(int x, int y, int sampleIndex, const SampledSpectrum& radiance,
+                     const SampledWavelengths& lambda);
 
     // Averages over the samples each pixel received.
     std::vector<float> xyz() const;             // interleaved, width*height*3
@@ -85,19 +89,46 @@ public:
     std::vector<float> doppler() const;
     std::vector<float> time() const;
     std::vector<float> spectral(int bin) const;  // bin average, W·m⁻²·sr⁻¹·nm⁻¹
+
+    // The error of a pixel's mean (docs/physics.md 12), from the spread of its replicates'
+    // means: replicates = how many of them hold samples (an estimate needs two), covariance
+    // the estimated covariance of the mean CIE XYZ (XX, YY, ZZ, XY, XZ, YZ). With replicates
+    // of n_r samples and means m_r, m = Σ n_r m_r / n:
+    //     Cov(m) ≈ R'/(R' − 1) Σ_r (n_r / n)² (m_r − m)(m_r − m)ᵀ,
+    // unbiased when the R' replicates hold equally many samples (they differ by one at most).
+    struct PixelError {
+        XYZ mean;
+        double covariance[6] = {0, 0, 0, 0, 0, 0};
+        int replicates = 0;
+        XYZ replicateMean[kReplicates];  // each replicate's mean (0 where it has no sample)
+        unsigned replicateSamples[kReplicates] = {};
+    };
+    PixelError error(int x, int y) const;
+    // Standard errors, 0 where a pixel has fewer than two replicates: of the mean CIE XYZ
+    // (axis 0–2) and of a spectral bin's average.
+    std::vector<float> standardError(int axis) const;
+    std::vector<float> spectralStandardError(int bin) const;
     // Per pixel: the samples it holds and how many of them hit something (AOVs average over
     // hits): with the averages above, a film's whole state (io/film_state.h).
     std::vector<float> sampleCounts() const;
     std::vector<float> hitCounts() const;
 
     // The film's state from its averages and counts (io/film_state.h reads them from an EXR):
-    // each channel as the accessors above return it, sizes width × height (× 3 for xyz; one
-    // vector per bin for spectral; empty for AOVs the set does not hold).
+    // each channel as the accessors above return it, sizes width × height (× 3 for xyz; empty
+    // for AOVs the set does not hold).
+    // replicateXyz[r] and replicateSpectral[r][bin] are replicate r's means, as
+    // replicateMeans returns them; firstSample the start of the samples each pixel holds.
     struct State {
         std::vector<float> xyz, samples, hits, depth, normalX, normalY, normalZ, object, doppler, time;
-        std::vector<std::vector<float>> spectral;
+        std::vector<std::vector<float>> replicateXyz;
+        std::vector<std::vector<std::vector<float>>> replicateSpectral;
+        int firstSample = 0;
     };
     void restore(const State& state);
+    // Replicate r's means: CIE XYZ interleaved (width*height*3), or a spectral bin's average;
+    // 0 where the replicate holds no sample.
+    std::vector<float> replicateXyz(int replicate) const;
+    std::vector<float> replicateSpectral(int replicate, int bin) const;
 
     // Adds `later`'s samples, whose indices follow this film's in every pixel (the next sample
     // range of a split render), or a tile within this film's bounds: sums add, and object.id
@@ -108,6 +139,8 @@ private:
     struct Pixel {
         double X = 0, Y = 0, Z = 0;
         unsigned samples = 0, hits = 0;
+        double replicate[kReplicates][3] = {};  // each replicate's sums of X, Y, Z
+        unsigned replicateSamples[kReplicates] = {};
         double depth = 0, doppler = 0, time = 0;
         Vec3 normal;
         int object = -1;
@@ -121,7 +154,10 @@ private:
     AovSet aovs_;
     SpectralBins bins_;
     std::vector<Pixel> pixels_;
-    std::vector<double> spectral_;  // per pixel, bins_.count() sums of L/pdf
+    // Per pixel and bin, kReplicates sums of L/pdf, one per replicate.
+    std::vector<double> spectral_;
+    double spectralSum(size_t pixel, int bin) const;
+    double spectralStandardError(size_t pixel, int bin) const;
 };
 
 }  // namespace terrell

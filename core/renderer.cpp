@@ -45,7 +45,7 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                                     std::to_string(end) + ") not within [0, " +
                                     std::to_string(settings.spp) + ")");
     PathIntegrator integrator(scene, model, settings.integrator);
-    const SamplerKeys keys(settings.seed);
+    const ReplicatedSampler samplers(settings.seed);
     const bool snapshot = model.visibility->snapshots() != nullptr;
     // The stars of this frame, seen once: each sample of a pixel adds its stars (starfield.h).
     const Starfield stars(scene.desc().stars, camera, *model.visibility, *model.doppler, film.bounds());
@@ -101,12 +101,12 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                         const int from = std::max(passStart, heldEnd(x, y));
                         tileSamples += std::max(0, passStart + passSpp - from);
                         for (int s = from; s < passStart + passSpp; ++s) {
-                            Sampler sampler(keys, ox + x, oy + y, s);
+                            Sampler sampler = samplers.at(ox + x, oy + y, s);
                             const Sampler::CameraSample u = sampler.camera();
                             double px = ox + x + u.pixel.x, py = oy + y + u.pixel.y;
                             // The hero wavelength is the sampler's wavelength dimension, so it
-                            // is stratified over every prefix of the pixel's samples and across
-                            // pixels; the companions sit at fixed offsets from it.
+                            // is stratified over every prefix of each replicate's samples and
+                            // across pixels; the companions sit at fixed offsets from it.
                             SampledWavelengths lambda =
                                 SampledWavelengths::sampleVisible(u.wavelength, settings.wavelengths);
                             // Snapshot statistics from each pixel's first sample of the
@@ -124,8 +124,8 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
                             bool finite = std::isfinite(xyz.x) && std::isfinite(xyz.y) &&
                                           std::isfinite(xyz.z);
                             if (!finite) ++c.nonFinite;
-                            film.addSample(x, y, finite ? xyz : XYZ{}, ps.first);
-                            if (finite) film.addSpectrum(x, y, ps.radiance, lambda);
+                            film.addSample(x, y, s, finite ? xyz : XYZ{}, ps.first);
+                            if (finite) film.addSpectrum(x, y, s, ps.radiance, lambda);
                             ++c.samples;
                             c.rays += uint64_t(ps.rays);
                         }

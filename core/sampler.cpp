@@ -69,6 +69,12 @@ SamplerKeys::BounceKeys SamplerKeys::bounceKeys(int depth) const {
     return k;
 }
 
+ReplicatedSampler::ReplicatedSampler(uint64_t seed) {
+    keys_.reserve(kReplicates);
+    keys_.emplace_back(seed);
+    for (int r = 1; r < kReplicates; ++r) keys_.emplace_back(mixBits(seed ^ (0x243f6a8885a308d3ULL * uint64_t(r))));
+}
+
 // The pixel and the sample index are kept bit-reversed, as their scrambles begin.
 Sampler::Sampler(const SamplerKeys& keys, int x, int y, int sampleIndex)
     : keys_(&keys), reversedMorton_(reverseBits32(morton(x, y))),

@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/replicates.h"
 #include "core/sobol02.h"
 #include "core/vecmath.h"
 
@@ -168,6 +169,24 @@ private:
     // step of every dimension's Laine–Karras hash (laineKarrasPremix).
     uint32_t reversedMorton_, premixedMorton_, premixedSample_;
     int dimension_ = 0, bounce_ = kFirstBounceDimension;
+};
+
+// A render's samplers: kReplicates independent scrambles of the sequence above, interleaved
+// (core/replicates.h, docs/physics.md 12). Sample s of a pixel is sample s div R of replicate
+// s mod R. Replicate 0 has the keys of the render's seed, the others keys of hashes of (seed,
+// replicate), so every replicate is a sequence with all the properties above (its prefixes,
+// aligned blocks and pixel squares stratified) and the replicates are independent of each other.
+// The price is stratification across replicates: a pixel's n samples are R nets of n / R points,
+// not one net of n.
+class ReplicatedSampler {
+public:
+    explicit ReplicatedSampler(uint64_t seed);
+    Sampler at(int x, int y, int sampleIndex) const {
+        return Sampler(keys_[size_t(replicateOf(sampleIndex))], x, y, indexInReplicate(sampleIndex));
+    }
+
+private:
+    std::vector<SamplerKeys> keys_;
 };
 
 // With W = S reversed and L = M reversed (each a Laine–Karras permutation of the reversed

@@ -1,5 +1,6 @@
 #include "io/film_state.h"
 
+#include <cstdio>
 #include <type_traits>
 
 #include "io/spectral_channels.h"
@@ -45,6 +46,24 @@ void addFilmState(const Film& film, ExrImage& image) {
     }
     image.channels.push_back({kStateChannels[3], film.sampleCounts()});
     image.channels.push_back({kStateChannels[4], film.hitCounts()});
+    for (int r = 0; r < kReplicates; ++r) {
+        const std::vector<float> rep = film.replicateXyz(r);
+        for (int c = 0; c < 3; ++c) {
+            ExrChannel ch{replicateChannelName(r, "XYZ"[c]), std::vector<float>(n)};
+            for (size_t i = 0; i < n; ++i) ch.pixels[i] = rep[3 * i + c];
+            image.channels.push_back(std::move(ch));
+        }
+        for (int k = 0; k < film.bins().count(); ++k)
+            image.channels.push_back({replicateSpectralChannelName(r, film.bins().centre(k)), film.replicateSpectral(r, k)});
+    }
+}
+
+std::string replicateChannelName(int replicate, char axis) {
+    return "terrell.r" + std::to_string(replicate) + "." + std::string(1, axis);
+}
+
+std::string replicateSpectralChannelName(int replicate, double lambda) {
+    return "terrell.r" + std::to_string(replicate) + "." + spectralChannelName(lambda);
 }
 
 bool hasFilmState(const ExrImage& image) {
@@ -92,8 +111,25 @@ Film filmFromExr(const ExrImage& image, const std::string& path) {
     if (aovs.object) st.object = need("object.id", aovWhy);
     if (aovs.doppler) st.doppler = need("doppler.D", aovWhy);
     if (aovs.time) st.time = need("time.T", aovWhy);
-    for (int k = 0; k < bins.count(); ++k)
-        st.spectral.push_back(need(spectralChannelName(bins.centre(k)), "terrell:spectral says the part has it"));
+    // Each pixel holds samples [A, A + n) of the part's range A:B, which places them in their
+    // replicates (core/replicates.h).
+    const std::string range = meta("terrell:samples");
+    int rangeEnd = 0;
+    char extra;
+    if (range.empty() || std::sscanf(range.c_str(), "%d:%d%c", &st.firstSample, &rangeEnd, &extra) != 2 ||
+        st.firstSample < 0)
+        throw InputError(path + ": terrell:samples: '" + range + "': expected the part's sample range A:B");
+    st.replicateXyz.resize(kReplicates);
+    st.replicateSpectral.resize(kReplicates);
+    for (int r = 0; r < kReplicates; ++r) {
+        st.replicateXyz[r].resize(3 * n);
+        for (int c = 0; c < 3; ++c) {
+            const std::vector<float>& v = need(replicateChannelName(r, "XYZ"[c]), "film state");
+            for (size_t i = 0; i < n; ++i) st.replicateXyz[r][3 * i + c] = v[i];
+        }
+        for (int k = 0; k < bins.count(); ++k)
+            st.replicateSpectral[r].push_back(need(replicateSpectralChannelName(r, bins.centre(k)), "film state"));
+    }
     film.restore(st);
     return film;
 }
@@ -104,7 +140,8 @@ bool isPerPartAttribute(const std::string& key) {
         "terrell:renderSeconds",    "terrell:nonFiniteSamples", "terrell:interrupted",
         "terrell:timeLimited",      "terrell:lostPixelShare", "terrell:smearedPixelShare",
         "terrell:previewExposure",  "terrell:previewExposureAuto", "terrell:previewView",
-        "terrell:scene",            "terrell:parts"};
+        "terrell:scene",            "terrell:parts",          "terrell:estimatedDeltaE",
+        "terrell:estimatedRelativeRmsY"};
     for (const char* k : perPart)
         if (key == k) return true;
     return key.rfind("terrell:outsideData:", 0) == 0;

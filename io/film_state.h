@@ -2,7 +2,7 @@
 // (README "Rendering on a cluster"). The averages an EXR holds lose the sample counts behind
 // them; a part — a sample range, a tile, a render cut short — therefore also carries, per
 // pixel, CIE XYZ itself (RGB went through a colour space in float), the samples it holds and
-// how many hit something (the AOVs average over hits). Film::restore turns them back into
+// how many hit something (the AOVs average over hits), and its replicates' means. Film::restore turns them back into
 // sums, Film::accumulate adds parts, and the renderer continues a restored film where it
 // stopped.
 #pragma once
@@ -15,6 +15,12 @@ namespace terrell {
 
 inline constexpr const char* kStateChannels[] = {"terrell.X", "terrell.Y", "terrell.Z",
                                                  "terrell.samples", "terrell.hits"};
+
+// Besides those, each replicate's means (core/replicates.h), from which the error estimate of a
+// merged or resumed film is made as it is of one render: CIE XYZ as terrell.r<k>.X/Y/Z, and each
+// spectral bin as terrell.r<k>.<its spectral channel's name>.
+std::string replicateChannelName(int replicate, char axis);
+std::string replicateSpectralChannelName(int replicate, double lambda);
 
 // Appends the state channels of `film` to `image` (exrImageOf does, for ImageOutput::filmState).
 void addFilmState(const Film& film, ExrImage& image);

@@ -2,7 +2,6 @@
 // each a one-line CompareError naming B (the test) and the field, then the metrics.
 #include "io/image_compare.h"
 
-#include <lcms2.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -89,16 +88,6 @@ void requireComparable(const ExrImage& a, const std::string& aName, const ExrIma
                                " (use --cross-model to compare different models)");
 }
 
-// Nearest rank: the smallest value with at least `percent` % of the values at or below it,
-// the value of rank ceil(percent · n / 100) (in integers, so 99 % of 100 values is rank 99).
-double percentile(std::vector<double> values, size_t percent) {
-    if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-    const size_t rank = (percent * values.size() + 99) / 100;
-    const size_t k = std::max<size_t>(rank, 1) - 1;
-    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
-    return values[k];
-}
-
 struct GroupSums {
     double squared = 0, relative = 0, referenceSquared = 0;
     size_t count = 0;
@@ -118,30 +107,7 @@ std::vector<float> xyzOf(const ExrImage& image, const std::map<std::string, size
     return xyz;
 }
 
-// Y_w by the rule of the header, from the reference's XYZ.
-std::pair<double, WhiteRule> whiteOf(const std::vector<float>& xyz) {
-    std::vector<double> y;
-    y.reserve(xyz.size() / 3);
-    for (size_t i = 1; i < xyz.size(); i += 3)
-        if (std::isfinite(xyz[i])) y.push_back(xyz[i]);
-    const double p99 = percentile(y, 99);
-    if (p99 > 0) return {p99, WhiteRule::Percentile99};
-    const double max = y.empty() ? 0.0 : *std::max_element(y.begin(), y.end());
-    if (max > 0) return {max, WhiteRule::Maximum};
-    return {1.0, WhiteRule::Black};
-}
-
 }  // namespace
-
-const char* name(WhiteRule rule) {
-    switch (rule) {
-        case WhiteRule::Given: return "given";
-        case WhiteRule::Percentile99: return "p99";
-        case WhiteRule::Maximum: return "max";
-        case WhiteRule::Black: return "black";
-    }
-    return "?";
-}
 
 std::optional<double> ImageComparison::metric(const std::string& name) const {
     for (const Metric& m : metrics)
@@ -204,22 +170,15 @@ ImageComparison compareImages(const ExrImage& a, const std::string& aName, const
             result.white = *options.white;
             result.whiteRule = WhiteRule::Given;
         } else {
-            const auto [white, rule] = whiteOf(xyzA);
+            const auto [white, rule] = whiteLuminance(xyzA);
             result.white = white;
             result.whiteRule = rule;
         }
-        const double yw = *result.white;
-        cmsCIEXYZ d65;
-        const cmsCIExyY d65xyY = {0.3127, 0.3290, 1.0};
-        cmsxyY2XYZ(&d65, &d65xyY);
+        const CieLab lab(*result.white);
         std::vector<double> de(pixels);
         tbb::parallel_for(size_t(0), pixels, [&](size_t i) {
-            const cmsCIEXYZ pa = {xyzA[3 * i] / yw, xyzA[3 * i + 1] / yw, xyzA[3 * i + 2] / yw};
-            const cmsCIEXYZ pb = {xyzB[3 * i] / yw, xyzB[3 * i + 1] / yw, xyzB[3 * i + 2] / yw};
-            cmsCIELab la, lb;
-            cmsXYZ2Lab(&d65, &la, &pa);
-            cmsXYZ2Lab(&d65, &lb, &pb);
-            de[i] = cmsCIE2000DeltaE(&la, &lb, 1, 1, 1);
+            de[i] = CieLab::deltaE2000(lab(xyzA[3 * i], xyzA[3 * i + 1], xyzA[3 * i + 2]),
+                                       lab(xyzB[3 * i], xyzB[3 * i + 1], xyzB[3 * i + 2]));
         });
         double mean = 0, p95 = std::numeric_limits<double>::quiet_NaN();
         for (double v : de) mean += v;

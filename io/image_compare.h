@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cie_lab.h"
 #include "io/color_pipeline.h"
 #include "io/exr_image.h"
 #include "util/error.h"
@@ -58,9 +59,6 @@ struct CompareOptions {
     std::optional<double> white;
 };
 
-// How Y_w was chosen.
-enum class WhiteRule { Given, Percentile99, Maximum, Black };
-const char* name(WhiteRule rule);  // "given", "p99", "max", "black"
 
 struct Metric {
     std::string name;  // "rgb.rmse", "de2000.p95", "spectral.relerr", ...

@@ -45,6 +45,15 @@ ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOu
     const SpectralBins& bins = film.bins();
     for (int k = 0; k < bins.count(); ++k)
         img.channels.push_back({spectralChannelName(bins.centre(k)), film.spectral(k)});
+    // The standard error of each pixel's mean (docs/physics.md 12), in the units of the
+    // channel it belongs to: of CIE XYZ (the film's, before the colour space) and of each bin.
+    if (a.stderror) {
+        img.channels.push_back({"stderr.X", film.standardError(0)});
+        img.channels.push_back({"stderr.Y", film.standardError(1)});
+        img.channels.push_back({"stderr.Z", film.standardError(2)});
+        for (int k = 0; k < bins.count(); ++k)
+            img.channels.push_back({"stderr." + spectralChannelName(bins.centre(k)), film.spectralStandardError(k)});
+    }
     if (out.filmState) addFilmState(film, img);
     img.strings = out.strings;
     if (bins.count() > 0) {
@@ -55,6 +64,7 @@ ExrImage exrImageOf(const Film& film, const ColorPipeline& colour, const ImageOu
     img.strings["oiio:ColorSpace"] = out.colorspace;
     img.doubles = out.doubles;
     img.ints = out.ints;
+    img.ints["terrell:replicates"] = kReplicates;
     return img;
 }
 

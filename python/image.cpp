@@ -41,6 +41,8 @@ Image::Image(const RenderJob& job, RenderJob::Frame frame, std::shared_ptr<const
     rgb = of({"R", "G", "B"});
     const std::vector<float> xyzPixels = film_.xyz();
     xyz = py::array_t<float>(std::vector<py::ssize_t>{h, w, 3}, xyzPixels.data());
+    std::vector<float> se[3] = {film_.standardError(0), film_.standardError(1), film_.standardError(2)};
+    stderror = interleaved(w, h, {&se[0], &se[1], &se[2]});
     const AovSet& a = film_.aovs();
     if (a.alpha) aov["alpha"] = of({"A"});
     if (a.depth) aov["depth"] = of({"Z"});
@@ -78,6 +80,11 @@ Image::Image(const RenderJob& job, RenderJob::Frame frame, std::shared_ptr<const
     stats["non_finite_samples"] = s.nonFiniteSamples;
     stats["interrupted"] = s.cancelled;
     stats["time_limited"] = s.timedOut;
+    // The image's estimated error against its converged value (io/error_estimate.h); None
+    // when no pixel has two samples.
+    stats["estimated_delta_e"] = frame.error.valid() ? py::object(py::float_(frame.error.deltaE2000)) : py::none();
+    stats["estimated_relative_rms_y"] =
+        frame.error.valid() ? py::object(py::float_(frame.error.relativeRmsY)) : py::none();
 }
 
 void Image::save(const std::string& path, const std::string& preview) const {

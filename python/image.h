@@ -18,7 +18,7 @@ public:
     int width() const { return film_.width(); }
     int height() const { return film_.height(); }
     // float32 arrays of shape (H, W, 3), (H, W, 3), (H, W, N) or None, (N,) or None.
-    pybind11::object rgb, xyz, spectral, wavelengths;
+    pybind11::object rgb, xyz, stderror, spectral, wavelengths;
     pybind11::dict aov, metadata, stats;
 
     // The EXR (and a PNG preview) `terrell render -o path --preview preview` would write.

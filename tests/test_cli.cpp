@@ -364,7 +364,8 @@ TEST(CliRender, EachLightSamplingStrategyIsRecordedAndUsed) {
     const double furnace = meanY(render("furnace_lambert.gltf", "mis", "8"));
     const ExrImage mis = render("cornell.gltf", "mis", "64");
     for (const char* strategy : {"bsdf", "light"}) {
-        EXPECT_NEAR(meanY(render("furnace_lambert.gltf", strategy, "8")), furnace, 1e-5 * furnace) << strategy;
+        // 8 samples per pixel are two per replicate (docs/physics.md 12): 2e-4 apart.
+        EXPECT_NEAR(meanY(render("furnace_lambert.gltf", strategy, "8")), furnace, 1e-3 * furnace) << strategy;
         const ExrImage other = render("cornell.gltf", strategy, "64");
         EXPECT_NE(other.channels[0].pixels, mis.channels[0].pixels) << strategy << ": the same pixels as mis";
         EXPECT_NEAR(meanY(other), meanY(mis), 0.05 * meanY(mis)) << strategy;
@@ -381,7 +382,7 @@ TEST(CliRender, CameraVelocityMovesTheCameraAndDopplerNoneKeepsOnlyAberration) {
         const std::string exr = outFile(std::string("camera_velocity_") + name + ".exr");
         fs::remove(exr);
         std::vector<std::string> args = {"render", kData + "/furnace_lambert.gltf", "-o", exr, "--width",
-                                         "16", "--height", "16", "--spp", "8"};
+                                         "16", "--height", "16", "--spp", "64"};
         args.insert(args.end(), extra.begin(), extra.end());
         RunResult r = runCli(args);
         EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;

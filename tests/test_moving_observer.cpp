@@ -206,7 +206,7 @@ TEST(MovingObserver, IsotropicBlackbodySkyIsABlackbodyOfDT) {
         CameraDesc cam = lookAt(Vec3(), Vec3(0, 0, -1), Vec3(0, 1, 0), yfov);
         cam.velocity = beta;
         RenderSettings s;
-        s.spp = 256;
+        s.spp = 1024;
         s.wavelengths = 4;
         Rendered r = renderScene(d, cam, w, h, s);
 

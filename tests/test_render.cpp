@@ -202,7 +202,7 @@ TEST(Render, PointLightOnDiffusePlane) {
     cam.up = Vec3(0, 1, 0);
     cam.ymag = 1.0;
     const int w = 21;
-    Rendered r = renderScene(std::move(d), cam, w, w, 64, 1);
+    Rendered r = renderScene(std::move(d), cam, w, w, 256, 1);
     for (int px : {0, 5, 10, 15, 20}) {
         // The pixel's mean over its footprint (orthographic, [-1,1]² over the image), by the
         // midpoint rule: the pixel centre alone is 0.2 % high at the peak.

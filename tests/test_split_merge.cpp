@@ -61,10 +61,15 @@ void expectSameImage(const ExrImage& reference, const ExrImage& merged, const st
     for (size_t c = 0; c < reference.channels.size(); ++c) {
         const ExrChannel &a = reference.channels[c], &b = merged.channels[c];
         ASSERT_EQ(a.name, b.name) << what;
-        const bool rgb = a.name == "R" || a.name == "G" || a.name == "B";
+        // R, G, B and their standard errors scale with the pixel's colour; a normal is a sum of
+        // unit vectors, so its rounding is of order 1e-6 however short the mean.
+        const bool rgb = a.name == "R" || a.name == "G" || a.name == "B" || a.name.rfind("stderr.", 0) == 0;
+        const bool unit = a.name.rfind("normal.", 0) == 0;
         int bad = 0;
         for (size_t i = 0; i < a.pixels.size(); ++i) {
-            const double scale = rgb ? rgbScale[i] : std::max(std::fabs(a.pixels[i]), std::fabs(b.pixels[i]));
+            const double scale = rgb    ? rgbScale[i]
+                                 : unit ? 1.0
+                                        : std::max(std::fabs(a.pixels[i]), std::fabs(b.pixels[i]));
             if (std::fabs(a.pixels[i] - b.pixels[i]) > 1e-6 * scale + 1e-12 && ++bad <= 3)
                 ADD_FAILURE() << what << ": " << a.name << "[" << i << "] " << a.pixels[i] << " vs " << b.pixels[i];
         }
@@ -91,7 +96,7 @@ const std::vector<std::vector<std::string>> kModels = {{"--model", "lorentz"}, {
 
 std::vector<std::string> baseArgs(const std::vector<std::string>& model) {
     std::vector<std::string> a = {kScenes + "/terrell-cube.gltf", "--width", "40", "--height", "22", "--spp", "16",
-                                  "--aov", "alpha,depth,normal,object,doppler,time", "--spectral", "400:700:100"};
+                                  "--aov", "alpha,depth,normal,object,doppler,time,stderr", "--spectral", "400:700:100"};
     a.insert(a.end(), model.begin(), model.end());
     return a;
 }

@@ -173,7 +173,7 @@ TEST(Stars, MovingCameraSeesTheStarAberratedShiftedAndBeamed) {
 
         SceneDesc desc;
         desc.stars.push_back({d, eV, T});
-        const Rendered r = renderStars(desc, pinhole(ph.yfov, {0, 0, -b}), ph.w, ph.h, 512);
+        const Rendered r = renderStars(desc, pinhole(ph.yfov, {0, 0, -b}), ph.w, ph.h, 2048);
         const auto lit = litPixels(r);
         ASSERT_EQ(lit.size(), 1u) << b;
         EXPECT_EQ(lit[0], std::make_pair(px, py)) << b;

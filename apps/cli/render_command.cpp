@@ -178,7 +178,8 @@ std::string cell(double v) {
 // A short block: what was rendered, its cost, the files; the model; then the warnings, each
 // kind on one line (stderr, like the progress bar).
 void printSummary(const RenderJob& job, const RenderStats& stats, const std::vector<std::string>& written,
-                  const std::vector<SpectrumLookupStats>& lookups, double previewExposure) {
+                  const std::vector<SpectrumLookupStats>& lookups, double previewExposure,
+                  const ErrorEstimate& error) {
     const RenderRequest& r = job.request();
     const Scene& scene = job.scene();
     const Model& model = job.model();
@@ -220,6 +221,13 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
     }
     std::fprintf(stderr, "  time    %.2f s: %.3f M samples/s, %.2f M rays/s\n", stats.seconds,
                  stats.cameraSamples / seconds / 1e6, stats.rays / seconds / 1e6);
+    if (error.valid())
+        std::fprintf(stderr,
+                     "  error   estimated %.3g mean CIEDE2000, %.3g relative RMS of Y, against the converged "
+                     "image%s (%d replicates, docs/physics.md 12)\n",
+                     error.deltaE2000, error.relativeRmsY, frames > 1 ? ", last frame" : "", kReplicates);
+    else
+        std::fprintf(stderr, "  error   not estimated: a pixel's error needs two samples\n");
     std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), r.colorspace.c_str(), r.half ? ", half" : "");
     if (!r.preview.empty())
         std::fprintf(stderr, "  preview exposure %+.2f EV%s, view '%s'\n", previewExposure,
@@ -331,6 +339,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     std::vector<std::string> written;
     std::map<std::string, SpectrumLookupStats> lookupTotals;  // over all frames, for the summary
     double previewExposure = 0;
+    ErrorEstimate lastError;
     const int frames = job.frameEnd() - job.frameBegin();
     for (int k = job.frameBegin(); k < job.frameEnd(); ++k) {
         std::optional<RenderJob::Frame> frame;
@@ -342,6 +351,7 @@ int renderCommand(const std::vector<std::string>& argv) {
             frame.emplace(job.render(k, [&](double f) { bar.update(f); }, &interrupted));
         }
         const RenderStats& stats = frame->stats;
+        lastError = frame->error;
         for (const auto& s : frame->lookups) {
             SpectrumLookupStats& t = lookupTotals[s.name];
             t.name = s.name;
@@ -369,7 +379,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     }
     std::vector<SpectrumLookupStats> lookups;
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
-    if (!o.quiet) printSummary(job, total, written, lookups, previewExposure);
+    if (!o.quiet) printSummary(job, total, written, lookups, previewExposure, lastError);
     if (total.cancelled) {
         if (o.quiet)
             std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",

@@ -6,6 +6,7 @@
 #include <optional>
 #include <tuple>
 
+#include "io/error_estimate.h"
 #include "io/exr_reader.h"
 #include "io/film_state.h"
 #include "util/error.h"
@@ -173,6 +174,7 @@ MergedImage mergeParts(const std::vector<std::string>& paths) {
         out.doubles["terrell:smearedPixelShare"] = smeared;
     }
     for (const auto& [k, c] : outside) out.strings[k] = std::to_string(c.first) + "/" + std::to_string(c.second);
+    recordErrorEstimate(estimateError(merged.film), out.doubles);
     return merged;
 }
 

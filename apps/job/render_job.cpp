@@ -124,7 +124,7 @@ Film RenderJob::newFilm() const { return Film(r_.width, r_.height, r_.aovs, r_.s
 Film RenderJob::resumedFilm(int k) const {
     const std::string& path = r_.resume;
     const ExrImage part = named("--resume", [&] { return readExr(path); });
-    Frame empty{k, r_.time + k * r_.frameDt, newFilm(), {}, {}};
+    Frame empty{k, r_.time + k * r_.frameDt, newFilm(), {}, {}, {}};
     const ExrImage ours = exrImageOf(empty.film, colour_, output(empty, 0));
     auto partString = [&](const char* key) {
         auto it = part.strings.find(key);
@@ -151,7 +151,7 @@ Film RenderJob::resumedFilm(int k) const {
 RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const {
     const double time = r_.time + k * r_.frameDt;
     Camera camera(camera_, r_.width, r_.height, time);
-    Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}};
+    Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}, {}};
     resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
     auto start = std::chrono::steady_clock::now(), lastCheckpoint = start;
     // A checkpoint is the film so far with its state, in place of the output: a task killed
@@ -160,7 +160,7 @@ RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, cons
     if (r_.checkpointSeconds > 0)
         checkpoint = [&] {
             if (seconds(lastCheckpoint) < r_.checkpointSeconds) return;
-            Frame so{k, time, f.film, {}, allSpectrumLookupStats()};
+            Frame so{k, time, f.film, {}, allSpectrumLookupStats(), estimateError(f.film)};
             so.stats.sppCompleted = int(f.film.minSamples());
             so.stats.seconds = seconds(start);
             ImageOutput out = output(so, 0);
@@ -170,6 +170,7 @@ RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, cons
         };
     f.stats = terrell::render(*scene_, *model_, camera, r_.settings, f.film, progress, cancel, checkpoint);
     f.lookups = allSpectrumLookupStats();
+    f.error = estimateError(f.film);
     return f;
 }
 
@@ -221,6 +222,7 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
     out.ints["terrell:timeLimited"] = stats.timedOut ? 1 : 0;
     out.doubles["terrell:renderSeconds"] = stats.seconds;
     out.doubles["terrell:cameraTime"] = frame.time;
+    recordErrorEstimate(frame.error, out.doubles);
     out.ints["terrell:velocityGroups"] = int(scene.groups().size());
     for (size_t g = 0; g < scene.groups().size(); ++g) {
         const Boost& b = scene.groups()[g].boost();

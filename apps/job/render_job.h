@@ -17,6 +17,7 @@
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "io/color_pipeline.h"
+#include "io/error_estimate.h"
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
 #include "spectral/spectrum.h"
@@ -82,6 +83,7 @@ public:
         Film film;
         RenderStats stats;
         std::vector<SpectrumLookupStats> lookups;
+        ErrorEstimate error;  // of the film as rendered (io/error_estimate.h)
     };
     // Renders frame k, continuing the --resume part when there is one.
     Frame render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const;

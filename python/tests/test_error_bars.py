@@ -1,0 +1,69 @@
+# Every image's error bars (docs/physics.md 12): the error a render estimates from itself against
+# the error measured against a converged reference, on three shipped scenes (at rest, moving,
+# with glass) over 4 ... 1024 spp.
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import terrell
+from conftest import CORNELL, CUBE, ROOT, cli
+
+MATERIALS = str(ROOT / "data" / "scenes" / "materials.gltf")
+SIZE = ["--width", "32", "--height", "24"]
+
+
+def render(scene, spp, seed, path):
+    subprocess.run([cli(), "render", scene, *SIZE, "--spp", str(spp), "--seed", str(seed), "-q",
+                    "-o", str(path)], check=True, timeout=600)
+    channels, attrs = terrell.read_exr(str(path))
+    y = 0.2126 * channels["R"] + 0.7152 * channels["G"] + 0.0722 * channels["B"]  # Rec.709's Y
+    return np.asarray(y, dtype=np.float64).ravel(), attrs
+
+
+def measured_delta_e(reference, test):
+    p = subprocess.run([cli(), "compare", str(reference), str(test), "--json"], capture_output=True,
+                       text=True, timeout=120)
+    return json.loads(p.stdout)["metrics"]["de2000.mean"]
+
+
+@pytest.mark.parametrize("scene", [CORNELL, CUBE, MATERIALS], ids=["cornell", "cube", "materials"])
+def test_estimated_error_agrees_with_the_measured_error(scene, tmp_path):
+    ref = tmp_path / "ref.exr"
+    y_ref, ref_attrs = render(scene, 8192, 99, ref)
+    # The reference's own noise is in every measurement: add its estimate in quadrature.
+    ref_de = ref_attrs["terrell:estimatedDeltaE"]
+    ref_rms = ref_attrs["terrell:estimatedRelativeRmsY"]
+    rows = []
+    for spp in [4, 16, 64, 256, 1024]:
+        # Four seeds: a single image's RMS error at a few spp is one or two bright pixels.
+        de, est_de, ms, est_ms = [], [], [], []
+        for seed in range(1, 5):
+            path = tmp_path / f"{spp}-{seed}.exr"
+            y, attrs = render(scene, spp, seed, path)
+            de.append(measured_delta_e(ref, path))
+            est_de.append(np.hypot(attrs["terrell:estimatedDeltaE"], ref_de))
+            ms.append(np.mean((y - y_ref) ** 2) / np.mean(y_ref) ** 2)
+            est_ms.append(attrs["terrell:estimatedRelativeRmsY"] ** 2 + ref_rms ** 2)
+        rows.append((spp, np.mean(est_de) / np.mean(de), np.sqrt(np.mean(est_ms) / np.mean(ms))))
+    text = "\n".join(f"{s:5d} spp: dE {a:.3f}, rms Y {b:.3f}" for s, a, b in rows)
+    print(text)
+    for spp, de_ratio, rms_ratio in rows:
+        assert 0.75 <= de_ratio <= 1.25, text
+        assert 0.75 <= rms_ratio <= 1.25, text
+
+
+def test_stderr_is_an_array_and_an_aov(tmp_path):
+    scene = terrell.Scene.load(CUBE)
+    img = terrell.render(scene, width=32, height=18, spp=8, aovs=["stderr"])
+    assert img.stderr.shape == (18, 32, 3) and img.stderr.dtype == np.float32
+    assert (img.stderr >= 0).all() and img.stderr[..., 1].max() > 0
+    assert img.stats["estimated_delta_e"] > 0 and img.stats["estimated_relative_rms_y"] > 0
+    assert img.metadata["terrell:estimatedDeltaE"] == pytest.approx(img.stats["estimated_delta_e"])
+    img.save(str(tmp_path / "a.exr"), "")
+    channels, _ = terrell.read_exr(str(tmp_path / "a.exr"))
+    assert np.array_equal(channels["stderr.Y"], img.stderr[..., 1])
+    # One sample: no estimate.
+    one = terrell.render(scene, width=8, height=8, spp=1)
+    assert one.stats["estimated_delta_e"] is None and not one.stderr.any()
