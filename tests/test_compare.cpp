@@ -1,9 +1,10 @@
 // Image comparison (io/image_compare.h) and `terrell compare`. Every expected value is worked
 // out here independently of the code: rmse and relmse of tiny images by hand; CIEDE2000 against
 // the published test data of Sharma, Wu & Dalal (2005), each Lab colour turned into XYZ by the
-// CIE formula written below; spectral relative error by hand; the CLI's exit status (0 within
-// bounds, 1 above, 2 trouble), its one-line errors and its JSON (checked by a small strict
-// parser here).
+// CIE formula written below; spectral relative error by hand; Student's t tail against
+// published quantiles and its closed forms at 1, 2 and 3 degrees of freedom; the CLI's exit
+// status (0 within bounds, 1 above, 2 trouble), its one-line errors and its JSON (checked by a
+// small strict parser here).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "io/image_compare.h"
 #include "io/spectral_channels.h"
 #include "util/data_path.h"
+#include "util/student_t.h"
 
 namespace terrell {
 namespace {
@@ -411,6 +413,90 @@ TEST(ImageCompareErrors, SpectralChannelsAtDifferentWavelengths) {
     b.channels.push_back({"Z", v});  // also a channel difference: the wavelengths are named first
     expectError(compareError(a, b), {"b.exr: channel 'S0.510,000000nm' is not in a.exr",
                                      "spectral channels at different wavelengths"});
+}
+
+// ---------------------------------------------------------------------------------------
+// Student's t (util/student_t.h)
+
+const double kPi = 3.14159265358979323846;
+const double kInf = std::numeric_limits<double>::infinity();
+
+struct TailCase {
+    double t, dof, p, tolerance;
+    const char* source;
+};
+
+TEST(StatisticalStudentT, TwoSidedPMatchesPublishedValuesAndClosedForms) {
+    const double r3 = std::sqrt(3.0);
+    const std::vector<TailCase> cases = {
+        {2.0, 10, 0.073388, 5e-6, "t = 2, nu = 10 (tables: 0.07339)"},
+        {1.959964, kInf, 0.05, 1e-7, "the normal's 97.5 % quantile"},
+        {1.959964, 1e9, 0.05, 1e-7, "past kNormalDof: the normal"},
+        {1.959964, 1e6, 0.05, 5e-6, "nu = 1e6: within 1e-4 relative of the normal"},
+        {2.2281389, 10, 0.05, 1e-7, "t_{0.975, 10}"},
+        {2.0422725, 30, 0.05, 1e-7, "t_{0.975, 30}"},
+        {5.8409093, 3, 0.01, 1e-8, "t_{0.995, 3}"},
+        {12.706205, 1, 0.05, 1e-8, "t_{0.975, 1}"},
+        // Cauchy (nu = 1): p = 1 - (2/pi) atan|t|.
+        {1.0, 1, 0.5, 1e-13, "Cauchy at 1"},
+        {r3, 1, 1.0 / 3, 1e-13, "Cauchy at sqrt 3"},
+        {-r3, 1, 1.0 / 3, 1e-13, "Cauchy at -sqrt 3 (two-sided: symmetric)"},
+        // nu = 2: p = 1 - |t| / sqrt(t² + 2).
+        {std::sqrt(2.0), 2, 1 - std::sqrt(0.5), 1e-13, "nu = 2 at sqrt 2"},
+        {2.0, 2, 1 - 2 / std::sqrt(6.0), 1e-13, "nu = 2 at 2"},
+        // nu = 3: p = 1 - (2/pi) (atan(t/sqrt 3) + (t/sqrt 3) / (1 + t²/3)).
+        {r3, 3, 0.5 - 1 / kPi, 1e-13, "nu = 3 at sqrt 3"},
+        {3.0, 3, 1 - 2 / kPi * (std::atan(r3) + r3 / 4), 1e-13, "nu = 3 at 3"},
+        {0.0, 7.5, 1.0, 0, "t = 0"},
+        {kInf, 4, 0.0, 0, "t = inf"},
+    };
+    for (const TailCase& c : cases)
+        EXPECT_NEAR(studentTwoSidedP(c.t, c.dof), c.p, c.tolerance) << c.source;
+    EXPECT_TRUE(std::isnan(studentTwoSidedP(kNaN, 3)));
+    for (double bad : {0.0, -1.0, kNaN})
+        EXPECT_THROW(studentTwoSidedP(1, bad), std::invalid_argument) << bad;
+}
+
+TEST(StatisticalStudentT, TailsShrinkWithTAndWithTheDegreesOfFreedom) {
+    // |T_nu| is a normal over an independent sqrt(chi²_nu / nu): the larger nu, the lighter the
+    // tails, at every t; and the larger |t|, the smaller p.
+    const std::vector<double> dofs = {0.5, 1, 1.5, 3, 6.4, 10, 30, 384, 1e4, 1e7, kInf};
+    for (double t : {0.1, 0.5, 1.0, 2.0, 3.0, 6.0, 20.0}) {
+        for (size_t i = 1; i < dofs.size(); ++i)
+            EXPECT_LE(studentTwoSidedP(t, dofs[i]), studentTwoSidedP(t, dofs[i - 1]))
+                << "t = " << t << ", nu " << dofs[i - 1] << " -> " << dofs[i];
+    }
+    for (double dof : dofs)
+        for (double t = 0.25; t < 30; t *= 1.5)
+            EXPECT_LT(studentTwoSidedP(t * 1.5, dof), studentTwoSidedP(t, dof)) << dof << " " << t;
+}
+
+TEST(StatisticalStudentT, IncompleteBetaIdentities) {
+    for (double a : {0.5, 1.0, 2.5, 40.0})
+        for (double b : {0.5, 1.0, 3.0, 200.0})
+            for (double x : {0.001, 0.2, 0.5, 0.77, 0.999}) {
+                const double i = regularizedIncompleteBeta(a, b, x);
+                // Symmetry, the one identity the function itself uses to pick its side.
+                EXPECT_NEAR(i + regularizedIncompleteBeta(b, a, 1 - x), 1.0, 1e-13)
+                    << a << " " << b << " " << x;
+                // b = 1: x^a; a = 1: 1 - (1 - x)^b.
+                if (b == 1) {
+                    EXPECT_NEAR(i, std::pow(x, a), 1e-13);
+                }
+                if (a == 1) {
+                    EXPECT_NEAR(i, 1 - std::pow(1 - x, b), 1e-13);
+                }
+                if (a == b && x == 0.5) {
+                    EXPECT_NEAR(i, 0.5, 1e-13);
+                }
+                EXPECT_GE(i, 0);
+                EXPECT_LE(i, 1);
+            }
+    EXPECT_EQ(regularizedIncompleteBeta(2, 3, 0), 0);
+    EXPECT_EQ(regularizedIncompleteBeta(2, 3, 1), 1);
+    for (auto [a, b, x] : std::vector<std::array<double, 3>>{{0, 1, 0.5}, {1, -1, 0.5}, {1, 1, 1.5},
+                                                             {1, 1, -0.1}, {1, 1, kNaN}})
+        EXPECT_THROW(regularizedIncompleteBeta(a, b, x), std::invalid_argument) << a << b << x;
 }
 
 // ---------------------------------------------------------------------------------------
