@@ -56,9 +56,13 @@ void requireWellFormed(const ExrImage& image, const std::string& name) {
                                         std::to_string(pixels));
 }
 
+}  // namespace
+
 // Every reason A and B cannot be compared, in the order a user would fix them.
 void requireComparable(const ExrImage& a, const std::string& aName, const ExrImage& b,
                        const std::string& bName, const CompareOptions& options) {
+    requireWellFormed(a, aName);
+    requireWellFormed(b, bName);
     if (a.width != b.width || a.height != b.height)
         throw CompareError(bName + ": size is " + std::to_string(b.width) + "x" +
                            std::to_string(b.height) + ", " + aName + " is " +
@@ -89,6 +93,8 @@ void requireComparable(const ExrImage& a, const std::string& aName, const ExrIma
                                " (use --cross-model to compare different models)");
 }
 
+namespace {
+
 // Nearest rank: the smallest value with at least `percent` % of the values at or below it,
 // the value of rank ceil(percent · n / 100) (in integers, so 99 % of 100 values is rank 99).
 double percentile(std::vector<double> values, size_t percent) {
@@ -104,19 +110,36 @@ struct GroupSums {
     size_t count = 0;
 };
 
-// Interleaved XYZ (CIE-XYZ-D65) of an image's R, G, B through OpenColorIO.
-std::vector<float> xyzOf(const ExrImage& image, const std::map<std::string, size_t>& index,
-                         const std::string& colorspace, const ColorPipeline& colour) {
+}  // namespace
+
+std::string rgbColorspace(const ExrImage& a, const std::string& aName,
+                          const ColorPipeline& colour) {
+    auto cs = a.strings.find(kColorSpaceKey);
+    const std::string colorspace = cs == a.strings.end() ? kDefaultColorSpace : cs->second;
+    if (!colour.hasColorspace(colorspace)) {
+        std::string known;
+        for (const std::string& n : colour.colorspaces()) known += (known.empty() ? "" : ", ") + n;
+        throw CompareError(aName + ": " + kColorSpaceKey + " '" + colorspace +
+                           "' is not a colour space of " + colour.configPath() + " (known: " +
+                           known + ")");
+    }
+    return colorspace;
+}
+
+std::vector<float> xyzOfRgb(const ExrImage& image, const std::string& colorspace,
+                            const ColorPipeline& colour) {
     const size_t pixels = size_t(image.width) * size_t(image.height);
     std::vector<float> xyz(3 * pixels);
     const char* rgb[] = {"R", "G", "B"};
     for (int c = 0; c < 3; ++c) {
-        const std::vector<float>& src = image.channels[index.at(rgb[c])].pixels;
+        const std::vector<float>& src = image.channel(rgb[c])->pixels;
         for (size_t i = 0; i < pixels; ++i) xyz[3 * i + c] = src[i];
     }
     colour.toXyz(colorspace, xyz.data(), pixels);
     return xyz;
 }
+
+namespace {
 
 // Y_w by the rule of the header, from the reference's XYZ.
 std::pair<double, WhiteRule> whiteOf(const std::vector<float>& xyz) {
@@ -154,8 +177,6 @@ ImageComparison compareImages(const ExrImage& a, const std::string& aName, const
                               const CompareOptions& options) {
     if (options.white && !(std::isfinite(*options.white) && *options.white > 0))
         throw std::invalid_argument("compareImages: white Y_w must be finite and > 0");
-    requireWellFormed(a, aName);
-    requireWellFormed(b, bName);
     requireComparable(a, aName, b, bName, options);
 
     ImageComparison result;
@@ -189,17 +210,9 @@ ImageComparison compareImages(const ExrImage& a, const std::string& aName, const
     }
 
     if (aIndex.count("R") && aIndex.count("G") && aIndex.count("B")) {
-        auto cs = a.strings.find(kColorSpaceKey);
-        result.colorspace = cs == a.strings.end() ? kDefaultColorSpace : cs->second;
-        if (!colour.hasColorspace(result.colorspace)) {
-            std::string known;
-            for (const std::string& n : colour.colorspaces()) known += (known.empty() ? "" : ", ") + n;
-            throw CompareError(aName + ": " + kColorSpaceKey + " '" + result.colorspace +
-                               "' is not a colour space of " + colour.configPath() + " (known: " +
-                               known + ")");
-        }
-        const std::vector<float> xyzA = xyzOf(a, aIndex, result.colorspace, colour);
-        const std::vector<float> xyzB = xyzOf(b, bIndex, result.colorspace, colour);
+        result.colorspace = rgbColorspace(a, aName, colour);
+        const std::vector<float> xyzA = xyzOfRgb(a, result.colorspace, colour);
+        const std::vector<float> xyzB = xyzOfRgb(b, result.colorspace, colour);
         if (options.white) {
             result.white = *options.white;
             result.whiteRule = WhiteRule::Given;

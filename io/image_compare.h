@@ -88,4 +88,22 @@ ImageComparison compareImages(const ExrImage& reference, const std::string& refe
                               const ExrImage& test, const std::string& testName,
                               const ColorPipeline& colour, const CompareOptions& options = {});
 
+// The steps compareImages begins with, shared with the other comparisons of two files
+// (io/statistical_compare.h) so that every one refuses the same pairs with the same line.
+//
+// Both images well formed (std::invalid_argument otherwise), then every reason they cannot be
+// compared (size, channel sets, spectral wavelengths, oiio:ColorSpace, and without
+// options.crossModel the model metadata), as CompareError naming the test file.
+void requireComparable(const ExrImage& reference, const std::string& referenceName,
+                       const ExrImage& test, const std::string& testName,
+                       const CompareOptions& options);
+// The colour space of the reference's R, G, B: its oiio:ColorSpace, absent: OpenEXR's default
+// "Linear Rec.709 (sRGB)". CompareError naming the reference when `colour`'s config lacks it.
+std::string rgbColorspace(const ExrImage& reference, const std::string& referenceName,
+                          const ColorPipeline& colour);
+// Interleaved CIE XYZ (D65) of the image's R, G, B (which it must have) in `colorspace`, through
+// OpenColorIO: the XYZ the render mapped to that RGB.
+std::vector<float> xyzOfRgb(const ExrImage& image, const std::string& colorspace,
+                            const ColorPipeline& colour);
+
 }  // namespace terrell
