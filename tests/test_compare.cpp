@@ -2,19 +2,24 @@
 // out here independently of the code: rmse and relmse of tiny images by hand; CIEDE2000 against
 // the published test data of Sharma, Wu & Dalal (2005), each Lab colour turned into XYZ by the
 // CIE formula written below; spectral relative error by hand; Student's t tail against
-// published quantiles and its closed forms at 1, 2 and 3 degrees of freedom; the CLI's exit
-// status (0 within bounds, 1 above, 2 trouble), its one-line errors and its JSON (checked by a
-// small strict parser here).
+// published quantiles and its closed forms at 1, 2 and 3 degrees of freedom; the statistical
+// comparison's Welch test by hand and its false-alarm rate and power over synthetic renders
+// whose noise is known; the CLI's exit status (0 within bounds, 1 above, 2 trouble), its
+// one-line errors and its JSON (checked by a small strict parser here).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,6 +29,7 @@
 #include "io/exr_writer.h"
 #include "io/image_compare.h"
 #include "io/spectral_channels.h"
+#include "io/statistical_compare.h"
 #include "util/data_path.h"
 #include "util/student_t.h"
 
@@ -71,14 +77,19 @@ std::vector<std::string> names(const ImageComparison& c) {
     return n;
 }
 
-// The CompareError message of comparing a with b ("" when they compare).
-std::string compareError(const ExrImage& a, const ExrImage& b, const CompareOptions& o = {}) {
+// The CompareError message of a comparison ("" when it compares).
+template <class Comparison>
+std::string errorOf(Comparison comparison) {
     try {
-        compare(a, b, o);
+        comparison();
     } catch (const CompareError& e) {
         return e.what();
     }
     return "";
+}
+
+std::string compareError(const ExrImage& a, const ExrImage& b, const CompareOptions& o = {}) {
+    return errorOf([&] { compare(a, b, o); });
 }
 
 // ---------------------------------------------------------------------------------------
@@ -497,6 +508,382 @@ TEST(StatisticalStudentT, IncompleteBetaIdentities) {
     for (auto [a, b, x] : std::vector<std::array<double, 3>>{{0, 1, 0.5}, {1, -1, 0.5}, {1, 1, 1.5},
                                                              {1, 1, -0.1}, {1, 1, kNaN}})
         EXPECT_THROW(regularizedIncompleteBeta(a, b, x), std::invalid_argument) << a << b << x;
+}
+
+// ---------------------------------------------------------------------------------------
+// The statistical comparison (io/statistical_compare.h) on synthetic renders: each pixel's true
+// XYZ μ, R = 4 replicate means drawn around it with a known σ, the pixel's mean their mean and
+// its standard error the estimate from the four (ν = 3), as the renderer's contract has it.
+
+// A standard normal from mt19937 by Box–Muller: std::normal_distribution is the library's own,
+// so its numbers (and these tests' verdicts) could change with the compiler.
+double gaussian(std::mt19937& rng) {
+    const double u1 = (double(rng()) + 0.5) / 4294967296.0;
+    const double u2 = (double(rng()) + 0.5) / 4294967296.0;
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+}
+
+constexpr int kReplicates = 4;
+
+struct Render {
+    int width = 64, height = 48;
+    double relativeError = 0.002;  // standard error of a pixel's mean over its true value
+    double scale = 1;              // of every true value
+    int spp = 64;
+};
+
+// True XYZ of pixel (x, y): smooth and positive, each channel its own gradient.
+std::array<double, 3> truth(const Render& r, int x, int y) {
+    const double u = (x + 0.5) / r.width, v = (y + 0.5) / r.height;
+    return {r.scale * (0.2 + 0.6 * u), r.scale * (0.3 + 0.5 * v), r.scale * (0.1 + 0.4 * u * v)};
+}
+
+// The file of one render: R, G, B the XYZ (colour space CIE-XYZ-D65), stderr.X/Y/Z.
+ExrImage noisyRender(const Render& r, uint32_t seed) {
+    std::mt19937 rng(seed);
+    const size_t n = size_t(r.width) * size_t(r.height);
+    Channels ch = {{"R", std::vector<float>(n)},        {"G", std::vector<float>(n)},
+                   {"B", std::vector<float>(n)},        {"stderr.X", std::vector<float>(n)},
+                   {"stderr.Y", std::vector<float>(n)}, {"stderr.Z", std::vector<float>(n)}};
+    for (int y = 0; y < r.height; ++y)
+        for (int x = 0; x < r.width; ++x) {
+            const auto mu = truth(r, x, y);
+            for (int c = 0; c < 3; ++c) {
+                // Replicates of sd 2σ_mean: their mean has the standard error σ_mean.
+                const double sdReplicate = 2 * r.relativeError * mu[size_t(c)];
+                double rep[kReplicates], mean = 0, squares = 0;
+                for (double& v : rep) mean += (v = mu[size_t(c)] + sdReplicate * gaussian(rng));
+                mean /= kReplicates;
+                for (double v : rep) squares += (v - mean) * (v - mean);
+                const size_t i = size_t(y) * size_t(r.width) + size_t(x);
+                ch[size_t(c)].second[i] = float(mean);
+                const double variance = squares / (kReplicates - 1);  // of one replicate
+                ch[size_t(3 + c)].second[i] = float(std::sqrt(variance / kReplicates));
+            }
+        }
+    ExrImage img = image(r.width, r.height, ch, "CIE-XYZ-D65");
+    img.ints["terrell:spp"] = r.spp;
+    img.ints["terrell:replicates"] = kReplicates;
+    return img;
+}
+
+StatisticalComparison statistical(const ExrImage& a, const ExrImage& b,
+                                  const StatisticalOptions& o = {}) {
+    return compareStatistically(a, "a.exr", b, "b.exr", pipeline(), o);
+}
+
+// Binomial: alpha plus three of its standard deviations over n trials.
+double upperBound(double alpha, int n) { return alpha + 3 * std::sqrt(alpha * (1 - alpha) / n); }
+
+TEST(StatisticalCompare, FalseAlarmsAtMostAlphaOverSeeds) {
+    const int seeds = 200;
+    const Render r;
+    int alarms = 0;
+    size_t tests = 0, below05 = 0, below01 = 0;
+    double share = 0, normal = 0, student = 0;
+    for (int s = 0; s < seeds; ++s) {
+        const StatisticalComparison c =
+            statistical(noisyRender(r, 1000 + 2 * s), noisyRender(r, 1001 + 2 * s));
+        ASSERT_EQ(c.tests.size(), 48u * 3u);  // 8 x 6 regions of 8 x 8
+        EXPECT_EQ(c.dofA, 3);
+        EXPECT_EQ(c.dofB, 3);
+        EXPECT_EQ(c.skippedPixels, 0u);
+        alarms += c.differ;
+        for (const RegionTest& t : c.tests) {
+            below05 += t.p < 0.05;
+            below01 += t.p < 0.01;
+        }
+        tests += c.tests.size();
+        share += c.shareBeyond / seeds;
+        normal = c.normalShare;
+        student += c.studentShare / seeds;
+    }
+    const double rate = double(alarms) / seeds;
+    std::printf("statistical compare, agreeing pairs: %d false alarms in %d seeds (%.3f, alpha "
+                "0.01, bound %.4f); region tests with p < 0.05: %.4f, p < 0.01: %.4f of %zu; "
+                "pixels beyond 3 sigma %.4f (normal %.4f, Student %.4f)\n",
+                alarms, seeds, rate, upperBound(0.01, seeds), double(below05) / double(tests),
+                double(below01) / double(tests), tests, share, normal, student);
+    RecordProperty("false_alarms", alarms);
+    RecordProperty("seeds", seeds);
+    EXPECT_LE(rate, upperBound(0.01, seeds));
+    // Each region test is calibrated: its p is uniform when the images agree (the regions and
+    // channels here are independent, so the counts are binomial).
+    const int n = int(tests);
+    EXPECT_NEAR(double(below05) / n, 0.05, 4 * std::sqrt(0.05 * 0.95 / n));
+    EXPECT_NEAR(double(below01) / n, 0.01, 4 * std::sqrt(0.01 * 0.99 / n));
+    // ν = 3 per pixel makes the per-pixel ratio heavy-tailed: well above the normal's share,
+    // and what Student's t gives. Here the channels are independent (so the worst-of-three
+    // formula holds as it is) and A's and B's noise equal, so the ratio is exactly t with
+    // 3 + 3 degrees of freedom: P(|t_6| > 3) = 0.02400, 1 - (1 - 0.02400)³ = 0.07028.
+    EXPECT_NEAR(normal, 1 - std::pow(std::erf(3 / std::sqrt(2.0)), 3), 1e-12);
+    EXPECT_GT(share, 3 * normal);
+    EXPECT_NEAR(share, 0.07028, 0.002);  // 614,400 pixels: the binomial σ is 0.0003
+    EXPECT_NEAR(student, 0.07028, 0.005);
+}
+
+TEST(StatisticalCompare, OnePercentBrighterFailsAtEverySeed) {
+    // σ = 0.2 % of the value per pixel: 1 % is 3.5 standard errors of a pixel's difference and
+    // 28 of an 8 x 8 region's.
+    Render brighter;
+    brighter.scale = 1.01;
+    for (int s = 0; s < 200; ++s) {
+        const StatisticalComparison c =
+            statistical(noisyRender(Render(), 1000 + 2 * s), noisyRender(brighter, 1001 + 2 * s));
+        ASSERT_TRUE(c.differ) << "seed " << s << ": family p " << c.pFamily;
+        EXPECT_LT(c.pFamily, 1e-12) << "seed " << s;
+        EXPECT_GT(c.shareBeyond, 0.5) << "seed " << s;
+    }
+}
+
+TEST(StatisticalCompare, AnImageAgreesWithItself) {
+    const ExrImage a = noisyRender(Render(), 7);
+    const StatisticalComparison c = statistical(a, a);
+    EXPECT_FALSE(c.differ);
+    EXPECT_EQ(c.pMin, 1.0);
+    EXPECT_EQ(c.pFamily, 1.0);
+    EXPECT_EQ(c.pixelsBeyond, 0u);
+    for (const RegionTest& t : c.tests) EXPECT_EQ(t.t, 0.0);
+}
+
+// One region of two pixels, every number of Welch's test from its definition.
+TEST(StatisticalCompare, WelchTestByHand) {
+    ExrImage a = image(2, 1, {{"R", {1.0f, 1.2f}}, {"G", {1, 1}}, {"B", {1, 1}},
+                              {"stderr.X", {0.1f, 0.2f}}, {"stderr.Y", {0.1f, 0.1f}},
+                              {"stderr.Z", {0.1f, 0.1f}}}, "CIE-XYZ-D65");
+    ExrImage b = image(2, 1, {{"R", {0.9f, 1.0f}}, {"G", {1, 1}}, {"B", {1, 1}},
+                              {"stderr.X", {0.1f, 0.1f}}, {"stderr.Y", {0.1f, 0.1f}},
+                              {"stderr.Z", {0.1f, 0.1f}}}, "CIE-XYZ-D65");
+    a.ints = {{"terrell:spp", 64}, {"terrell:replicates", 4}};  // ν = 3
+    b.ints = {{"terrell:spp", 2}, {"terrell:replicates", 4}};   // ν = min(2, 4) − 1 = 1
+    const StatisticalComparison c = statistical(a, b);
+    EXPECT_EQ(c.dofA, 3);
+    EXPECT_EQ(c.dofB, 1);
+    EXPECT_EQ(c.regions, 1u);
+    ASSERT_EQ(c.tests.size(), 3u);  // Y and Z equal, but with variance: tested, p = 1
+    const RegionTest& x = c.tests[0];
+    EXPECT_EQ(x.channel, 0);
+    EXPECT_EQ(x.pixels, 2);
+    const double meanA = 1.1, meanB = 0.95;
+    const double varA = (0.01 + 0.04) / 4, varB = (0.01 + 0.01) / 4;  // Σ se² / m²
+    const double t = (meanA - meanB) / std::sqrt(varA + varB);
+    const double squaresOverDof = (0.01 * 0.01 + 0.04 * 0.04) / 16 / 3 +  // (se² / m²)² / ν
+                                  (0.01 * 0.01 + 0.01 * 0.01) / 16 / 1;
+    const double dof = (varA + varB) * (varA + varB) / squaresOverDof;
+    EXPECT_NEAR(x.meanA, meanA, 1e-6);
+    EXPECT_NEAR(x.meanB, meanB, 1e-6);
+    EXPECT_NEAR(x.varianceA, varA, 1e-8);
+    EXPECT_NEAR(x.varianceB, varB, 1e-8);
+    EXPECT_NEAR(x.t, t, 1e-5);
+    EXPECT_NEAR(x.dof, dof, 1e-4);
+    EXPECT_NEAR(dof, 6.3913, 1e-4);
+    EXPECT_NEAR(x.p, studentTwoSidedP(t, dof), 1e-6);
+    EXPECT_EQ(c.tests[1].p, 1.0);
+    EXPECT_EQ(c.pMin, x.p);
+    EXPECT_NEAR(c.pFamily, 1 - std::pow(1 - x.p, 3), 1e-12);
+    EXPECT_EQ(c.differ, c.pFamily < 0.01);
+    EXPECT_EQ(c.smallest(), &c.tests[0]);
+    // Per pixel, X: |0.1| / sqrt(0.02) = 0.71 and |0.2| / sqrt(0.05) = 0.89, within 3.
+    EXPECT_EQ(c.pixelsBeyond, 0u);
+    EXPECT_NEAR(c.normalShare, 1 - std::pow(1 - studentTwoSidedP(3, kInf), 3), 1e-15);
+}
+
+// ν from terrell:spp (n) and terrell:replicates (R): min(n, R) − 1, or n − 1 without R.
+TEST(StatisticalCompare, DegreesOfFreedomFromSppAndReplicates) {
+    struct Case {
+        int spp;
+        std::optional<int> replicates;
+        double dof;
+    };
+    for (const Case& k : std::vector<Case>{{64, 4, 3}, {4, 4, 3}, {3, 4, 2}, {2, 4, 1},
+                                           {1000, 16, 15}, {5, std::nullopt, 4},
+                                           {2, std::nullopt, 1}}) {
+        Render small;
+        small.width = 8;
+        small.height = 8;
+        ExrImage a = noisyRender(small, 1);
+        a.ints["terrell:spp"] = k.spp;
+        if (k.replicates) a.ints["terrell:replicates"] = *k.replicates;
+        else a.ints.erase("terrell:replicates");
+        EXPECT_EQ(statistical(a, a).dofA, k.dof) << k.spp << " " << k.replicates.value_or(-1);
+    }
+}
+
+TEST(StatisticalCompare, RegionsTileTheImageWithSmallerEdges) {
+    const ExrImage a = noisyRender(Render(), 3), b = noisyRender(Render(), 4);
+    for (int side : {1, 5, 8, 10, 48, 64, 1000}) {
+        StatisticalOptions o;
+        o.region = side;
+        const StatisticalComparison c = statistical(a, b, o);
+        const size_t columns = size_t((64 + side - 1) / side);
+        const size_t rows = size_t((48 + side - 1) / side);
+        EXPECT_EQ(c.regions, columns * rows) << side;
+        ASSERT_EQ(c.tests.size(), 3 * c.regions) << side;
+        size_t area = 0;
+        for (size_t k = 0; k < c.tests.size(); ++k) {
+            const RegionTest& t = c.tests[k];
+            EXPECT_EQ(t.channel, int(k % 3));
+            EXPECT_EQ(t.width, std::min(side, 64 - t.x0)) << side;
+            EXPECT_EQ(t.height, std::min(side, 48 - t.y0)) << side;
+            EXPECT_EQ(t.pixels, t.width * t.height);
+            if (t.channel == 0) area += size_t(t.pixels);
+        }
+        EXPECT_EQ(area, 64u * 48u) << side;
+    }
+}
+
+TEST(StatisticalCompare, PixelsWithoutAnEstimateAreSkippedAndNonFiniteMeansDiffer) {
+    Render small;
+    small.width = 16;
+    small.height = 8;
+    ExrImage a = noisyRender(small, 11), b = noisyRender(small, 12);
+    a.channels[3].pixels[0] = float(kNaN);   // stderr.X
+    a.channels[4].pixels[1] = -1;            // stderr.Y
+    b.channels[5].pixels[18] = float(kInf);  // stderr.Z
+    b.channels[5].pixels[1] = float(kNaN);   // the same pixel as A's -1: counted once
+    StatisticalComparison c = statistical(a, b);
+    EXPECT_EQ(c.skippedPixels, 3u);
+    EXPECT_EQ(c.estimatedPixels(), 16u * 8u - 3u);
+    ASSERT_EQ(c.tests.size(), 6u);
+    EXPECT_EQ(c.tests[0].pixels, 64 - 3);  // all three in the first region
+    EXPECT_EQ(c.tests[3].pixels, 64);
+    EXPECT_FALSE(c.differ);
+
+    b.channels[1].pixels[108] = float(kNaN);  // G, in the second region: B's XYZ there is NaN
+    c = statistical(a, b);
+    EXPECT_EQ(c.nonFinitePixels, 1u);
+    EXPECT_EQ(c.skippedPixels, 3u);
+    EXPECT_TRUE(c.differ);
+    EXPECT_EQ(c.tests[3].pixels, 63);
+}
+
+TEST(StatisticalCompare, NoVarianceSkipsEqualMeansAndFailsDifferentOnes) {
+    auto flat = [](float x) {
+        const std::vector<float> zero(4, 0.0f);
+        ExrImage img = image(2, 2, {{"R", std::vector<float>(4, x)}, {"G", {1, 1, 1, 1}},
+                                    {"B", {0, 0, 0, 0}}, {"stderr.X", zero}, {"stderr.Y", zero},
+                                    {"stderr.Z", zero}}, "CIE-XYZ-D65");
+        img.ints["terrell:spp"] = 16;
+        return img;
+    };
+    StatisticalComparison c = statistical(flat(0.5f), flat(0.5f));
+    EXPECT_EQ(c.skippedTests, 3u);
+    EXPECT_TRUE(c.tests.empty());
+    EXPECT_EQ(c.smallest(), nullptr);
+    EXPECT_EQ(c.pFamily, 1.0);
+    EXPECT_FALSE(c.differ);
+
+    c = statistical(flat(0.5f), flat(0.25f));
+    EXPECT_EQ(c.skippedTests, 2u);
+    ASSERT_EQ(c.tests.size(), 1u);
+    EXPECT_EQ(c.tests[0].channel, 0);
+    EXPECT_EQ(c.tests[0].p, 0.0);
+    EXPECT_EQ(c.tests[0].dof, kInf);
+    EXPECT_EQ(c.pFamily, 0.0);
+    EXPECT_TRUE(c.differ);
+    EXPECT_EQ(c.pixelsBeyond, 4u);
+    EXPECT_EQ(c.shareBeyond, 1.0);
+}
+
+// The means are the XYZ OpenColorIO gives for the file's RGB: the same renders written in
+// linear Rec.709 compare as they do in XYZ.
+TEST(StatisticalCompare, MeansAreTheXyzOfTheFilesRgb) {
+    Render brighter;
+    brighter.scale = 1.003;
+    const ExrImage xyzA = noisyRender(Render(), 21), xyzB = noisyRender(brighter, 22);
+    auto as709 = [](ExrImage img) {
+        const size_t n = img.channels[0].pixels.size();
+        std::vector<float> rgb(3 * n);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t c = 0; c < 3; ++c) rgb[3 * i + c] = img.channels[c].pixels[i];
+        pipeline().xyzTo("Linear Rec.709 (sRGB)", rgb.data(), n);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t c = 0; c < 3; ++c) img.channels[c].pixels[i] = rgb[3 * i + c];
+        img.strings["oiio:ColorSpace"] = "Linear Rec.709 (sRGB)";
+        return img;
+    };
+    const StatisticalComparison inXyz = statistical(xyzA, xyzB);
+    const StatisticalComparison in709 = statistical(as709(xyzA), as709(xyzB));
+    EXPECT_EQ(in709.colorspace, "Linear Rec.709 (sRGB)");
+    ASSERT_EQ(in709.tests.size(), inXyz.tests.size());
+    for (size_t k = 0; k < inXyz.tests.size(); ++k) {
+        EXPECT_NEAR(in709.tests[k].meanA, inXyz.tests[k].meanA, 1e-5) << k;
+        EXPECT_NEAR(in709.tests[k].t, inXyz.tests[k].t, 0.05) << k;
+    }
+    EXPECT_EQ(in709.differ, inXyz.differ);
+}
+
+// ---------------------------------------------------------------------------------------
+// Pairs that cannot be compared statistically: one CompareError line naming the file.
+
+std::string statisticalError(const ExrImage& a, const ExrImage& b,
+                             const StatisticalOptions& o = {}) {
+    return errorOf([&] { statistical(a, b, o); });
+}
+
+ExrImage withoutChannel(ExrImage img, const std::string& name) {
+    img.channels.erase(std::find_if(img.channels.begin(), img.channels.end(),
+                                    [&](const ExrChannel& c) { return c.name == name; }));
+    return img;
+}
+
+TEST(StatisticalCompareErrors, EachRefusalIsOneLineNamingTheFile) {
+    Render small;
+    small.width = 8;
+    small.height = 8;
+    const ExrImage a = noisyRender(small, 1), b = noisyRender(small, 2);
+    ExrImage noSpp = b, badReplicates = b, oneSample = b, oneReplicate = b, paper = b;
+    noSpp.ints.erase("terrell:spp");
+    badReplicates.ints["terrell:replicates"] = 0;
+    oneSample.ints["terrell:spp"] = 1;
+    oneReplicate.ints["terrell:replicates"] = 1;
+    paper.strings["terrell:doppler"] = "paper";
+    small.width = 4;
+    const ExrImage narrow = noisyRender(small, 3);
+    const ExrImage grey = rgb(8, 8, "CIE-XYZ-D65");  // no error bars at all
+    struct Case {
+        const char* what;
+        ExrImage a, b;
+        std::vector<std::string> parts;
+    };
+    const std::vector<Case> cases = {
+        {"no stderr in either", grey, grey, {"a.exr: no channel 'stderr.X'", "standard errors"}},
+        {"no stderr in B", a, grey, {"b.exr: no channel 'stderr.X'"}},
+        {"no stderr.Z in A", withoutChannel(a, "stderr.Z"), b, {"a.exr: no channel 'stderr.Z'"}},
+        {"no G in B", a, withoutChannel(b, "G"), {"b.exr: no channel 'G'"}},
+        {"sizes", a, narrow, {"b.exr: size is 4x8, a.exr is 8x8"}},
+        {"models", a, paper, {"b.exr: terrell:doppler is 'paper'", "--cross-model"}},
+        {"no spp", a, noSpp, {"b.exr: no int terrell:spp"}},
+        {"replicates 0", a, badReplicates, {"b.exr: terrell:replicates is 0"}},
+        {"one sample", a, oneSample,
+         {"b.exr: terrell:spp 1 and terrell:replicates 4", "no standard error"}},
+        {"one replicate", oneReplicate, b, {"a.exr: terrell:spp 64 and terrell:replicates 1"}},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.what);
+        expectError(statisticalError(c.a, c.b), c.parts);
+    }
+    StatisticalOptions cross;
+    cross.crossModel = true;
+    EXPECT_EQ(statisticalError(a, paper, cross), "");
+
+    // Every standard error unknown: nothing to test is an error, not agreement.
+    ExrImage unknown = b;
+    for (size_t c = 3; c < 6; ++c)  // stderr.X, stderr.Y, stderr.Z
+        std::fill(unknown.channels[c].pixels.begin(), unknown.channels[c].pixels.end(),
+                  float(kNaN));
+    expectError(statisticalError(a, unknown), {"b.exr: no pixel has a finite standard error"});
+
+    for (auto bad : std::vector<std::function<void(StatisticalOptions&)>>{
+             [](StatisticalOptions& o) { o.region = 0; },
+             [](StatisticalOptions& o) { o.alpha = 1; },
+             [](StatisticalOptions& o) { o.alpha = 0; },
+             [](StatisticalOptions& o) { o.sigma = 0; },
+             [](StatisticalOptions& o) { o.sigma = kInf; }}) {
+        StatisticalOptions o;
+        bad(o);
+        EXPECT_THROW(statistical(a, b, o), std::invalid_argument);
+    }
 }
 
 // ---------------------------------------------------------------------------------------
