@@ -4,8 +4,9 @@
 // CIE formula written below; spectral relative error by hand; Student's t tail against
 // published quantiles and its closed forms at 1, 2 and 3 degrees of freedom; the statistical
 // comparison's Welch test by hand and its false-alarm rate and power over synthetic renders
-// whose noise is known; the CLI's exit status (0 within bounds, 1 above, 2 trouble), its
-// one-line errors and its JSON (checked by a small strict parser here).
+// whose noise is known; the CLI's exit status (0 within bounds and agreeing, 1 above a bound,
+// 2 different beyond the noise, 3 trouble), its one-line errors and its JSON (checked by a
+// small strict parser here).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -1026,11 +1027,11 @@ RunResult compareCli(std::vector<std::string> args) {
     return runCli(args);
 }
 
-// Exit 2, nothing on stdout, one "terrell: error: " line on stderr containing every part.
+// Exit 3, nothing on stdout, one "terrell: error: " line on stderr containing every part.
 void expectTrouble(const std::vector<std::string>& args, const std::vector<std::string>& parts) {
     const RunResult r = compareCli(args);
     SCOPED_TRACE(describe(args) + "\nstderr: " + r.err);
-    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(r.exitCode, 3);
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
     EXPECT_EQ(r.err.rfind("terrell: error: ", 0), 0u);
@@ -1098,7 +1099,7 @@ TEST(CompareCli, CrossModelAllowsDifferentModels) {
     EXPECT_EQ(r.exitCode, 0) << r.err;
 }
 
-TEST(CompareCli, TroubleExitsTwoWithOneLine) {
+TEST(CompareCli, TroubleExitsThreeWithOneLine) {
     const CliFiles& f = cliFiles();
     expectTrouble({f.ref, kOut + "/missing.exr"}, {"missing.exr", "cannot read EXR"});
     expectTrouble({f.ref, f.near, "--max", "rgb.nope=1"},
@@ -1113,11 +1114,114 @@ TEST(CompareCli, TroubleExitsTwoWithOneLine) {
     expectTrouble({f.ref, f.near, "--white"}, {"--white", "missing"});
 }
 
+// Renders with error bars, as files: two seeds of one picture (they agree), the second 1 %
+// brighter (it differs), a narrower one; and the grey files of cliFiles() without error bars.
+struct StatisticalFiles {
+    std::string seed1, seed2, brighter, narrow;
+};
+
+const StatisticalFiles& statisticalFiles() {
+    static const StatisticalFiles files = [] {
+        fs::create_directories(kOut);
+        const std::string stem = kOut + "/stat" + std::to_string(getpid()) + "_";
+        StatisticalFiles f{stem + "seed1.exr", stem + "seed2.exr", stem + "brighter.exr",
+                           stem + "narrow.exr"};
+        Render brighter, narrow;
+        brighter.scale = 1.01;
+        narrow.width = 32;
+        writeExr(f.narrow, noisyRender(narrow, 3));
+        writeExr(f.seed1, noisyRender(Render(), 1));
+        writeExr(f.seed2, noisyRender(Render(), 2));
+        writeExr(f.brighter, noisyRender(brighter, 2));
+        return f;
+    }();
+    return files;
+}
+
+TEST(CompareCliStatistical, ExitsZeroWhenTheyAgreeAndTwoWhenTheyDiffer) {
+    const StatisticalFiles& f = statisticalFiles();
+    RunResult r = compareCli({f.seed1, f.seed2, "--statistical"});
+    EXPECT_EQ(r.exitCode, 0) << r.err << r.out;
+    EXPECT_EQ(r.err, "");
+    for (const char* part :
+         {"regions        48 of 8 x 8 pixels", "3072 with a standard error in both",
+          "nu per pixel   A 3, B 3", "tests          144", "smallest p", "family p", "beyond",
+          "agree within their noise"})
+        EXPECT_NE(r.out.find(part), std::string::npos) << "no \"" << part << "\" in\n" << r.out;
+    EXPECT_EQ(r.out.find("rgb.rmse"), std::string::npos) << "the metrics ran without --max";
+
+    r = compareCli({f.seed1, f.brighter, "--statistical"});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("differs from"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("family p"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("DIFFER"), std::string::npos) << r.out;
+
+    // Options: a region as large as the image is one test per channel; an alpha so small that
+    // not even a 1 % change reaches it.
+    r = compareCli({f.seed1, f.brighter, "--statistical", "--region", "64"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find("tests          3 "), std::string::npos) << r.out;
+    r = compareCli({f.seed1, f.seed2, "--statistical", "--sigma", "2", "--alpha", "0.5"});
+    EXPECT_NE(r.out.find("more than 2 standard errors"), std::string::npos) << r.out;
+}
+
+TEST(CompareCliStatistical, WithMaxBothRunAndTheWorseExitWins) {
+    const StatisticalFiles& f = statisticalFiles();
+    // Agreeing, with a bound they meet: 0; a bound they exceed: 1.
+    RunResult r = compareCli({f.seed1, f.seed2, "--statistical", "--max", "rgb.rmse=1"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("rgb.rmse"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("family p"), std::string::npos) << r.out;
+    r = compareCli({f.seed1, f.seed2, "--statistical", "--max", "rgb.rmse=1e-9"});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    // Different beyond the noise: 2, whether a bound is exceeded too or not.
+    r = compareCli({f.seed1, f.brighter, "--statistical", "--max", "rgb.rmse=1e-9"});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+    r = compareCli({f.seed1, f.brighter, "--statistical", "--max", "rgb.rmse=1"});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+}
+
+TEST(CompareCliStatistical, JsonIsOneValidObject) {
+    const StatisticalFiles& f = statisticalFiles();
+    RunResult r = compareCli({f.seed1, f.brighter, "--statistical", "--json"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(JsonChecker(r.out).valid()) << r.out;
+    for (const char* key : {"\"statistical\": {", "\"region\": 8", "\"alpha\": 0.01", "\"dof\"",
+                            "\"tests\": 144", "\"p_min\"", "\"smallest\": {", "\"p_family\"",
+                            "\"beyond\"", "\"normal\"", "\"student\"", "\"differ\": true",
+                            "\"pass\": false"})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << " not in " << r.out;
+    EXPECT_EQ(r.out.find("\"metrics\""), std::string::npos) << r.out;
+
+    r = compareCli({f.seed1, f.seed2, "--statistical", "--json", "--max", "rgb.rmse=1"});
+    EXPECT_EQ(r.exitCode, 0);
+    EXPECT_TRUE(JsonChecker(r.out).valid()) << r.out;
+    for (const char* key : {"\"metrics\"", "\"thresholds\"", "\"differ\": false", "\"pass\": true"})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << " not in " << r.out;
+}
+
+TEST(CompareCliStatistical, TroubleExitsThree) {
+    const StatisticalFiles& f = statisticalFiles();
+    const CliFiles& grey = cliFiles();
+    expectTrouble({grey.ref, grey.near, "--statistical"}, {grey.ref, "no channel 'stderr.X'"});
+    expectTrouble({f.seed1, f.narrow, "--statistical"}, {"size is 32x48", "64x48"});
+    expectTrouble({f.seed1, f.seed2, "--statistical", "--region", "0"}, {"--region", "'0'"});
+    expectTrouble({f.seed1, f.seed2, "--statistical", "--region", "two"}, {"--region", "two"});
+    expectTrouble({f.seed1, f.seed2, "--statistical", "--alpha", "1"}, {"--alpha", "'1'"});
+    expectTrouble({f.seed1, f.seed2, "--statistical", "--alpha", "0"}, {"--alpha", "'0'"});
+    expectTrouble({f.seed1, f.seed2, "--statistical", "--sigma", "-3"}, {"--sigma", "'-3'"});
+    expectTrouble({f.seed1, f.seed2, "--alpha", "0.05"}, {"--alpha", "only with --statistical"});
+    expectTrouble({f.seed1, f.seed2, "--region", "4"}, {"--region", "only with --statistical"});
+    expectTrouble({f.seed1, kOut + "/missing.exr", "--statistical"}, {"missing.exr"});
+}
+
 TEST(CompareCli, HelpListsTheOptions) {
     RunResult r = runCli({"help", "compare"});
     EXPECT_EQ(r.exitCode, 0);
     for (const char* part : {"usage: terrell compare", "--max", "--json", "--white", "--cross-model",
-                             "Exit status"})
+                             "--statistical", "--region", "--alpha", "--sigma", "Exit status"})
         EXPECT_NE(r.out.find(part), std::string::npos) << part;
     r = runCli({"--help"});
     EXPECT_NE(r.out.find("compare"), std::string::npos) << r.out;

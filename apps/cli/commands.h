@@ -7,7 +7,8 @@
 namespace terrell::cli {
 
 // Each returns the process exit code; user errors are thrown as InputError, except by
-// compareCommand, which reports its own with exit status 2 (the diff/cmp convention).
+// compareCommand, which reports its own with exit status 3 (0, 1 and 2 are its results: within
+// bounds, a bound exceeded, different beyond the noise).
 int renderCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 int compareCommand(const std::vector<std::string>& args);
