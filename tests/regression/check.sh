@@ -3,7 +3,8 @@
 #   check.sh TERRELL REFERENCE OUTPUT SCENE [render options...] -- [compare options...]
 # renders SCENE with the options to OUTPUT and compares it with REFERENCE through
 # `terrell compare --max ...`: exit 0 within the thresholds, 1 above them (the metrics that
-# exceeded are named), 2 when the files cannot be compared or the render failed.
+# exceeded are named), 2 when there is no reference or the render failed, 3 when the files
+# cannot be compared (compare's own status for trouble).
 set -uo pipefail
 terrell=$1 reference=$2 output=$3 scene=$4
 shift 4
