@@ -67,3 +67,48 @@ def test_stderr_is_an_array_and_an_aov(tmp_path):
     # One sample: no estimate.
     one = terrell.render(scene, width=8, height=8, spp=1)
     assert one.stats["estimated_delta_e"] is None and not one.stderr.any()
+
+
+def statistical(a, b):
+    p = subprocess.run([cli(), "compare", str(a), str(b), "--statistical"], capture_output=True,
+                       text=True, timeout=120)
+    return p.returncode, p.stdout + p.stderr
+
+
+def render_stderr(scene, spp, seed, path):
+    subprocess.run([cli(), "render", scene, *SIZE, "--spp", str(spp), "--seed", str(seed), "--aov", "stderr",
+                    "-q", "-o", str(path)], check=True, timeout=600)
+    return path
+
+
+def test_statistical_compare_passes_other_seeds_at_its_false_alarm_rate(tmp_path):
+    # 20 pairs that differ only in the seed, at alpha = 0.01: 3 or more false alarms would
+    # happen with probability 0.001 if the test kept its promise.
+    alarms = 0
+    for k in range(20):
+        a = render_stderr(CUBE, 64, 2 * k + 1, tmp_path / "a.exr")
+        b = render_stderr(CUBE, 64, 2 * k + 2, tmp_path / "b.exr")
+        status, out = statistical(a, b)
+        assert status in (0, 2), out
+        alarms += status == 2
+    assert alarms <= 2, f"{alarms} of 20 pairs called different"
+
+
+def test_statistical_compare_fails_a_render_one_percent_off(tmp_path):
+    # The Cornell box with every light 1 % brighter, rendered at another seed.
+    scene = json.loads(open(CORNELL).read())
+    for m in scene["materials"]:
+        emission = m.get("extras", {}).get("terrell", {}).get("emission")
+        if emission:
+            emission["scale"] *= 1.01
+    for light in scene["extensions"]["KHR_lights_punctual"]["lights"]:
+        light["intensity"] *= 1.01
+    brighter = tmp_path / "cornell-brighter.gltf"
+    brighter.write_text(json.dumps(scene))
+    a = render_stderr(CORNELL, 1024, 1, tmp_path / "a.exr")
+    b = render_stderr(str(brighter), 1024, 2, tmp_path / "b.exr")
+    status, out = statistical(a, b)
+    assert status == 2, out
+    same = render_stderr(CORNELL, 1024, 3, tmp_path / "c.exr")
+    status, out = statistical(a, same)
+    assert status == 0, out
