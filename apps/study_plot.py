@@ -12,6 +12,7 @@ CSV: a header row, comma separated, '.' decimals, numbers may be nan or inf, tex
 commas quoted ("exact, 1 wavelength"); extra columns are ignored.
   speed-accuracy  series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,
                   de2000_mean,de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto
+                  [,de2000_estimated: the render's own estimate of de2000_mean, a third panel]
       A row per render scored against a converged reference; rows of a series form a line
       ordered by spp; pareto = 1 on the Pareto front of (seconds, de2000_mean). Series named
       "snapshot..." (or geometry snapshot) are shaded by slice_dt, "...exact..." solid dark.
@@ -20,7 +21,8 @@ commas quoted ("exact, 1 wavelength"); extra columns are ignored.
       A panel per probe, x = value; parameter "|beta|" is drawn on a reversed log axis of
       1 - |beta|. holes, smear, outside_share are fractions (0..1), drawn as %; nonfinite is
       a pixel count.
-  sweep           model,beta,x,y,Y,doppler,frame
+  sweep           model,beta,x,y,Y,doppler,frame[,x_se,y_se,Y_se: standard errors, drawn
+                  as bars of ±2 of them]
       CIE 1931 xy (and Y) of a pixel region per (model, beta), its mean Doppler factor, and
       `frame`: a PNG preview, absolute or relative to the CSV's folder (empty: none).
       --cie: CIE 1931 2-degree CMFs, columns wavelength (or wavelength_nm), xbar, ybar, zbar;
@@ -53,9 +55,11 @@ class InputError(Exception):
     """Bad input; the message is the one line printed on stderr."""
 
 
-def read_table(path, columns, text=()):
+def read_table(path, columns, text=(), optional=()):
     """Rows of CSV `path` as dicts. A column is a name or a tuple of accepted names (the key
-    is the first); all but the `text` columns are parsed as floats (empty cell: nan)."""
+    is the first); all but the `text` columns are parsed as floats (empty cell: nan). The
+    `optional` columns are read when the header has them and are absent from the rows when
+    it does not (older CSVs)."""
     try:
         f = open(path, newline="", encoding="utf-8")
     except OSError as e:
@@ -70,6 +74,9 @@ def read_table(path, columns, text=()):
             if not found:
                 raise InputError(f"{path}: missing column '{' or '.join(names)}'")
             index[names[0]] = header.index(found[0])
+        for col in optional:
+            if col in header:
+                index[col] = header.index(col)
         rows = []
         for rec in reader:
             if not any(c.strip() for c in rec):
@@ -150,12 +157,36 @@ def series_styles(series):
     return styles
 
 
+def plot_estimate_honesty(ax, series, styles):
+    """Each render's own estimate of its mean ΔE against the ΔE measured against the
+    reference: on the diagonal where the estimate is honest (it measures noise, so a model's
+    bias shows as points to the right of it)."""
+    lo, hi = math.inf, 0
+    for sname, rs in series.items():
+        ok = [(r["de2000_mean"], r["de2000_estimated"]) for r in rs
+              if positive(r["de2000_mean"], r["de2000_estimated"])]
+        if ok:
+            style = dict(styles[sname], ls="none")
+            ax.plot(*zip(*ok), **style)
+            lo, hi = min(lo, *(min(p) for p in ok)), max(hi, *(max(p) for p in ok))
+    if hi > 0:
+        line = np.array([lo / 1.5, hi * 1.5])
+        ax.plot(line, line, color="0.3", lw=1, ls="-", zorder=1)
+        ax.fill_between(line, line * 0.75, line * 1.25, color="0.85", zorder=0)
+        ax.text(0.03, 0.95, "grey: estimate within ±25 % of the measurement", transform=ax.transAxes,
+                fontsize=7, color="0.3", va="top")
+    ax.set(xscale="log", yscale="log", xlabel=f"measured {DE} mean (log)",
+           ylabel=f"estimated {DE} mean, from the render alone (log)",
+           title="(c) its own error estimate: honest?")
+
+
 def plot_speed_accuracy(rows, prefix, title, csv_path, cie_path):
     series = {n: sorted(rs, key=lambda r: (r["spp"], r["seconds"]))
               for n, rs in group(rows, "series").items()}
     styles = series_styles(series)
     fig = plt.figure(figsize=FIGSIZE, layout="constrained")
-    gs = fig.add_gridspec(2, 2, height_ratios=[1, 0.12])
+    estimated = "de2000_estimated" in rows[0]
+    gs = fig.add_gridspec(2, 3 if estimated else 2, height_ratios=[1, 0.12])
     panels = [("de2000_mean", f"CIEDE2000 {DE}, image mean (log)", "(a) colour error"),
               ("spectral_relerr", "spectral relative error ‖S − S$_{ref}$‖$_2$ / ‖S$_{ref}$‖$_2$"
                " (log)", "(b) spectral error")]
@@ -191,6 +222,8 @@ def plot_speed_accuracy(rows, prefix, title, csv_path, cie_path):
         label_log(ax.xaxis, ax.get_xlim())
         if skipped:
             notes.append(f"{name[:3]} {skipped} point(s) not shown: metric not finite or ≤ 0")
+    if estimated:
+        plot_estimate_honesty(fig.add_subplot(gs[0, 2]), series, styles)
     ax = fig.add_subplot(gs[1, :])  # the legend in a row of its own never hides data
     ax.axis("off")
     ax.legend(list(legend.values()), list(legend), loc="upper center", ncol=5, frameon=False)
@@ -414,6 +447,9 @@ def draw_trajectories(ax, models, detail):
         if not rs:
             continue
         pts = np.array([(r["x"], r["y"]) for r in rs])
+        if detail and "x_se" in rs[0]:  # ±2 standard errors of the region's chromaticity
+            ax.errorbar(*pts.T, xerr=[2 * r["x_se"] for r in rs], yerr=[2 * r["y_se"] for r in rs],
+                        fmt="none", ecolor=c, elinewidth=0.9, capsize=2, zorder=4)
         ax.plot(*pts.T, color=c, lw=1.6 if detail else 1.0, zorder=5, mec="white", mew=0.6,
                 marker=MARKERS[k % len(MARKERS)], ms=5 if detail else 2,
                 label=f"{model} (β {rs[0]['beta']:g} … {rs[-1]['beta']:g}, "
@@ -494,7 +530,8 @@ def plot_sweep(rows, prefix, title, csv_path, cie_path):
     full.set_title("(a) CIE 1931 xy chromaticity diagram")
     full.legend(loc="upper right", framealpha=0.9)
     labels = draw_diagram(zoom, cie, ext, detail=True) + draw_trajectories(zoom, models, True)
-    zoom.set_title("(b) detail (dashed square in a); arrows: increasing β")
+    bars = "; bars: ±2 s.e." if "x_se" in rows[0] else ""
+    zoom.set_title(f"(b) detail (dashed square in a); arrows: increasing β{bars}")
     heading = "Colour of a region against β"
     fig.suptitle(heading + (f" — {title}" if title else ""), fontsize=12, fontweight="bold")
     tmarks = np.column_stack(planckian_locus(cie, LABELLED_T))
@@ -504,9 +541,10 @@ def plot_sweep(rows, prefix, title, csv_path, cie_path):
 
 
 # ---------------------------------------------------------------- main
-KINDS = {"speed-accuracy": (SPEED_COLUMNS, ("series", "geometry", "doppler"), plot_speed_accuracy),
-         "stability": (STABILITY_COLUMNS, ("probe", "parameter"), plot_stability),
-         "sweep": (SWEEP_COLUMNS, ("model", "frame"), plot_sweep)}
+KINDS = {"speed-accuracy": (SPEED_COLUMNS, ("series", "geometry", "doppler"), plot_speed_accuracy,
+                            ("de2000_estimated",)),
+         "stability": (STABILITY_COLUMNS, ("probe", "parameter"), plot_stability, ()),
+         "sweep": (SWEEP_COLUMNS, ("model", "frame"), plot_sweep, ("x_se", "y_se", "Y_se"))}
 
 
 class Parser(argparse.ArgumentParser):
@@ -525,9 +563,9 @@ def main(argv):
     p.add_argument("--title", default="", help="scene name for the titles")
     a = p.parse_args(argv)
     a.cie = a.cie or os.path.join(here, "..", "data", "cie1931_2deg_360_830_1nm.csv")
-    columns, text, plot = KINDS[a.kind]
+    columns, text, plot, optional = KINDS[a.kind]
     try:
-        rows = read_table(a.results, columns, text)
+        rows = read_table(a.results, columns, text, optional)
         os.makedirs(os.path.dirname(os.path.abspath(a.outprefix)), exist_ok=True)
         plot(rows, a.outprefix, a.title, a.results, a.cie)
     except InputError as e:

@@ -143,7 +143,10 @@ RenderStats render(const Scene& scene, const Model& model, const Camera& camera,
         });
         if (stopped()) break;
         passStart += passSpp;
-        if (betweenPasses && passStart < end) betweenPasses();
+        if (betweenPasses && passStart < end && betweenPasses()) {
+            stats.satisfied = true;
+            break;
+        }
     }
     stats.sppCompleted = int(film.minSamples());
     for (const Counters& c : counters) {

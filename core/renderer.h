@@ -36,6 +36,7 @@ struct RenderStats {
     uint64_t smearedPixels = 0;    // snapshot: hits accepted on more than one snapshot
     bool cancelled = false;        // stopped by the caller's flag (a signal)
     bool timedOut = false;         // stopped by the time limit
+    bool satisfied = false;        // stopped between passes by the caller's PassCallback
 };
 
 // The share of the render's samples done, in [0, 1]; called from worker threads, serialised,
@@ -43,8 +44,9 @@ struct RenderStats {
 using ProgressCallback = std::function<void(double fraction)>;
 
 // Called between passes, when no worker touches the film: a consistent moment to save it
-// (checkpoints).
-using PassCallback = std::function<void()>;
+// (checkpoints) or to judge it. Returns true when the film has what the caller needs (a target
+// error reached): the render stops there, every pixel with the same whole passes.
+using PassCallback = std::function<bool()>;
 
 // Renders `scene` under `model` (built once for the scene, shared by every frame) into `film`,
 // which may be a tile of the image and may already hold samples (film.h): each pixel continues

@@ -34,6 +34,7 @@ const std::vector<KeywordOption>& renderKeywords() {
         {"half", "--half", ""},
         {"threads", "--threads", ""},
         {"time_limit", "--time-limit", ""},
+        {"target_error", "--target-error", ""},
         {"max_memory", "--max-memory", ""},
     };
     return keywords;

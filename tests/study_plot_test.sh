@@ -40,19 +40,19 @@ run_bad() {
 }
 
 cat >"$tmp/speed.csv" <<'EOF'
-series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,de2000_mean,de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto
-exact,lightcone,exact,nan,nan,16,4,0.8,3.4,7.9,0.6,0.02,0,0,1
-exact,lightcone,exact,nan,nan,64,4,3.2,1.7,4.0,0.3,0.005,0,0,1
-exact,lightcone,exact,nan,nan,256,4,12.8,0.85,2.0,0.15,0.001,0,0,1
-"exact, 1 wavelength",lightcone,exact,nan,nan,16,1,0.5,5.1,11,0.9,0.04,0,0,1
-"exact, 1 wavelength",lightcone,exact,nan,nan,64,1,2.0,2.6,6.1,0.45,0.01,0,0,0
-snapshot δ=0.31 ε=δ/2,snapshot,exact,0.31,0.155,16,4,0.2,3.6,8,0.62,0.02,0.001,0.002,1
-snapshot δ=0.31 ε=δ/2,snapshot,exact,0.31,0.155,64,4,0.8,2.2,5,0.4,0.01,0.001,0.002,0
-snapshot δ=0.08 ε=δ/2,snapshot,exact,0.08,0.04,16,4,0.3,3.5,8,0.61,0.02,0,0.001,0
-snapshot δ=0.08 ε=δ/2,snapshot,exact,0.08,0.04,64,4,1.2,1.8,4.2,0.32,0.006,0,0.001,0
-galilean,galilean,exact,nan,nan,16,4,0.15,9.5,20,2.1,0.2,0,0,1
-galilean,galilean,exact,nan,nan,64,4,0.6,9.1,19,nan,0.2,0,0,0
-paper Doppler,lightcone,paper,nan,nan,64,4,3.3,4.2,9,inf,0.05,0,0,0
+series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,de2000_mean,de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto,de2000_estimated
+exact,lightcone,exact,nan,nan,16,4,0.8,3.4,7.9,0.6,0.02,0,0,1,0.9
+exact,lightcone,exact,nan,nan,64,4,3.2,1.7,4.0,0.3,0.005,0,0,1,0.95
+exact,lightcone,exact,nan,nan,256,4,12.8,0.85,2.0,0.15,0.001,0,0,1,1
+"exact, 1 wavelength",lightcone,exact,nan,nan,16,1,0.5,5.1,11,0.9,0.04,0,0,1,1.05
+"exact, 1 wavelength",lightcone,exact,nan,nan,64,1,2.0,2.6,6.1,0.45,0.01,0,0,0,0.9
+snapshot δ=0.31 ε=δ/2,snapshot,exact,0.31,0.155,16,4,0.2,3.6,8,0.62,0.02,0.001,0.002,1,0.95
+snapshot δ=0.31 ε=δ/2,snapshot,exact,0.31,0.155,64,4,0.8,2.2,5,0.4,0.01,0.001,0.002,0,1
+snapshot δ=0.08 ε=δ/2,snapshot,exact,0.08,0.04,16,4,0.3,3.5,8,0.61,0.02,0,0.001,0,1.05
+snapshot δ=0.08 ε=δ/2,snapshot,exact,0.08,0.04,64,4,1.2,1.8,4.2,0.32,0.006,0,0.001,0,0.9
+galilean,galilean,exact,nan,nan,16,4,0.15,9.5,20,2.1,0.2,0,0,1,0.95
+galilean,galilean,exact,nan,nan,64,4,0.6,9.1,19,nan,0.2,0,0,0,1
+paper Doppler,lightcone,paper,nan,nan,64,4,3.3,4.2,9,inf,0.05,0,0,0,nan
 EOF
 run_ok speed-accuracy "$tmp/speed.csv" "$tmp/out/speed" --title "test scene"
 
@@ -81,7 +81,7 @@ mkdir -p "$tmp/frames"
 import sys, numpy as np, matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-d, rows = sys.argv[1], ["model,beta,x,y,Y,doppler,frame"]
+d, rows = sys.argv[1], ["model,beta,x,y,Y,doppler,frame,x_se,y_se,Y_se"]
 track = {"lorentz": [(0.52, 0.41), (0.44, 0.40), (0.35, 0.36), (0.31, 0.32), (0.27, 0.28)],
          "sfarti2009": [(0.48, 0.41), (0.42, 0.39), (0.35, 0.36), (0.32, 0.33), (0.30, 0.31)]}
 for model, pts in track.items():
@@ -91,8 +91,8 @@ for model, pts in track.items():
         plt.imsave(f"{d}/{name}", img)
         D = ((1 + b) / (1 - b)) ** 0.5
         frame = f"{d}/{name}" if model == "lorentz" else name  # absolute and relative paths
-        rows.append(f"{model},{b},{x},{y},{D ** 4:.3f},{D:.3f},{frame}")
-rows.append("sfarti2009,0.9,nan,nan,nan,nan,")  # a failed render: no point, no frame
+        rows.append(f"{model},{b},{x},{y},{D ** 4:.3f},{D:.3f},{frame},0.004,0.003,0.01")
+rows.append("sfarti2009,0.9,nan,nan,nan,nan,,nan,nan,nan")  # a failed render: no point, no frame
 open(f"{d}/sweep.csv", "w").write("\n".join(rows) + "\n")
 EOF
 run_ok sweep "$tmp/sweep.csv" "$tmp/out/sweep" --title "test scene"
@@ -104,7 +104,7 @@ cut -d, -f1-9 "$tmp/stability.csv" >"$tmp/no_de.csv"
 run_bad stability "$tmp/no_de.csv" "de2000_mean"
 head -1 "$tmp/sweep.csv" >"$tmp/header_only.csv"
 run_bad sweep "$tmp/header_only.csv" "no data rows"
-sed '2s/,[^,]*$/,frames\/missing.png/' "$tmp/sweep.csv" >"$tmp/lost_frame.csv"
+awk -F, -v OFS=, 'NR == 2 { $7 = "frames/missing.png" } 1' "$tmp/sweep.csv" >"$tmp/lost_frame.csv"
 run_bad sweep "$tmp/lost_frame.csv" "missing.png"
 run_bad stability "$tmp/does_not_exist.csv" "cannot read"
 

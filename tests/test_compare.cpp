@@ -1227,5 +1227,38 @@ TEST(CompareCli, HelpListsTheOptions) {
     EXPECT_NE(r.out.find("compare"), std::string::npos) << r.out;
 }
 
+// On renders: two seeds of the moving, glowing terrell-cube agree; the same render with its
+// radiance carried by D⁴ instead of D⁵ (physics.md 4.3) — every pixel and its error bar divided
+// by the Doppler factor of its first hit — differs. (The AOV's D is the first hit's; where a
+// pixel sees the cube's light reflected, D⁴ would scale it otherwise, but any pixel of the cube
+// seen directly is enough.)
+TEST(StatisticalCompareRender, ARenderWithTheDopplerExponentFourInsteadOfFiveDiffers) {
+    auto renderSeed = [](int seed) {
+        fs::create_directories(kOut);
+        const std::string path = kOut + "/doppler-exponent-" + std::to_string(seed) + ".exr";
+        const std::vector<std::string> args = {"render", std::string(TERRELL_TEST_DATA) + "/../../data/scenes/terrell-cube.gltf",
+                                               "--width", "32", "--height", "18", "--spp", "64", "--seed",
+                                               std::to_string(seed), "--aov", "doppler,stderr", "-q", "-o", path};
+        const RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(args) << "\nstderr: " << r.err;
+        return readExr(path);
+    };
+    const ExrImage a = renderSeed(1), b = renderSeed(2);
+    StatisticalOptions o;
+    EXPECT_FALSE(compareStatistically(a, "a.exr", b, "b.exr", pipeline(), o).differ);
+    ExrImage fourth = b;
+    const std::vector<float>& d = fourth.channel("doppler.D")->pixels;
+    int moving = 0;
+    for (const float v : d) moving += v > 0 && std::fabs(v - 1) > 0.05f;
+    ASSERT_GT(moving, 20) << "the cube's faces seen at D far from 1";
+    for (ExrChannel& c : fourth.channels) {
+        if (c.name != "R" && c.name != "G" && c.name != "B" && c.name.rfind("stderr.", 0) != 0) continue;
+        for (size_t i = 0; i < c.pixels.size(); ++i)
+            if (d[i] > 0) c.pixels[i] /= d[i];
+    }
+    const StatisticalComparison r = compareStatistically(a, "a.exr", fourth, "d4.exr", pipeline(), o);
+    EXPECT_TRUE(r.differ) << "family p " << r.pFamily;
+}
+
 }  // namespace
 }  // namespace terrell

@@ -107,6 +107,8 @@ const char* const kRenderHelp =
     "                           1e-4, under a tenth of a pixel; 0 models every velocity)\n"
     "\n"
     "limits and safety:\n"
+    "  --target-error E         render passes until the image's estimated mean CIEDE2000 against its\n"
+    "                           converged value is below E (docs/physics.md 12); --spp is the cap\n"
     "  --time-limit SECONDS     stop after this long (the first pass always completes) and write\n"
     "                           the image with the samples it has; its spp is in the metadata\n"
     "  --max-memory MIB         refuse scenes whose mesh data and BVHs need more than MIB MiB\n"
@@ -181,7 +183,7 @@ std::string cell(double v) {
 // kind on one line (stderr, like the progress bar).
 void printSummary(const RenderJob& job, const RenderStats& stats, const std::vector<std::string>& written,
                   const std::vector<SpectrumLookupStats>& lookups, double previewExposure,
-                  const ErrorEstimate& error) {
+                  const ErrorEstimate& error, bool targetReached) {
     const RenderRequest& r = job.request();
     const Scene& scene = job.scene();
     const Model& model = job.model();
@@ -230,6 +232,9 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
                      error.deltaE2000, error.relativeRmsY, frames > 1 ? ", last frame" : "", kReplicates);
     else
         std::fprintf(stderr, "  error   not estimated: a pixel's error needs two samples\n");
+    if (r.targetError > 0)
+        std::fprintf(stderr, "  target  mean CIEDE2000 below %g: %s at %d spp (cap %d)\n", r.targetError,
+                     targetReached ? "reached" : "not reached", stats.sppCompleted, r.settings.spp);
     std::fprintf(stderr, "  wrote   %s (%s%s)\n", files.c_str(), r.colorspace.c_str(), r.half ? ", half" : "");
     if (!r.preview.empty())
         std::fprintf(stderr, "  preview exposure %+.2f EV%s, view '%s'\n", previewExposure,
@@ -342,6 +347,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     std::map<std::string, SpectrumLookupStats> lookupTotals;  // over all frames, for the summary
     double previewExposure = 0;
     ErrorEstimate lastError;
+    bool targetReached = true;  // by every frame
     const int frames = job.frameEnd() - job.frameBegin();
     for (int k = job.frameBegin(); k < job.frameEnd(); ++k) {
         std::optional<RenderJob::Frame> frame;
@@ -354,6 +360,7 @@ int renderCommand(const std::vector<std::string>& argv) {
         }
         const RenderStats& stats = frame->stats;
         lastError = frame->error;
+        targetReached = targetReached && frame->targetReached;
         for (const auto& s : frame->lookups) {
             SpectrumLookupStats& t = lookupTotals[s.name];
             t.name = s.name;
@@ -381,7 +388,7 @@ int renderCommand(const std::vector<std::string>& argv) {
     }
     std::vector<SpectrumLookupStats> lookups;
     for (const auto& [name, s] : lookupTotals) lookups.push_back(s);
-    if (!o.quiet) printSummary(job, total, written, lookups, previewExposure, lastError);
+    if (!o.quiet) printSummary(job, total, written, lookups, previewExposure, lastError, targetReached);
     if (total.cancelled) {
         if (o.quiet)
             std::fprintf(stderr, "terrell: interrupted: wrote the partial image (%d spp completed)\n",

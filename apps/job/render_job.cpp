@@ -63,6 +63,13 @@ void RenderRequest::validate() const {
         throw InputError("--resume: continues one image; with --frames, resume each frame on its own "
                          "(--frame-range K:K+1)");
     if (checkpointSeconds < 0) throw InputError("--checkpoint: must be > 0 seconds");
+    // A part's samples are fixed by its range and its tile by the merge; a target is the whole
+    // image's, judged on every pixel at once.
+    if (targetError > 0 && (settings.firstSample > 0 || settings.sampleCount > 0))
+        throw InputError("--target-error: renders the whole image to its target; a part (--samples) has "
+                         "its samples fixed");
+    if (targetError > 0 && !crop.empty())
+        throw InputError("--target-error: judged on the whole image, not a tile (--crop)");
 }
 
 RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline& colour,
@@ -124,7 +131,7 @@ Film RenderJob::newFilm() const { return Film(r_.width, r_.height, r_.aovs, r_.s
 Film RenderJob::resumedFilm(int k) const {
     const std::string& path = r_.resume;
     const ExrImage part = named("--resume", [&] { return readExr(path); });
-    Frame empty{k, r_.time + k * r_.frameDt, newFilm(), {}, {}, {}};
+    Frame empty{k, r_.time + k * r_.frameDt, newFilm(), {}, {}, {}, false};
     const ExrImage ours = exrImageOf(empty.film, colour_, output(empty, 0));
     auto partString = [&](const char* key) {
         auto it = part.strings.find(key);
@@ -151,26 +158,33 @@ Film RenderJob::resumedFilm(int k) const {
 RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const {
     const double time = r_.time + k * r_.frameDt;
     Camera camera(camera_, r_.width, r_.height, time);
-    Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}, {}};
+    Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}, {}, false};
     resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
     auto start = std::chrono::steady_clock::now(), lastCheckpoint = start;
     // A checkpoint is the film so far with its state, in place of the output: a task killed
     // without warning (a node lost) resumes from it and loses at most one interval.
-    PassCallback checkpoint;
-    if (r_.checkpointSeconds > 0)
-        checkpoint = [&] {
-            if (seconds(lastCheckpoint) < r_.checkpointSeconds) return;
-            Frame so{k, time, f.film, {}, allSpectrumLookupStats(), estimateError(f.film)};
-            so.stats.sppCompleted = int(f.film.minSamples());
-            so.stats.seconds = seconds(start);
-            ImageOutput out = output(so, 0);
-            out.pngPath.clear();
-            writeImages(so.film, colour_, out);
-            lastCheckpoint = std::chrono::steady_clock::now();
+    auto writeCheckpoint = [&] {
+        Frame so{k, time, f.film, {}, allSpectrumLookupStats(), estimateError(f.film), false};
+        so.stats.sppCompleted = int(f.film.minSamples());
+        so.stats.seconds = seconds(start);
+        ImageOutput out = output(so, 0);
+        out.pngPath.clear();
+        writeImages(so.film, colour_, out);
+        lastCheckpoint = std::chrono::steady_clock::now();
+    };
+    // Between passes: a checkpoint when one is due, and the target error judged on the film.
+    PassCallback betweenPasses;
+    if (r_.checkpointSeconds > 0 || r_.targetError > 0)
+        betweenPasses = [&] {
+            if (r_.checkpointSeconds > 0 && seconds(lastCheckpoint) >= r_.checkpointSeconds) writeCheckpoint();
+            if (!(r_.targetError > 0)) return false;
+            const ErrorEstimate e = estimateError(f.film);
+            return e.valid() && e.deltaE2000 < r_.targetError;
         };
-    f.stats = terrell::render(*scene_, *model_, camera, r_.settings, f.film, progress, cancel, checkpoint);
+    f.stats = terrell::render(*scene_, *model_, camera, r_.settings, f.film, progress, cancel, betweenPasses);
     f.lookups = allSpectrumLookupStats();
     f.error = estimateError(f.film);
+    f.targetReached = r_.targetError > 0 && f.error.valid() && f.error.deltaE2000 < r_.targetError;
     return f;
 }
 
@@ -184,7 +198,8 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
     out.pngPath = frameName(r_.preview, frame.index, r_.frames);
     out.colorspace = r_.colorspace;
     out.halfFloat = r_.half;
-    out.filmState = isPart() || stats.sppCompleted < end - first;
+    // A render that reached its target error is complete as asked, with fewer samples.
+    out.filmState = isPart() || (stats.sppCompleted < end - first && !frame.targetReached);
     out.previewExposure = previewExposure;
     out.previewView = r_.view;
     out.strings["terrell:scene"] = r_.scene;
@@ -223,6 +238,10 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
     out.doubles["terrell:renderSeconds"] = stats.seconds;
     out.doubles["terrell:cameraTime"] = frame.time;
     recordErrorEstimate(frame.error, out.doubles);
+    if (r_.targetError > 0) {
+        out.doubles["terrell:targetError"] = r_.targetError;
+        out.ints["terrell:targetReached"] = frame.targetReached ? 1 : 0;
+    }
     out.ints["terrell:velocityGroups"] = int(scene.groups().size());
     for (size_t g = 0; g < scene.groups().size(); ++g) {
         const Boost& b = scene.groups()[g].boost();

@@ -47,6 +47,9 @@ struct RenderRequest {
     ModelSettings model;
     std::string resume;         // a part (or a render cut short) to continue; single frame only
     double checkpointSeconds = 0;  // write the film's state to the output this often; 0: never
+    // Render passes until the estimated mean CIEDE2000 (io/error_estimate.h) is below this,
+    // settings.spp being the cap; 0: no target.
+    double targetError = 0;
     LoadOptions load;
 
     // Option combinations that cannot work, as one-line InputErrors naming the option.
@@ -84,6 +87,8 @@ public:
         RenderStats stats;
         std::vector<SpectrumLookupStats> lookups;
         ErrorEstimate error;  // of the film as rendered (io/error_estimate.h)
+        // With a target error: whether the estimate reached it before the cap.
+        bool targetReached = false;
     };
     // Renders frame k, continuing the --resume part when there is one.
     Frame render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const;

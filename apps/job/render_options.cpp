@@ -1,5 +1,6 @@
 #include "apps/job/render_options.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,7 +27,7 @@ const std::set<std::string> kValueOptions = {
     "--wavelengths", "--max-depth", "--seed", "--threads", "--camera", "--time", "--frames",
     "--frame-range", "--model", "--geometry", "--doppler", "--slice-dt", "--epsilon", "--max-slices",
     "--frame-dt", "--tolerance", "--light-sampling", "--velocity", "--camera-velocity", "--time-limit",
-    "--max-memory"};
+    "--max-memory", "--target-error"};
 const std::set<std::string> kFlags = {"--half", "--allow-external-files"};
 
 }  // namespace
@@ -111,6 +112,10 @@ void RenderRequestBuilder::set(const std::string& arg, const std::string& v) {
         r.settings.timeLimit = parseDouble(arg, v);
         if (!(r.settings.timeLimit > 0))
             throw InputError(arg + ": '" + std::to_string(r.settings.timeLimit) + "': must be > 0 seconds");
+    } else if (arg == "--target-error") {
+        r.targetError = parseDouble(arg, v);
+        if (!(r.targetError > 0 && std::isfinite(r.targetError)))
+            throw InputError(arg + ": '" + v + "': must be a finite mean CIEDE2000 > 0");
     } else if (arg == "--max-memory") r.maxMemory = size_t(parseInt(arg, v, 1, 1 << 24)) << 20;
     else throw InputError(arg + ": unknown option (see 'terrell help render')");
 }

@@ -112,3 +112,30 @@ def test_statistical_compare_fails_a_render_one_percent_off(tmp_path):
     same = render_stderr(CORNELL, 1024, 3, tmp_path / "c.exr")
     status, out = statistical(a, same)
     assert status == 0, out
+
+
+def test_target_error_renders_until_the_measured_error_is_below_it(tmp_path):
+    ref = tmp_path / "ref.exr"
+    render(CORNELL, 8192, 99, ref)
+    runs = []
+    for k in range(2):
+        path = tmp_path / f"target{k}.exr"
+        subprocess.run([cli(), "render", CORNELL, *SIZE, "--spp", "4096", "--target-error", "1", "--seed", "1",
+                        "-q", "-o", str(path)], check=True, timeout=600)
+        runs.append(terrell.read_exr(str(path)))
+    (channels, attrs), (again, _) = runs
+    # Deterministic: the same options give the same image.
+    for name in ("R", "G", "B"):
+        assert np.array_equal(channels[name], again[name])
+    assert attrs["terrell:targetReached"] == 1 and attrs["terrell:targetError"] == 1
+    assert attrs["terrell:spp"] < 4096 and attrs["terrell:estimatedDeltaE"] < 1
+    # A whole image, not a part: no film state.
+    assert not any(name.startswith("terrell.") for name in channels)
+    measured = measured_delta_e(ref, tmp_path / "target0.exr")
+    assert 0.5 <= measured <= 1.0, (measured, attrs["terrell:spp"])
+    # The cap: a target out of reach stops at --spp and says so.
+    capped = tmp_path / "capped.exr"
+    subprocess.run([cli(), "render", CORNELL, *SIZE, "--spp", "8", "--target-error", "0.01", "-q", "-o",
+                    str(capped)], check=True, timeout=600)
+    _, capped_attrs = terrell.read_exr(str(capped))
+    assert capped_attrs["terrell:targetReached"] == 0 and capped_attrs["terrell:spp"] == 8

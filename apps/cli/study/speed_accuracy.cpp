@@ -42,6 +42,7 @@ struct Point {
     const Series* series;
     int spp;
     double seconds, deMean, deP95, spectral, relmse, holes, smear;  // holes, smear: shares of pixels
+    double deEstimated;  // the render's own estimate of deMean (io/error_estimate.h)
     bool pareto = false;
 };
 
@@ -139,7 +140,8 @@ int speedAccuracy(const std::vector<std::string>& argv) {
             points.push_back({&s, spp, r.stats.seconds, metric(c, "de2000.mean"),
                               metric(c, "de2000.p95"), metric(c, "spectral.relerr"),
                               metric(c, "rgb.relmse"), r.stats.lostPixels / pixels,
-                              r.stats.smearedPixels / pixels});
+                              r.stats.smearedPixels / pixels,
+                              r.error.valid() ? r.error.deltaE2000 : std::nan("")});
         }
 
     // The Pareto front of (seconds, ΔE mean): no other point is both faster and better.
@@ -158,22 +160,24 @@ int speedAccuracy(const std::vector<std::string>& argv) {
         rows.push_back({p.series->name, name(m.geometry), name(m.doppler), cell(sliceDt), cell(eps),
                         std::to_string(p.spp), std::to_string(p.series->wavelengths), cell(p.seconds),
                         cell(p.deMean), cell(p.deP95), cell(p.spectral), cell(p.relmse),
-                        cell(p.holes), cell(p.smear), p.pareto ? "1" : "0"});
+                        cell(p.holes), cell(p.smear), p.pareto ? "1" : "0", cell(p.deEstimated)});
     }
     study.writeCsv("results.csv",
                    {"series", "geometry", "doppler", "slice_dt", "epsilon", "spp", "wavelengths",
                     "seconds", "de2000_mean", "de2000_p95", "spectral_relerr", "rgb_relmse",
-                    "holes", "smear", "pareto"},
+                    "holes", "smear", "pareto", "de2000_estimated"},
                    rows);
 
     std::printf("speed against accuracy: %s, %d x %d, against the exact model at %d spp\n\n",
                 o.scene.c_str(), study.width(), study.height(), referenceSpp);
-    std::printf("  %-26s %5s %3s %9s %9s %9s %9s %7s %7s\n", "series", "spp", "λ", "seconds",
-                "ΔE mean", "ΔE p95", "spectral", "holes%", "smear%");
+    std::printf("  %-26s %5s %3s %9s %9s %9s %9s %9s %7s %7s\n", "series", "spp", "λ", "seconds",
+                "ΔE mean", "estimated", "ΔE p95", "spectral", "holes%", "smear%");
     for (const Point& p : points)
-        std::printf("  %-26s %5d %3d %9.4f %9.3f %9.3f %9.4f %7.2f %7.2f%s\n", p.series->name.c_str(),
-                    p.spp, p.series->wavelengths, p.seconds, p.deMean, p.deP95, p.spectral,
+        std::printf("  %-26s %5d %3d %9.4f %9.3f %9.3f %9.3f %9.4f %7.2f %7.2f%s\n", p.series->name.c_str(),
+                    p.spp, p.series->wavelengths, p.seconds, p.deMean, p.deEstimated, p.deP95, p.spectral,
                     100 * p.holes, 100 * p.smear, p.pareto ? "  *" : "");
+    std::printf("  (estimated: the render's own estimate of its ΔE mean, docs/physics.md 12; it measures\n"
+                "   noise, so a model's bias shows as ΔE mean above it)\n");
     std::printf("  (* on the Pareto front of time against ΔE mean)\n\n");
 
     // Does the exact light cone dominate snapshot fusion? A snapshot render is dominated when an

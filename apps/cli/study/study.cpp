@@ -121,6 +121,10 @@ RunResult Study::render(const Scene& scene, const Run& run, const CameraDesc& ca
     out.ints["terrell:spp"] = r.stats.sppCompleted;
     r.image = exrImageOf(film, colour_, out);
     r.xyz = film.xyz();
+    r.error = estimateError(film);
+    r.errors.reserve(size_t(width) * height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) r.errors.push_back(film.error(x, y));
     return r;
 }
 

@@ -14,6 +14,7 @@
 #include "core/renderer.h"
 #include "core/scene_desc.h"
 #include "io/color_pipeline.h"
+#include "io/error_estimate.h"
 #include "io/exr_image.h"
 #include "io/image_compare.h"
 
@@ -43,6 +44,8 @@ struct Run {
 struct RunResult {
     ExrImage image;                 // RGB (Linear Rec.709) + AOVs + spectral channels
     std::vector<float> xyz;         // the film's CIE XYZ, interleaved
+    std::vector<Film::PixelError> errors;  // each pixel's error bars (core/film.h)
+    ErrorEstimate error;            // the image's own estimate of its error (io/error_estimate.h)
     RenderStats stats;
     std::vector<SpectrumLookupStats> lookups;
     double outsideShare() const;    // lookups outside any table's data / all lookups

@@ -33,9 +33,12 @@ struct Region {
 
 // What one frame of the sweep measured: the mean colour of the measured pixels (chromaticity
 // of their summed XYZ, mean Y), the mean Doppler factor of those that hit a surface, and the
-// centroid (pixels) of the followed body's pixels, its apparent position.
+// centroid (pixels) of the followed body's pixels, its apparent position; the standard errors
+// of x, y and mean Y from the pixels' error bars (docs/physics.md 12: pixels independent, which
+// overstates them a little where the sampler stratifies neighbours jointly).
 struct Measure {
     double x = std::nan(""), y = std::nan(""), meanY = std::nan(""), meanD = std::nan("");
+    double seX = std::nan(""), seY = std::nan(""), seMeanY = std::nan("");
     double cx = std::nan(""), cy = std::nan("");
     int pixels = 0;
 };
@@ -51,6 +54,7 @@ Measure measure(const RunResult& r, int width, int height, Measured measured, Fo
     const std::vector<float>& object = channel(r, "object.id");
     const std::vector<float>& doppler = channel(r, "doppler.D");
     double X = 0, Y = 0, Z = 0, D = 0, sx = 0, sy = 0;
+    double cov[6] = {0, 0, 0, 0, 0, 0};  // of the sums X, Y, Z: XX, YY, ZZ, XY, XZ, YZ
     int hits = 0, body = 0;
     Measure m;
     for (int y = 0; y < height; ++y)
@@ -65,6 +69,7 @@ Measure measure(const RunResult& r, int width, int height, Measured measured, Fo
             X += r.xyz[3 * i];
             Y += r.xyz[3 * i + 1];
             Z += r.xyz[3 * i + 2];
+            for (int c = 0; c < 6; ++c) cov[c] += r.errors[i].covariance[c];
             if (object[i] >= 0) {
                 D += doppler[i];
                 ++hits;
@@ -72,8 +77,25 @@ Measure measure(const RunResult& r, int width, int height, Measured measured, Fo
             ++m.pixels;
         }
     const double sum = X + Y + Z;
-    if (sum > 0) m.x = X / sum, m.y = Y / sum;
-    if (m.pixels) m.meanY = Y / m.pixels;
+    if (sum > 0) {
+        m.x = X / sum, m.y = Y / sum;
+        // x = X / S, y = Y / S, S = X + Y + Z: gradients ∂x = (S − X, −X, −X) / S², ∂y alike.
+        const double gx[3] = {(sum - X) / (sum * sum), -X / (sum * sum), -X / (sum * sum)};
+        const double gy[3] = {-Y / (sum * sum), (sum - Y) / (sum * sum), -Y / (sum * sum)};
+        const double C[3][3] = {{cov[0], cov[3], cov[4]}, {cov[3], cov[1], cov[5]}, {cov[4], cov[5], cov[2]}};
+        double vx = 0, vy = 0;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) {
+                vx += gx[a] * C[a][b] * gx[b];
+                vy += gy[a] * C[a][b] * gy[b];
+            }
+        m.seX = std::sqrt(vx);
+        m.seY = std::sqrt(vy);
+    }
+    if (m.pixels) {
+        m.meanY = Y / m.pixels;
+        m.seMeanY = std::sqrt(cov[1]) / m.pixels;
+    }
     if (hits) m.meanD = D / hits;
     if (body) m.cx = sx / body, m.cy = sy / body;
     return m;
@@ -244,7 +266,7 @@ int sweep(const std::vector<std::string>& argv) {
             study.colour().xyzToDisplay(display.data(), display.size() / 3);
             writePng(study.path(frame), study.width(), study.height(), display);
             rows.push_back({modelName, cell(b), cell(m.x), cell(m.y), cell(m.meanY), cell(m.meanD), frame,
-                            cell(m.cx), cell(m.cy)});
+                            cell(m.cx), cell(m.cy), cell(m.seX), cell(m.seY), cell(m.seMeanY)});
             std::printf("  %-10s %8.4f %8.4f %8.4f %10.5g %8.4f %7d %7.2f %7.2f\n", modelName.c_str(), b,
                         m.x, m.y, m.meanY, m.meanD, m.pixels, m.cx, m.cy);
         }
@@ -254,7 +276,9 @@ int sweep(const std::vector<std::string>& argv) {
             break;
         }
     study.writeCsv("results.csv",
-                   {"model", "beta", "x", "y", "Y", "doppler", "frame", "centroid_x", "centroid_y"}, rows);
+                   {"model", "beta", "x", "y", "Y", "doppler", "frame", "centroid_x", "centroid_y", "x_se",
+                    "y_se", "Y_se"},
+                   rows);
     std::printf("\nwrote %s and %d frames in %s\n", study.path("results.csv").c_str(),
                 int(rows.size()), study.path("frames").c_str());
     std::fflush(stdout);
