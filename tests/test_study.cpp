@@ -60,7 +60,14 @@ TEST(Study, SpeedAccuracyWritesItsTableAndReusesItsReference) {
     std::vector<std::string> csv = lines(dir + "/results.csv");
     ASSERT_GT(csv.size(), 1u);
     EXPECT_EQ(csv[0], "series,geometry,doppler,slice_dt,epsilon,spp,wavelengths,seconds,de2000_mean,"
-                      "de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto");
+                      "de2000_p95,spectral_relerr,rgb_relmse,holes,smear,pareto,de2000_estimated");
+    // Every render of more than one sample carries its own error estimate (docs/physics.md 12).
+    for (size_t i = 1; i < csv.size(); ++i) {
+        // (A series name may hold a quoted comma: count from the end.)
+        const std::vector<std::string> row = cells(csv[i]);
+        ASSERT_GE(row.size(), 16u) << csv[i];
+        if (row[row.size() - 11] != "1") EXPECT_GT(std::stod(row.back()), 0.0) << csv[i];
+    }
     // exact at 2 spp counts x 2 wavelength counts, then 8 ablation series (snapshot at one δ with
     // ε = δ/2, δ/8 and 2δ; contracted; galilean; paper and no Doppler; sfarti2009) at the coarse
     // budgets (the powers of four among 1, 4: both): 4 + 8 * 2.
@@ -114,7 +121,14 @@ TEST(Study, SweepFollowsOneBodyUnderBothModels) {
     ASSERT_EQ(r.exitCode, 0) << describe(args) << "\n" << r.err;
     std::vector<std::string> csv = lines(dir + "/results.csv");
     ASSERT_EQ(csv.size(), 1u + 2 * 3);
-    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y");
+    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y,x_se,y_se,Y_se");
+    // The region's colour with its standard errors: small, positive, at 4 spp.
+    for (size_t i = 1; i < csv.size(); ++i) {
+        const std::vector<std::string> row = cells(csv[i]);
+        ASSERT_EQ(row.size(), 12u) << csv[i];
+        for (int k : {9, 10, 11}) EXPECT_GT(std::stod(row[size_t(k)]), 0.0) << csv[i];
+        EXPECT_LT(std::stod(row[9]), 0.05) << csv[i];
+    }
     EXPECT_EQ(csv[1].rfind("lorentz,0,", 0), 0u) << csv[1];
     EXPECT_EQ(csv[4].rfind("sfarti2009,0,", 0), 0u) << csv[4];
     EXPECT_TRUE(fs::exists(dir + "/frames/lorentz-002.png"));
@@ -138,11 +152,11 @@ TEST(Study, SweepFliesTheCameraThroughTheSceneAtRest) {
         EXPECT_NE(r.out.find(said), std::string::npos) << said << "\n" << r.out;
     std::vector<std::string> csv = lines(dir + "/results.csv");
     ASSERT_EQ(csv.size(), 1u + 3);
-    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y");
+    EXPECT_EQ(csv[0], "model,beta,x,y,Y,doppler,frame,centroid_x,centroid_y,x_se,y_se,Y_se");
     std::vector<std::vector<std::string>> row;
     for (size_t i = 1; i < csv.size(); ++i) {
         row.push_back(cells(csv[i]));
-        ASSERT_EQ(row.back().size(), 9u) << csv[i];
+        ASSERT_EQ(row.back().size(), 12u) << csv[i];
         EXPECT_EQ(row.back()[0], "lorentz") << csv[i];
     }
     EXPECT_EQ(row[0][1], "0");
