@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "util/error.h"
@@ -105,6 +106,12 @@ Film::Film(int imageWidth, int imageHeight, AovSet aovs, SpectralBins bins, Pixe
       bins_(bins),
       pixels_(size_t(width_) * height_),
       spectral_(size_t(width_) * height_ * size_t(bins.count()) * kReplicates, 0.0) {}
+
+unsigned Film::maxSamples() const {
+    unsigned m = 0;
+    for (const Pixel& p : pixels_) m = std::max(m, p.samples);
+    return m;
+}
 
 unsigned Film::minSamples() const {
     unsigned m = pixels_.empty() ? 0 : pixels_[0].samples;
@@ -231,7 +238,11 @@ int meanCovariance(const double (*sums)[dim], const unsigned* counts, double* me
         for (int a = 0; a < dim; ++a)
             for (int b = 0; b < dim; ++b) cov[a][b] += w * d[a] * d[b];
     }
-    const double scale = double(used) / (used - 1);
+    // E[Σ (n_r/n)² (m_r − m)²] = σ² (n² − Σ n_r²) / n³ for Var(m_r) = σ²/n_r: the factor makes
+    // the estimate unbiased for σ²/n (R'/(R' − 1) for equal counts).
+    double squares = 0;
+    for (int r = 0; r < kReplicates; ++r) squares += double(counts[r]) * counts[r];
+    const double scale = n * n / (n * n - squares);
     for (int a = 0; a < dim; ++a)
         for (int b = 0; b < dim; ++b) cov[a][b] *= scale;
     return used;
@@ -260,7 +271,8 @@ std::vector<float> Film::standardError(int axis) const {
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
             const PixelError e = error(x, y);
-            out[size_t(y) * width_ + x] = e.replicates < 2 ? 0.0f : float(std::sqrt(e.covariance[axis]));
+            out[size_t(y) * width_ + x] = e.replicates < 2 ? std::numeric_limits<float>::quiet_NaN()
+                                                           : float(std::sqrt(e.covariance[axis]));
         }
     return out;
 }
@@ -270,7 +282,8 @@ double Film::spectralStandardError(size_t pixel, int bin) const {
     const double* s = &spectral_[(pixel * bins_.count() + size_t(bin)) * kReplicates];
     for (int r = 0; r < kReplicates; ++r) sums[r][0] = s[r];
     double mean[1], var[1][1];
-    if (meanCovariance<1>(sums, pixels_[pixel].replicateSamples, mean, var) < 2) return 0;
+    if (meanCovariance<1>(sums, pixels_[pixel].replicateSamples, mean, var) < 2)
+        return std::numeric_limits<double>::quiet_NaN();
     return std::sqrt(var[0][0]) / (bins_.hi(bin) - bins_.lo(bin));
 }
 

@@ -70,6 +70,7 @@ public:
     // which is how an interrupted render is resumed exactly.
     unsigned samples(int x, int y) const { return pixels_[size_t(y) * width_ + x].samples; }
     unsigned minSamples() const;
+    unsigned maxSamples() const;
     const AovSet& aovs() const { return aovs_; }
     const SpectralBins& bins() const { return bins_; }
     // Sample `sampleIndex` of pixel (x, y): its estimate goes to the pixel's sums and to those
@@ -94,8 +95,10 @@ public:
     // means: replicates = how many of them hold samples (an estimate needs two), covariance
     // the estimated covariance of the mean CIE XYZ (XX, YY, ZZ, XY, XZ, YZ). With replicates
     // of n_r samples and means m_r, m = Σ n_r m_r / n:
-    //     Cov(m) ≈ R'/(R' − 1) Σ_r (n_r / n)² (m_r − m)(m_r − m)ᵀ,
-    // unbiased when the R' replicates hold equally many samples (they differ by one at most).
+    //     Cov(m) ≈ n² / (n² − Σ n_r²) · Σ_r (n_r / n)² (m_r − m)(m_r − m)ᵀ,
+    // unbiased for replicates of equal counts (the factor is then R'/(R' − 1)) whatever the
+    // sampler's stratification, and for unequal counts (they differ by one at most) when a
+    // replicate's variance is proportional to 1/n_r, as for independent samples.
     struct PixelError {
         XYZ mean;
         double covariance[6] = {0, 0, 0, 0, 0, 0};
@@ -104,8 +107,8 @@ public:
         unsigned replicateSamples[kReplicates] = {};
     };
     PixelError error(int x, int y) const;
-    // Standard errors, 0 where a pixel has fewer than two replicates: of the mean CIE XYZ
-    // (axis 0–2) and of a spectral bin's average.
+    // Standard errors, NaN (unknown) where a pixel has fewer than two replicates: of the mean
+    // CIE XYZ (axis 0–2) and of a spectral bin's average.
     std::vector<float> standardError(int axis) const;
     std::vector<float> spectralStandardError(int bin) const;
     // Per pixel: the samples it holds and how many of them hit something (AOVs average over
@@ -117,7 +120,8 @@ public:
     // each channel as the accessors above return it, sizes width × height (× 3 for xyz; empty
     // for AOVs the set does not hold).
     // replicateXyz[r] and replicateSpectral[r][bin] are replicate r's means, as
-    // replicateMeans returns them; firstSample the start of the samples each pixel holds.
+    // replicateXyz and replicateSpectral return them; firstSample the start of the samples each
+    // pixel holds.
     struct State {
         std::vector<float> xyz, samples, hits, depth, normalX, normalY, normalZ, object, doppler, time;
         std::vector<std::vector<float>> replicateXyz;

@@ -13,7 +13,7 @@ namespace {
 // replicate means with Σ c_r = 0, so that the converged value cancels and what is left is
 // made of the replicates' errors alone, scaled to the variance of the pixel's mean,
 // Σ c_r² / n_r = 1 / n for replicates of n_r of its n samples (that of independent samples).
-// Four replicates give the three splits into two pairs, ½(m_a + m_b − m_c − m_d) for equal
+// Four replicates give the three splits into two pairs, ¼(m_a + m_b − m_c − m_d) for equal
 // counts: sums of all four errors, like the mean's own error, with its variance and its tails
 // (a replicate's own deviation m_r − m is mostly one replicate's error, whose tails are four
 // times as heavy, and √ of a variance from four replicates is as biased). Two or three
@@ -107,6 +107,9 @@ void recordErrorEstimate(const ErrorEstimate& estimate, std::map<std::string, do
     if (!estimate.valid()) return;
     doubles["terrell:estimatedDeltaE"] = estimate.deltaE2000;
     doubles["terrell:estimatedRelativeRmsY"] = estimate.relativeRmsY;
+    // The share of the pixels the estimate covers: below 1 in a render cut in its first passes.
+    doubles["terrell:estimatedPixelShare"] =
+        double(estimate.pixels) / double(estimate.pixels + estimate.withoutEstimate);
 }
 
 }  // namespace terrell

@@ -41,7 +41,8 @@ struct ErrorEstimate {
 // A function of the film's sums alone: the same film gives the same estimate.
 ErrorEstimate estimateError(const Film& film);
 
-// The estimate's metadata (terrell:estimatedDeltaE, terrell:estimatedRelativeRmsY), when it has one.
+// The estimate's metadata (terrell:estimatedDeltaE, terrell:estimatedRelativeRmsY and
+// terrell:estimatedPixelShare, the share of the pixels it covers), when it has one.
 void recordErrorEstimate(const ErrorEstimate& estimate, std::map<std::string, double>& doubles);
 
 }  // namespace terrell

@@ -141,7 +141,7 @@ bool isPerPartAttribute(const std::string& key) {
         "terrell:timeLimited",      "terrell:lostPixelShare", "terrell:smearedPixelShare",
         "terrell:previewExposure",  "terrell:previewExposureAuto", "terrell:previewView",
         "terrell:scene",            "terrell:parts",          "terrell:estimatedDeltaE",
-        "terrell:estimatedRelativeRmsY"};
+        "terrell:estimatedRelativeRmsY", "terrell:estimatedPixelShare"};
     for (const char* k : perPart)
         if (key == k) return true;
     return key.rfind("terrell:outsideData:", 0) == 0;

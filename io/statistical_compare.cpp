@@ -81,6 +81,20 @@ PixelEstimates estimatesOf(const ExrImage& image, const std::string& name,
     return e;
 }
 
+// The image with the channels the test reads alone (R, G, B, stderr.X/Y/Z): a checkpoint's
+// film state or another list of AOVs does not make two renders incomparable.
+ExrImage testedChannels(const ExrImage& image) {
+    ExrImage out = image;
+    out.channels.erase(std::remove_if(out.channels.begin(), out.channels.end(),
+                                      [](const ExrChannel& c) {
+                                          for (const char* n : {"R", "G", "B", "stderr.X", "stderr.Y", "stderr.Z"})
+                                              if (c.name == n) return false;
+                                          return true;
+                                      }),
+                       out.channels.end());
+    return out;
+}
+
 enum class PixelState { Estimated, Skipped, NonFinite };
 
 PixelState stateOf(const PixelEstimates& a, const PixelEstimates& b, size_t i) {
@@ -161,8 +175,8 @@ const RegionTest* StatisticalComparison::smallest() const {
                               [](const RegionTest& x, const RegionTest& y) { return x.p < y.p; });
 }
 
-StatisticalComparison compareStatistically(const ExrImage& a, const std::string& aName,
-                                           const ExrImage& b, const std::string& bName,
+StatisticalComparison compareStatistically(const ExrImage& aFile, const std::string& aName,
+                                           const ExrImage& bFile, const std::string& bName,
                                            const ColorPipeline& colour,
                                            const StatisticalOptions& options) {
     if (options.region < 1)
@@ -171,8 +185,9 @@ StatisticalComparison compareStatistically(const ExrImage& a, const std::string&
         throw std::invalid_argument("compareStatistically: alpha must be in (0, 1)");
     if (!(std::isfinite(options.sigma) && options.sigma > 0))
         throw std::invalid_argument("compareStatistically: sigma must be finite and > 0");
-    requireChannels(a, aName);
-    requireChannels(b, bName);
+    requireChannels(aFile, aName);
+    requireChannels(bFile, bName);
+    const ExrImage a = testedChannels(aFile), b = testedChannels(bFile);
     CompareOptions comparable;
     comparable.crossModel = options.crossModel;
     requireComparable(a, aName, b, bName, comparable);

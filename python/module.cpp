@@ -80,7 +80,7 @@ PYBIND11_MODULE(terrell, m) {
         .def_readonly("xyz", &python::Image::xyz, "(H, W, 3) float32 CIE XYZ, absolute (Y = 1: 72,983 cd/m²)")
         .def_readonly("stderr", &python::Image::stderror,
                       "(H, W, 3) float32 standard error of each pixel's CIE XYZ, from its independent replicates "
-                      "(0 where a pixel has fewer than two samples; docs/physics.md 12)")
+                      "(NaN where a pixel has fewer than two samples; docs/physics.md 12)")
         .def_readonly("spectral", &python::Image::spectral, "(H, W, N) float32 W·m⁻²·sr⁻¹·nm⁻¹, or None")
         .def_readonly("wavelengths", &python::Image::wavelengths, "(N,) bin centres in nm, or None")
         .def_readonly("aov", &python::Image::aov, "the AOVs asked for, by name")

@@ -64,12 +64,31 @@ TEST(FilmError, OneSampleHasNoEstimateAndTwoHaveTheirDifference) {
     Film film(1, 1, AovSet{});
     film.addSample(0, 0, 0, XYZ{1, 1, 1}, FirstHit{});
     EXPECT_EQ(film.error(0, 0).replicates, 1);
-    EXPECT_EQ(film.standardError(0)[0], 0.0f);
+    EXPECT_TRUE(std::isnan(film.standardError(0)[0]));
     EXPECT_FALSE(estimateError(film).valid());
     film.addSample(0, 0, 1, XYZ{3, 1, 1}, FirstHit{});
     EXPECT_EQ(film.error(0, 0).replicates, 2);
     EXPECT_NEAR(film.error(0, 0).covariance[0], 1.0, 1e-15);  // (3 − 1)² / 4
     EXPECT_EQ(film.error(0, 0).covariance[1], 0.0);
+}
+
+// Replicates of unequal counts (n = 5, 6, 7: counts differing by one): over many pixels of
+// independent normal samples of variance 1 the estimated variance of the mean averages 1/n.
+// (With the equal-count factor R'/(R' − 1) it would read 4 % low at n = 5, 3.7 % at 6.)
+TEST(FilmError, UnequalReplicateCountsGiveAnUnbiasedVariance) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0, 1);
+    const int w = 200, h = 200;
+    for (int n : {5, 6, 7, 9}) {
+        Film film(w, h, AovSet{});
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int s = 0; s < n; ++s) film.addSample(x, y, s, XYZ{g(rng), g(rng), g(rng)}, FirstHit{});
+        double sum = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) sum += film.error(x, y).covariance[1];
+        EXPECT_NEAR(sum / (w * h) * n, 1.0, 0.015) << n << " samples";
+    }
 }
 
 // The samples [0, 11) fed in one film, and as the parts [0, 3), [3, 7), [7, 11) accumulated:
@@ -102,7 +121,7 @@ TEST(ErrorEstimate, AgreesWithTheMeasuredErrorOfGaussianPixels) {
     std::mt19937 rng(11);
     std::normal_distribution<double> g(0, 1);
     std::uniform_real_distribution<double> u(0.05, 1);
-    for (int n : {4, 16, 64}) {
+    for (int n : {4, 5, 7, 16, 64}) {
         Film film(w, h, AovSet{});
         std::vector<XYZ> mu(size_t(w) * h);
         for (int i = 0; i < w * h; ++i) {

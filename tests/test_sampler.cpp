@@ -206,6 +206,47 @@ TEST(Sampler, PowerOfTwoPrefixesOfAPixelAreStratified) {
     }
 }
 
+// The render's samplers (docs/physics.md 12): sample s of a pixel is sample s / 4 of replicate
+// s mod 4, replicate 0 under the seed's own keys; each replicate keeps the stratification of a
+// sequence (its samples r, r + 4, r + 8, ... are a net at every power of two), and the four
+// are different sequences.
+TEST(ReplicatedSampler, EachReplicateIsASequenceOfItsOwn) {
+    const uint64_t seed = 17;
+    const ReplicatedSampler samplers(seed);
+    const SamplerKeys own(seed);
+    for (int s = 0; s < 64; s += kReplicates) {
+        const Sampler::CameraSample a = samplers.at(5, 9, s).camera(), b = Sampler(own, 5, 9, s / 4).camera();
+        EXPECT_EQ(a.pixel.x, b.pixel.x) << s;
+        EXPECT_EQ(a.pixel.y, b.pixel.y) << s;
+        EXPECT_EQ(a.wavelength, b.wavelength) << s;
+    }
+    for (int r = 0; r < kReplicates; ++r) {
+        for (int k = 0; k <= 8; ++k) {
+            std::vector<Vec2> pixel;
+            std::vector<double> lambda;
+            for (int j = 0; j < (1 << k); ++j) {
+                const Sampler::CameraSample c = samplers.at(5, 9, r + kReplicates * j).camera();
+                pixel.push_back(c.pixel);
+                lambda.push_back(c.wavelength);
+            }
+            EXPECT_TRUE(isNet(pixel, k)) << "replicate " << r << ", 2^" << k << " samples";
+            EXPECT_TRUE(onePerStratum(lambda)) << "replicate " << r << ", 2^" << k << " samples";
+        }
+        // Different sequences: no two replicates share their first samples.
+        for (int q = 0; q < r; ++q)
+            EXPECT_NE(samplers.at(5, 9, r).camera().wavelength, samplers.at(5, 9, q).camera().wavelength);
+    }
+    // Interleaved, the replicates are not one net: 16 samples of four replicates of 4 are
+    // stratified within each replicate only (the price of docs/physics.md 12).
+    int nets = 0;
+    for (int p = 0; p < 32; ++p) {
+        std::vector<Vec2> pixel;
+        for (int s = 0; s < 16; ++s) pixel.push_back(samplers.at(p, 0, s).camera().pixel);
+        nets += isNet(pixel, 4);
+    }
+    EXPECT_LT(nets, 32);
+}
+
 // Across pixels: the first 2^k samples of the pixels of an aligned 2^j × 2^j square fall
 // jointly one per 1/(4^j 2^k) stratum of a 1D dimension (and of the first coordinate of a 2D
 // one) — at k = 0 sample 0 of the square alone — so an image stopped after a few samples per

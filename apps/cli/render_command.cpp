@@ -230,7 +230,10 @@ void printSummary(const RenderJob& job, const RenderStats& stats, const std::vec
                      "  error   estimated %.3g mean CIEDE2000, %.3g relative RMS of Y, against the converged "
                      "image%s (%d replicates, docs/physics.md 12)\n",
                      error.deltaE2000, error.relativeRmsY, frames > 1 ? ", last frame" : "", kReplicates);
-    else
+    if (error.valid() && error.withoutEstimate > 0)
+        std::fprintf(stderr, "          over %zu of %zu pixels: the others hold one sample\n", error.pixels,
+                     error.pixels + error.withoutEstimate);
+    if (!error.valid())
         std::fprintf(stderr, "  error   not estimated: a pixel's error needs two samples\n");
     if (r.targetError > 0)
         std::fprintf(stderr, "  target  mean CIEDE2000 below %g: %s at %d spp (cap %d)\n", r.targetError,

@@ -177,14 +177,20 @@ RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, cons
     if (r_.checkpointSeconds > 0 || r_.targetError > 0)
         betweenPasses = [&] {
             if (r_.checkpointSeconds > 0 && seconds(lastCheckpoint) >= r_.checkpointSeconds) writeCheckpoint();
-            if (!(r_.targetError > 0)) return false;
+            // Judged only on whole passes: a resumed film's pixels may hold more samples than
+            // the passes that bring the others level with them.
+            if (!(r_.targetError > 0) || f.film.minSamples() != f.film.maxSamples()) return false;
             const ErrorEstimate e = estimateError(f.film);
             return e.valid() && e.deltaE2000 < r_.targetError;
         };
     f.stats = terrell::render(*scene_, *model_, camera, r_.settings, f.film, progress, cancel, betweenPasses);
     f.lookups = allSpectrumLookupStats();
     f.error = estimateError(f.film);
-    f.targetReached = r_.targetError > 0 && f.error.valid() && f.error.deltaE2000 < r_.targetError;
+    // Reached: stopped at the target between passes, or below it at the cap. A render cut short
+    // has not reached it, whatever its estimate: it stays a part, to be resumed.
+    f.targetReached = r_.targetError > 0 &&
+                      (f.stats.satisfied || (!f.stats.cancelled && !f.stats.timedOut && f.error.valid() &&
+                                             f.error.deltaE2000 < r_.targetError));
     return f;
 }
 

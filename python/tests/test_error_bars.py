@@ -66,7 +66,7 @@ def test_stderr_is_an_array_and_an_aov(tmp_path):
     assert np.array_equal(channels["stderr.Y"], img.stderr[..., 1])
     # One sample: no estimate.
     one = terrell.render(scene, width=8, height=8, spp=1)
-    assert one.stats["estimated_delta_e"] is None and not one.stderr.any()
+    assert one.stats["estimated_delta_e"] is None and np.isnan(one.stderr).all()
 
 
 def statistical(a, b):

@@ -4,7 +4,10 @@
 # Welch's t-test of every 8 x 8 region's X, Y and Z with both images' error bars (docs/physics.md
 # 12), at a family false-alarm rate of 1e-3 per case. The reference is rendered at seed 0 and
 # the test at seed 1, so that their noise is independent: a change of the sampler or of the
-# arithmetic passes, a change of the physics beyond the noise does not. `make bless`
+# arithmetic passes, a change of the physics beyond the noise does not. The spectral bins, which
+# the statistical test does not read yet, have one fixed bound for every case,
+# spectral.relerr <= 0.25 (seed 0 against seed 1 reads 0.02-0.13): a sanity check against a
+# broken bin, not a threshold fitted to each case. `make bless`
 # re-renders every reference on purpose; review the images it changes before committing them.
 set(TERRELL_REGRESSION_RENDER --width 16 --spp 1024 --spectral 400:700:60 --aov stderr)
 set(TERRELL_REGRESSION_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,6 +21,7 @@ function(terrell_regression name scene options)
     COMMAND bash ${TERRELL_REGRESSION_DIR}/check.sh $<TARGET_FILE:terrell> ${reference}
             ${CMAKE_BINARY_DIR}/test-out/regression/${name}.exr ${scene}
             ${TERRELL_REGRESSION_RENDER} --seed 1 ${opts} -- --statistical --alpha 1e-3
+            --max spectral.relerr=0.25
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(Regression.${name} PROPERTIES TIMEOUT 300)
   set(TERRELL_BLESS_COMMANDS ${TERRELL_BLESS_COMMANDS}
