@@ -81,7 +81,7 @@ TEST(WorldLine, CubicSplineIsSplitToItsTolerance) {
             EXPECT_LE(std::abs(w.positionAt(t).x - 0.4 * t * t), tolerance) << t;
         }
     }
-    // Chords of a parabola err most at their middle by a²·(Δt)²/8 with a = 0.8: Δt ≤ √(8·tol/a).
+    // A chord of a parabola errs most at its middle, by a (Δt)² / 8 with a = 0.8: Δt ≤ √(8 tol / a).
     for (const WorldLinePiece& p : w.pieces())
         if (std::isfinite(p.begin) && std::isfinite(p.end)) EXPECT_LE(p.end - p.begin, std::sqrt(8 * tolerance / 0.8) + 1e-12);
 }
