@@ -93,18 +93,20 @@ Scene::Scene(SceneDesc desc, size_t memoryLimit, std::shared_ptr<BvhPool> bvhPoo
         materials_.emplace_back(m, colourTextures_, desc_.textures);
     materials_.emplace_back(MaterialDesc{}, colourTextures_, desc_.textures);  // glTF default
 
-    // One group per distinct β (physics.md 1): exact equality, as the scene states it. Each
-    // mesh is kept in its group's rest coordinates (physics.md 2).
+    // One group per distinct β and window (physics.md 1, 13): exact equality, as the scene
+    // states it. Each mesh is kept in its group's rest coordinates (physics.md 2).
     Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
     for (size_t mi = 0; mi < desc_.meshes.size(); ++mi) {
         MeshDesc& d = desc_.meshes[mi];
         int g = -1;
         for (size_t k = 0; k < groups_.size(); ++k) {
             const Vec3& b = groups_[k].boost().beta();
-            if (b.x == d.velocity.x && b.y == d.velocity.y && b.z == d.velocity.z) g = int(k);
+            if (b.x == d.velocity.x && b.y == d.velocity.y && b.z == d.velocity.z &&
+                groups_[k].windowBegin() == d.windowBegin && groups_[k].windowEnd() == d.windowEnd)
+                g = int(k);
         }
         if (g < 0) {
-            groups_.emplace_back(d.velocity);
+            groups_.emplace_back(d.velocity, d.windowBegin, d.windowEnd);
             g = int(groups_.size()) - 1;
         }
         RestMesh m;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,10 @@ struct MeshDesc {
     int material = -1;        // into SceneDesc::materials; -1 = glTF default material
     Vec3 velocity;            // β in world axes, |β| < 1 (inherited or from --velocity)
     Vec3 pivot;               // world translation of the node that sets the velocity (the body's pivot)
+    // The world times [windowBegin, windowEnd) at which the body moves so: one piece of its
+    // world line (physics.md 13); always, for uniform motion.
+    double windowBegin = -std::numeric_limits<double>::infinity();
+    double windowEnd = std::numeric_limits<double>::infinity();
     Anchor anchor = Anchor::T0;  // what `pivot` means until resolveApparentAnchors
     std::vector<float> positions;   // xyz per vertex, world axes
     std::vector<float> normals;     // xyz per vertex, or empty (flat shading)

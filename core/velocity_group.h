@@ -3,6 +3,7 @@
 // p0 sits at its rest position v + ((γ−1)/β²)(β·p0)β, i.e. its pivot event (0, p0) boosted
 // (physics.md 2), so one BVH serves every body of the group whatever its pivot.
 #pragma once
+#include <limits>
 #include <vector>
 
 #include "core/lorentz.h"
@@ -11,9 +12,17 @@ namespace terrell {
 
 class VelocityGroup {
 public:
-    explicit VelocityGroup(const Vec3& beta) : boost_(beta) {}
+    explicit VelocityGroup(const Vec3& beta,
+                           double windowBegin = -std::numeric_limits<double>::infinity(),
+                           double windowEnd = std::numeric_limits<double>::infinity())
+        : boost_(beta), begin_(windowBegin), end_(windowEnd) {}
 
     const Boost& boost() const { return boost_; }
+    // The world times [begin, end) at which its bodies move so (a piece of their world lines,
+    // physics.md 13); (−∞, ∞) for uniform motion.
+    double windowBegin() const { return begin_; }
+    double windowEnd() const { return end_; }
+    bool windowed() const { return begin_ > -std::numeric_limits<double>::infinity() || end_ < std::numeric_limits<double>::infinity(); }
     bool isMoving() const { return !boost_.isIdentity(); }
     // Where a body authored with pivot p0 sits in this rest frame, relative to its world-matrix
     // placement (physics.md 2).
@@ -28,6 +37,7 @@ public:
 
 private:
     Boost boost_;
+    double begin_, end_;
     Vec3 lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
     std::vector<int> meshes_;
 };

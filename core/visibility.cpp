@@ -7,6 +7,7 @@
 #include "core/visibility/light_cone.h"
 #include "core/visibility/placed.h"
 #include "core/visibility/snapshot.h"
+#include "util/error.h"
 
 namespace terrell {
 
@@ -47,10 +48,10 @@ WorldRay VisibilityStrategy::spawn(const RestFrameHit& h, const Vec3& worldLook,
 }
 
 bool VisibilityStrategy::nearestInGroup(int g, const Vec3& origin, const FrameChange& fc,
-                                        double placement, double* best, ConeHit* hit) const {
+                                        double placement, double* best, ConeHit* hit, double sMin) const {
     // σ = ρ s along the ray in the BVH frame (physics.md 4.1).
     BvhHit b;
-    if (!bvhs_[g].intersect(origin, fc.direction, 0.0, *best * fc.rho, &b)) return false;
+    if (!bvhs_[g].intersect(origin, fc.direction, sMin * fc.rho, *best * fc.rho, &b)) return false;
     double s = b.sigma / fc.rho;
     if (s >= *best) return false;
     *best = s;
@@ -60,6 +61,14 @@ bool VisibilityStrategy::nearestInGroup(int g, const Vec3& origin, const FrameCh
 
 std::unique_ptr<VisibilityStrategy> makeVisibility(const Scene& scene, const ModelSettings& model,
                                                    const ViewRange& view) {
+    // A world line of several pieces (physics.md 13) is met where the past light cone crosses
+    // it: the exact model's question. The others place uniform bodies at one time or another.
+    if (model.geometry != GeometryModel::Exact)
+        for (const VelocityGroup& g : scene.groups())
+            if (g.windowed())
+                throw InputError(std::string("--geometry ") + name(model.geometry) +
+                                 ": a body whose motion changes (a glTF animation) is rendered by the "
+                                 "exact model only (--geometry exact)");
     switch (model.geometry) {
     case GeometryModel::Exact: return std::make_unique<LightConeVisibility>(scene, view);
     case GeometryModel::Snapshot: return std::make_unique<SnapshotVisibility>(scene, model, view);

@@ -111,10 +111,10 @@ protected:
     virtual Vec3 bvhPoint(const RestMesh& mesh, const Vec3& rest) const { return rest; }
     virtual Vec3 bvhNormal(int group, const Vec3& restNormal) const { return restNormal; }
 
-    // The nearest hit of group g over [0, sMax) of the world look-back, the ray at `origin`,
+    // The nearest hit of group g over [sMin, *best) of the world look-back, the ray at `origin`,
     // `fc` in the BVH frame; replaces *hit and *best when nearer.
     bool nearestInGroup(int g, const Vec3& origin, const FrameChange& fc, double placement,
-                        double* best, ConeHit* hit) const;
+                        double* best, ConeHit* hit, double sMin = 0.0) const;
 
     const Scene& scene_;
     const bool bvhHoldsRestShapes_;

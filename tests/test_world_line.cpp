@@ -5,7 +5,11 @@
 #include <cmath>
 #include <string>
 
+#include "core/model.h"
+#include "core/scene.h"
+#include "core/visibility.h"
 #include "core/world_line.h"
+#include "fixtures.h"
 #include "util/error.h"
 
 namespace terrell {
@@ -84,6 +88,80 @@ TEST(WorldLine, CubicSplineIsSplitToItsTolerance) {
     // A chord of a parabola errs most at its middle, by a (Δt)² / 8 with a = 0.8: Δt ≤ √(8 tol / a).
     for (const WorldLinePiece& p : w.pieces())
         if (std::isfinite(p.begin) && std::isfinite(p.end)) EXPECT_LE(p.end - p.begin, std::sqrt(8 * tolerance / 0.8) + 1e-12);
+}
+
+}  // namespace
+}  // namespace terrell
+
+namespace terrell {
+namespace {
+
+// A box of half-size h about `centre`, 12 triangles facing out.
+MeshDesc box(Vec3 centre, double h) {
+    MeshDesc m;
+    for (int i = 0; i < 8; ++i)
+        for (int c = 0; c < 3; ++c) m.positions.push_back(float(centre[c] + ((i >> c) & 1 ? h : -h)));
+    m.indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+    m.pivot = centre;
+    return m;
+}
+
+// A box moving at β = 0.9 along x that stops at world time 0 at (0, 0, −5): two pieces of its
+// world line, each a velocity group with its window (physics.md 13). Rays from a camera at the
+// origin, at camera times before, around and after the kink's light reaches it, against a
+// world-frame solve: march the ray back in time, s from 0, and test the point c + s d at time
+// t_c − s against the box where its world line puts it then (contracted by 1/γ while it moves),
+// then bisect the first entry.
+TEST(WorldLine, TheLightConeMeetsAMovingAndStoppingBoxWhereItsWorldLineIs) {
+    const double beta = 0.9, gamma = 1 / std::sqrt(1 - beta * beta), h = 0.5;
+    const Vec3 stop(0, 0, -5);
+    SceneDesc d;
+    d.materials.push_back(test::constantMaterial(BsdfKind::Lambert, 0.5));
+    MeshDesc moving = box(stop, h), still = box(stop, h);
+    moving.velocity = Vec3(beta, 0, 0);
+    moving.windowEnd = 0;  // moving until t = 0, where it is at `stop`: p0 = stop
+    still.windowBegin = 0;
+    d.meshes.push_back(moving);
+    d.meshes.push_back(still);
+    Scene scene(std::move(d));
+    ASSERT_EQ(scene.groups().size(), 2u);
+    ModelSettings m;
+    std::unique_ptr<VisibilityStrategy> q = makeVisibility(scene, m, test::viewAt(Vec3()));
+
+    auto inside = [&](Vec3 x, double t) {
+        const bool movingThen = t < 0;
+        Vec3 r = x - (stop + Vec3(movingThen ? beta * t : 0, 0, 0));
+        if (movingThen) r.x *= gamma;  // the rest offset whose contracted image is r
+        return std::abs(r.x) <= h && std::abs(r.y) <= h && std::abs(r.z) <= h;
+    };
+    int seenMoving = 0, seenStill = 0;
+    for (double tc : {1.0, 4.7, 5.4, 9.0})
+        for (int i = -120; i <= 40; ++i) {  // the moving box is seen up to 0.8 rad to the left
+            const Vec3 dir = normalize(Vec3(i * 0.01, 0.02, -1));
+            double sHit = -1;
+            for (double s = 3; s < 12; s += 1e-3)
+                if (inside(dir * s, tc - s)) {
+                    double lo = s - 1e-3, hi = s;
+                    for (int k = 0; k < 60; ++k) {
+                        const double mid = 0.5 * (lo + hi);
+                        (inside(dir * mid, tc - mid) ? hi : lo) = mid;
+                    }
+                    sHit = hi;
+                    break;
+                }
+            ConeHit hit;
+            const bool found = q->intersect({{tc, Vec3()}, dir, -1, {}, 0, {}}, &hit);
+            ASSERT_EQ(found, sHit > 0) << "t_c " << tc << ", ray " << i;
+            if (!found) continue;
+            EXPECT_NEAR(hit.s, sHit, 1e-5) << "t_c " << tc << ", ray " << i;
+            const VelocityGroup& g = scene.groups()[size_t(hit.group)];
+            const double te = tc - hit.s;
+            EXPECT_TRUE(te >= g.windowBegin() && te < g.windowEnd()) << "t_c " << tc << ", ray " << i;
+            (g.isMoving() ? seenMoving : seenStill) += 1;
+        }
+    EXPECT_GT(seenMoving, 10);
+    EXPECT_GT(seenStill, 10);
 }
 
 }  // namespace

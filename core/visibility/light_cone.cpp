@@ -40,7 +40,17 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
     }
     // The eye only tunes the tree (each node's reference time); every ray is answered exactly.
     tree_ = GroupTree(std::move(groups), view.camera, 0.5 * (view.tMin + view.tMax));
-    staticWorld_ = scene.groups().size() == 1 && !scene.groups()[0].isMoving();
+    staticWorld_ = scene.groups().size() == 1 && !scene.groups()[0].isMoving() && !scene.groups()[0].windowed();
+}
+
+// A piece of a world line exists for emission times t − s in its window [begin, end) (physics.md
+// 13): the look-back distances s ∈ (t − end, t − begin], clipped to [0, sMax]. The window is an
+// interval of the ray's own parameter, so traversal needs no filter.
+bool LightConeVisibility::windowOnRay(int g, double t, double sMax, double* lo, double* hi) const {
+    const VelocityGroup& vg = scene_.groups()[g];
+    *lo = std::max(0.0, t - vg.windowEnd());
+    *hi = std::min(sMax, t - vg.windowBegin());
+    return *lo < *hi;
 }
 
 void LightConeVisibility::inRestFrame(const WorldRay& ray, int g, Vec3* origin,
@@ -64,10 +74,16 @@ bool LightConeVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sM
         return nearestInGroup(0, ray.originGroup == 0 ? ray.originBvh : ray.origin.x,
                               FrameChange{ray.direction, 1.0}, 0.0, &best, hit);
     tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, best, [&](int g, double) {
+        double sMin, sMax;
+        if (!windowOnRay(g, ray.origin.t, best, &sMin, &sMax)) return false;
         Vec3 o;
         FrameChange fc;
         inRestFrame(ray, g, &o, &fc);
-        found |= nearestInGroup(g, o, fc, 0.0, &best, hit);
+        double nearest = sMax;
+        if (nearestInGroup(g, o, fc, 0.0, &nearest, hit, sMin)) {
+            best = nearest;
+            found = true;
+        }
         return false;
     });
     return found;
@@ -79,10 +95,12 @@ bool LightConeVisibility::occluded(const WorldRay& ray, double sMax, double) con
                                  0.0, sMax);
     bool blocked = false;
     tree_.traverse(ray.origin.x, ray.direction, ray.origin.t, sMax, [&](int g, double) {
+        double lo, hi;
+        if (!windowOnRay(g, ray.origin.t, sMax, &lo, &hi)) return false;
         Vec3 o;
         FrameChange fc;
         inRestFrame(ray, g, &o, &fc);
-        return blocked = bvhs_[g].occluded(o, fc.direction, 0.0, sMax * fc.rho);
+        return blocked = bvhs_[g].occluded(o, fc.direction, lo * fc.rho, hi * fc.rho);
     });
     return blocked;
 }

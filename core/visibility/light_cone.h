@@ -28,6 +28,7 @@ public:
 private:
     // The ray in group g's rest frame.
     void inRestFrame(const WorldRay& ray, int g, Vec3* origin, FrameChange* fc) const;
+    bool windowOnRay(int g, double t, double sMax, double* lo, double* hi) const;
 
     GroupTree tree_;
     bool staticWorld_ = false;  // one group, at rest: the tree has nothing to cull
