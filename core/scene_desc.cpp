@@ -11,6 +11,27 @@ void moveBody(MeshDesc& m, const Vec3& pivot) {
     m.pivot = pivot;
 }
 
+void expandWorldLines(SceneDesc& scene) {
+    std::vector<MeshDesc> out;
+    for (MeshDesc& m : scene.meshes) {
+        if (!m.worldLine) {
+            out.push_back(std::move(m));
+            continue;
+        }
+        const std::shared_ptr<const WorldLine> line = m.worldLine;
+        m.worldLine.reset();
+        for (const WorldLinePiece& p : line->pieces()) {
+            MeshDesc piece = m;
+            moveBody(piece, p.pivotAtZero);
+            piece.velocity = p.beta;
+            piece.windowBegin = p.begin;
+            piece.windowEnd = p.end;
+            out.push_back(std::move(piece));
+        }
+    }
+    scene.meshes = std::move(out);
+}
+
 void resolveApparentAnchors(SceneDesc& scene, CameraDesc& cameraDesc, double cameraTime) {
     if (cameraDesc.anchor == Anchor::Apparent) {
         cameraDesc.position = cameraDesc.position - cameraDesc.velocity * cameraTime;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/vecmath.h"
+#include "core/world_line.h"
 #include "spectral/spectrum.h"
 
 namespace terrell {
@@ -88,6 +89,9 @@ struct MeshDesc {
     // world line (physics.md 13); always, for uniform motion.
     double windowBegin = -std::numeric_limits<double>::infinity();
     double windowEnd = std::numeric_limits<double>::infinity();
+    // The body's world line when an animation moves it (physics.md 13): expandWorldLines makes
+    // one mesh of each piece. Null for uniform motion (velocity, pivot).
+    std::shared_ptr<const WorldLine> worldLine;
     Anchor anchor = Anchor::T0;  // what `pivot` means until resolveApparentAnchors
     std::vector<float> positions;   // xyz per vertex, world axes
     std::vector<float> normals;     // xyz per vertex, or empty (flat shading)
@@ -175,6 +179,11 @@ struct SceneDesc {
 // Moves body m, rest shape unchanged, so that its pivot is at `pivot`: every position shifts by
 // pivot − m.pivot.
 void moveBody(MeshDesc& m, const Vec3& pivot);
+
+// Each mesh with a world line becomes one mesh per piece (physics.md 13): the rest shape moved
+// to the piece's pivot at t = 0, its velocity and window; meshes without one are kept as they
+// are, in order.
+void expandWorldLines(SceneDesc& scene);
 
 // Resolves the anchors at the exposure, world time t_c: a camera anchored "apparent" was
 // authored where it is at t_c, so its position at t = 0 is q − β_c t_c; then every body anchored

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "util/error.h"
@@ -45,10 +46,12 @@ WorldLine WorldLine::linear(const std::vector<double>& times, const std::vector<
             throw InputError(where + ": keyframe " + std::to_string(k + 1) +
                              ": times must increase (glTF animation input)");
         const Vec3 beta = (positions[k + 1] - positions[k]) / dt;
-        if (!(length(beta) < 1))
+        if (!(length(beta) < 1)) {
+            char speed[32];
+            std::snprintf(speed, sizeof speed, "%.6g", length(beta));
             throw InputError(where + ": keyframe " + std::to_string(k) + " to " + std::to_string(k + 1) + ": |beta| " +
-                             std::to_string(length(beta)) +
-                             " is not below 1 (faster than light; check extras.terrell.timeScale)");
+                             speed + " is not below 1 (faster than light; check extras.terrell.timeScale)");
+        }
         w.add({times[k], times[k + 1], beta, positions[k] - beta * times[k]});
     }
     w.add({times.back(), kInf, Vec3(), positions.back()});

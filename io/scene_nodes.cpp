@@ -6,10 +6,22 @@
 namespace terrell {
 
 NodeMotion nodeMotion(const NodeMotion& parent, const Vec3* ownVelocity, int ownAnchor,
-                      const Vec3& translation, bool* anchorIgnored) {
+                      const Vec3& translation, bool* anchorIgnored,
+                      std::shared_ptr<const WorldLine> ownWorldLine) {
     *anchorIgnored = false;
     NodeMotion m = parent;
-    if (ownVelocity) m.velocity = *ownVelocity;
+    if (ownWorldLine) {
+        m.velocity = Vec3();
+        m.worldLine = std::move(ownWorldLine);
+        m.pivot = translation;
+        m.anchor = ownAnchor;
+        return m;
+    }
+    if (ownVelocity) {
+        m.velocity = *ownVelocity;
+        m.worldLine.reset();
+    }
+    if (m.worldLine) return m;  // a child of an animated body: its pivot and world line
     if (ownVelocity || lengthSquared(m.velocity) == 0) {
         m.pivot = translation;
         m.anchor = ownAnchor;

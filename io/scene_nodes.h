@@ -3,6 +3,7 @@
 // Scene.set_velocity): docs/scene-format.md 5's rules for bodies, pivots and anchors, in the
 // one place the loader's walk applies them too.
 #pragma once
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,13 +21,18 @@ struct NodeMotion {
     Vec3 velocity;
     Vec3 pivot;                 // world translation of the body's root (physics.md 2)
     int anchor = kAnchorUnset;  // Anchor of the body's root
+    // The body's root's world line when an animation moves it (physics.md 13); velocity is
+    // then zero and pivot the root's authored translation, which its rest shape is about.
+    std::shared_ptr<const WorldLine> worldLine;
 };
 
 // A node's motion from its parent's: a node that sets a velocity (ownVelocity not null), or is
 // at rest, roots a body of its own — pivot at its translation, its own anchor — and any other
 // inherits its parent's body. *anchorIgnored: it states an anchor that is not its body's.
+// A node with a world line of its own (ownWorldLine not null) roots a body as one with a velocity.
 NodeMotion nodeMotion(const NodeMotion& parent, const Vec3* ownVelocity, int ownAnchor,
-                      const Vec3& translation, bool* anchorIgnored);
+                      const Vec3& translation, bool* anchorIgnored,
+                      std::shared_ptr<const WorldLine> ownWorldLine = nullptr);
 
 // A camera on node `translation` whose body is `motion` (physics.md 10): it moves with the body,
 // and its position at world time 0 is the body's pivot plus its rest-frame offset r from it,

@@ -166,3 +166,86 @@ TEST(WorldLine, TheLightConeMeetsAMovingAndStoppingBoxWhereItsWorldLineIs) {
 
 }  // namespace
 }  // namespace terrell
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/gltf_loader.h"
+
+namespace terrell {
+namespace {
+
+// A triangle on a node whose translation animation moves it 1.8 m in 2 animation seconds:
+// at timeScale 1, β = 0.9 for world times [0, 2), at rest before and after.
+std::string animatedScene(const std::string& name, const std::string& sceneExtras,
+                          const std::string& interpolation = "LINEAR", bool rotation = false) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(TERRELL_TEST_OUT) / "worldline";
+    fs::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream(path)
+        << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0],"extras":)" << sceneExtras
+        << R"(}],"nodes":[{"name":"Ship","mesh":0,"translation":[0,0,-5]}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}})"
+        << (rotation ? R"(,{"sampler":1,"target":{"node":0,"path":"rotation"}})" : "")
+        << R"(],"samplers":[{"input":1,"output":2,"interpolation":")" << interpolation
+        << R"("},{"input":1,"output":3}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+{"bufferView":1,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[2]},
+{"bufferView":2,"componentType":5126,"count":2,"type":"VEC3"},
+{"bufferView":3,"componentType":5126,"count":2,"type":"VEC4"}],
+"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":8},
+{"buffer":0,"byteOffset":44,"byteLength":24},{"buffer":0,"byteOffset":68,"byteLength":32}],
+"buffers":[{"byteLength":100,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAEAAAAAAAAAAAAAAoMBmZuY/AAAAAAAAoMAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPw=="}]})";
+    return path;
+}
+
+std::string loadFailure(const std::string& path) {
+    try {
+        loadGltf(path);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+TEST(WorldLineLoader, ATranslationAnimationIsPiecesOfUniformMotion) {
+    const SceneDesc d = loadGltf(animatedScene("ship.gltf", R"({"terrell":{"timeScale":1}})"));
+    ASSERT_EQ(d.meshes.size(), 3u);
+    const MeshDesc &before = d.meshes[0], &moving = d.meshes[1], &after = d.meshes[2];
+    EXPECT_EQ(before.velocity.x, 0.0);
+    EXPECT_EQ(before.windowEnd, 0.0);
+    EXPECT_NEAR(moving.velocity.x, 0.9, 1e-6);  // 1.8 m (float) in 2 m of time
+    EXPECT_EQ(moving.windowBegin, 0.0);
+    EXPECT_EQ(moving.windowEnd, 2.0);
+    EXPECT_NEAR(moving.pivot.z, -5, 1e-6);
+    EXPECT_NEAR(after.pivot.x, 1.8, 1e-6);  // at rest where the last keyframe put it
+    EXPECT_NEAR(after.positions[0], 1.8, 1e-6);  // the triangle's first vertex, authored at the pivot
+    EXPECT_EQ(after.node, 0);
+    // Half the time scale: the same keyframes twice as fast, faster than light.
+    const std::string fast = loadFailure(animatedScene("fast.gltf", R"({"terrell":{"timeScale":0.5}})"));
+    EXPECT_NE(fast.find("fast.gltf: nodes[0](Ship): animations[0].channels[0]: keyframe 0 to 1: |beta| 1.8 "),
+              std::string::npos)
+        << fast;
+}
+
+TEST(WorldLineLoader, MissingTimeScaleAndStepAreOneLineErrors) {
+    const std::string missing = loadFailure(animatedScene("notime.gltf", "{}"));
+    EXPECT_NE(missing.find("animations[0].channels[0]"), std::string::npos) << missing;
+    EXPECT_NE(missing.find("extras.terrell.timeScale"), std::string::npos) << missing;
+    EXPECT_EQ(missing.find('\n'), std::string::npos) << missing;
+    const std::string step = loadFailure(animatedScene("step.gltf", R"({"terrell":{"timeScale":1}})", "STEP"));
+    EXPECT_NE(step.find("animations[0].samplers[0].interpolation"), std::string::npos) << step;
+    EXPECT_NE(step.find("faster than light"), std::string::npos) << step;
+}
+
+TEST(WorldLineLoader, RotationChannelsWarn) {
+    const SceneDesc d = loadGltf(animatedScene("rot.gltf", R"({"terrell":{"timeScale":1}})", "LINEAR", true));
+    bool warned = false;
+    for (const std::string& w : d.warnings) warned = warned || w.find("only translation is rendered") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+}  // namespace
+}  // namespace terrell

@@ -13,6 +13,7 @@
 #include "io/star_list.h"
 #include "spectral/photometry.h"
 #include "spectral/rgb_sampled.h"
+#include "util/error.h"
 
 namespace terrell::gltf {
 namespace {
@@ -42,6 +43,20 @@ private:
                   const std::string& path);
     void addCamera(int nodeIndex, const Mat4& world, const NodeMotion& motion);
     void loadSceneExtras(int sceneIndex);
+    // The animations' translation channels by node (physics.md 13), their keyframe times in
+    // world time; other channels warn. timeScale from the scene's extras.terrell.timeScale.
+    struct TranslationChannel {
+        std::string path;             // animations[a].channels[c]
+        bool cubic = false;
+        std::vector<double> times;    // world time
+        std::vector<Vec3> values;     // LINEAR: a translation per keyframe; CUBICSPLINE: in, value, out
+    };
+    void readAnimations(int sceneIndex);
+    // Node i's world line from its channel, under its parent's world matrix.
+    std::shared_ptr<const WorldLine> worldLineOf(size_t i, const Mat4& parent) const;
+    static std::shared_ptr<const WorldLine> worldLineOf(const TranslationChannel& t, const Mat4& parent,
+                                                        const std::string& where);
+    std::map<int, TranslationChannel> channels_;
 
     Mat4 localMatrix(size_t nodeIndex) const;
     bool nodeVelocity(size_t nodeIndex, Vec3* beta, int* anchor);
@@ -139,10 +154,107 @@ bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
     return own;
 }
 
+void SceneWalker::readAnimations(int sceneIndex) {
+    for (size_t a = 0; a < model_.animations.size(); ++a) {
+        const auto& anim = model_.animations[a];
+        for (size_t c = 0; c < anim.channels.size(); ++c) {
+            const auto& ch = anim.channels[c];
+            const std::string cp = indexed("animations", a, anim.name) + ".channels[" + std::to_string(c) + "]";
+            if (ch.target_path != "translation") {
+                warn(cp + ".target.path", quoted(ch.target_path) +
+                                              ": only translation is rendered (physics.md 13); rotation, scale and "
+                                              "morph weights are ignored");
+                continue;
+            }
+            if (ch.target_node < 0 || size_t(ch.target_node) >= model_.nodes.size())
+                fail(cp + ".target.node", std::to_string(ch.target_node) + ": no such node");
+            if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size())
+                fail(cp + ".sampler", std::to_string(ch.sampler) + ": no such sampler");
+            const auto& s = anim.samplers[size_t(ch.sampler)];
+            const std::string sp = indexed("animations", a, anim.name) + ".samplers[" + std::to_string(ch.sampler) + "]";
+            if (s.interpolation == "STEP")
+                fail(sp + ".interpolation", "\"STEP\": a jump in position is faster than light; use LINEAR "
+                                            "or CUBICSPLINE");
+            if (channels_.count(ch.target_node))
+                fail(cp + ".target.node", std::to_string(ch.target_node) +
+                                              ": a second translation channel for this node (one world line each)");
+            TranslationChannel t;
+            t.path = cp;
+            t.cubic = s.interpolation == "CUBICSPLINE";
+            const AccessorData in = readAccessor(s.input, sp + ".input", false);
+            const AccessorData out = readAccessor(s.output, sp + ".output", false);
+            if (in.components != 1 || out.components != 3 || out.count != in.count * (t.cubic ? 3 : 1))
+                fail(sp, "input must be SCALAR times and output VEC3 translations (three per keyframe for "
+                         "CUBICSPLINE)");
+            t.times.assign(in.values.begin(), in.values.end());
+            for (size_t k = 0; k < out.count; ++k)
+                t.values.push_back(Vec3(out.values[3 * k], out.values[3 * k + 1], out.values[3 * k + 2]));
+            channels_[ch.target_node] = std::move(t);
+        }
+    }
+    if (channels_.empty()) return;
+    // The time scale: metres of light-travel time per animation second.
+    double scale = 0;
+    if (sceneIndex >= 0) {
+        const JsonValue extras = jsonOf(model_.scenes[size_t(sceneIndex)].extras);
+        if (extras.isObject() && extras.has("terrell") && extras["terrell"].isObject() &&
+            extras["terrell"].has("timeScale")) {
+            const JsonValue& v = extras["terrell"]["timeScale"];
+            if (!v.isNumber() || !(v.asNumber() > 0) || !std::isfinite(v.asNumber()))
+                fail(indexed("scenes", size_t(sceneIndex), model_.scenes[size_t(sceneIndex)].name) +
+                         ".extras.terrell.timeScale",
+                     toJson(v) + ": must be a number > 0 (metres of light-travel time per animation second)");
+            scale = v.asNumber();
+        }
+    }
+    if (!(scale > 0))
+        fail(channels_.begin()->second.path,
+             "a translation animation needs the scene's extras.terrell.timeScale: metres of light-travel time "
+             "per animation second (physics.md 13; e.g. 1.25 makes 1 m/s of animation 0.8 c)");
+    for (auto& [node, t] : channels_) {
+        for (double& v : t.times) v *= scale;
+        if (t.cubic)  // tangents per animation second -> per unit of world time
+            for (size_t k = 0; k < t.values.size(); k += 3) {
+                t.values[k] = t.values[k] / scale;
+                t.values[k + 2] = t.values[k + 2] / scale;
+            }
+    }
+}
+
+std::shared_ptr<const WorldLine> SceneWalker::worldLineOf(size_t i, const Mat4& parent) const {
+    auto it = channels_.find(int(i));
+    if (it == channels_.end()) return nullptr;
+    const TranslationChannel& t = it->second;
+    const std::string& where = t.path;
+    try {
+        return worldLineOf(t, parent, where);
+    } catch (const InputError& e) {
+        fail(nodePath(i), e.what());  // "FILE: nodes[i](name): animations[a].channels[c]: ..."
+    }
+    return nullptr;
+}
+
+std::shared_ptr<const WorldLine> SceneWalker::worldLineOf(const TranslationChannel& t, const Mat4& parent,
+                                                          const std::string& where) {
+    if (!t.cubic) {
+        std::vector<Vec3> p;
+        for (const Vec3& v : t.values) p.push_back(parent.point(v));
+        return std::make_shared<const WorldLine>(WorldLine::linear(t.times, p, where));
+    }
+    // Tangents are per animation second in glTF, per world time here; values under the parent.
+    std::vector<Vec3> in, value, out;
+    double extent = 0;
+    for (size_t k = 0; k < t.times.size(); ++k) {
+        in.push_back(parent.vector(t.values[3 * k]));
+        value.push_back(parent.point(t.values[3 * k + 1]));
+        out.push_back(parent.vector(t.values[3 * k + 2]));
+        extent = std::max(extent, length(value.back() - value.front()));
+    }
+    return std::make_shared<const WorldLine>(
+        WorldLine::cubic(t.times, in, value, out, 1e-4 * std::max(extent, 1e-3), where));
+}
+
 void SceneWalker::walkScene() {
-    if (!model_.animations.empty())
-        warn("animations", std::to_string(model_.animations.size()) +
-                               " animation(s) ignored: motion is extras.velocity (uniform translation)");
     const size_t nn = model_.nodes.size();
     for (size_t i = 0; i < nn; ++i)
         for (size_t k = 0; k < model_.nodes[i].children.size(); ++k) {
@@ -175,6 +287,8 @@ void SceneWalker::walkScene() {
         for (size_t i = 0; i < nn; ++i)
             if (!isChild[i]) roots.push_back(int(i));
     }
+
+    readAnimations(sceneIndex);
 
     // A body is the subtree below the node that sets its velocity: all of it is authored as
     // one rest-frame shape, and its pivot event is that node's (physics.md 2). Children that
@@ -209,8 +323,15 @@ void SceneWalker::walkScene() {
         const Vec3* own = node.setsVelocity ? &node.velocity : nullptr;
         auto o = cx_.options.velocityOverrides.find(n.name);
         if (!n.name.empty() && o != cx_.options.velocityOverrides.end()) own = &o->second;
+        std::shared_ptr<const WorldLine> line = worldLineOf(i, item.parentMatrix);
+        if (line && own)
+            fail(nodePath(i), "both a translation animation and a velocity: one motion per body (physics.md 13)");
+        if (line && node.anchor == int(Anchor::Apparent))
+            fail(nodePath(i) + ".extras.anchor", "\"apparent\": an animated body's keyframes are where it is, at "
+                                                  "their times; use \"t0\"");
         bool anchorIgnored;
-        const NodeMotion motion = nodeMotion(item.motion, own, node.anchor, node.translation, &anchorIgnored);
+        const NodeMotion motion =
+            nodeMotion(item.motion, own, node.anchor, node.translation, &anchorIgnored, std::move(line));
         if (anchorIgnored)
             warn(nodePath(i) + ".extras.anchor",
                  "ignored: the anchor belongs to the node that sets the velocity (its body's pivot)");
@@ -220,7 +341,17 @@ void SceneWalker::walkScene() {
         const Vec3& pivot = motion.pivot;
         const int anchor = motion.anchor;
 
-        if (n.mesh >= 0) addMesh(int(i), world, beta, pivot, anchor);
+        if (n.mesh >= 0) {
+            const size_t before = cx_.out.meshes.size();
+            addMesh(int(i), world, beta, pivot, anchor);
+            for (size_t k = before; k < cx_.out.meshes.size(); ++k) cx_.out.meshes[k].worldLine = motion.worldLine;
+        }
+        if (motion.worldLine && n.camera >= 0)
+            fail(nodePath(i) + ".camera", "an animated camera is not rendered yet (issue 23); give the camera "
+                                          "extras.velocity or no motion");
+        if (motion.worldLine && n.extensions.count("KHR_lights_punctual"))
+            fail(nodePath(i) + ".extensions.KHR_lights_punctual",
+                 "a light must be at rest in the world frame; this node is animated");
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
         if (n.camera >= 0) addCamera(int(i), world, motion);
         auto le = n.extensions.find("KHR_lights_punctual");
@@ -253,8 +384,12 @@ void SceneWalker::walkScene() {
         if (!placeCamera(c, cameraMotions_[k], cx_.nodes.nodes.at(c.node).translation, sceneAnchor_))
             fail(cx_.nodes.cameraPaths[k], cameraOnApparentBodyMessage());
     }
-    for (size_t k = 0; k < cx_.out.meshes.size(); ++k)
-        cx_.out.meshes[k].anchor = meshAnchors_[k] == kAnchorUnset ? sceneAnchor_ : Anchor(meshAnchors_[k]);
+    for (size_t k = 0; k < cx_.out.meshes.size(); ++k) {
+        MeshDesc& m = cx_.out.meshes[k];
+        m.anchor = meshAnchors_[k] == kAnchorUnset ? sceneAnchor_ : Anchor(meshAnchors_[k]);
+        if (m.worldLine && m.anchor == Anchor::Apparent) m.anchor = Anchor::T0;  // keyframes are events
+    }
+    expandWorldLines(cx_.out);
 }
 
 void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity, const Vec3& pivot,
@@ -608,6 +743,8 @@ void SceneWalker::loadSceneExtras(int sceneIndex) {
             sceneAnchor_ = Anchor(parseAnchor(kv.second, kp));
         } else if (kv.first == "stars") {
             cx_.out.stars = parseStars(kv.second, kp, cx_.extras);
+        } else if (kv.first == "timeScale") {
+            if (channels_.empty()) warn(kp, "no translation animation to scale, ignored");
         } else {
             warn(kp, "unknown key, ignored");
         }

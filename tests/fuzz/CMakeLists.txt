@@ -32,6 +32,7 @@ add_executable(fuzz_loader
   ${CMAKE_SOURCE_DIR}/io/scene_folder.cpp
   ${CMAKE_SOURCE_DIR}/io/scene_nodes.cpp
   ${CMAKE_SOURCE_DIR}/core/scene_desc.cpp
+  ${CMAKE_SOURCE_DIR}/core/world_line.cpp
   ${CMAKE_SOURCE_DIR}/core/lorentz.cpp
   ${CMAKE_SOURCE_DIR}/spectral/cie.cpp
   ${CMAKE_SOURCE_DIR}/spectral/photometry.cpp
