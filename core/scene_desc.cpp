@@ -11,6 +11,19 @@ void moveBody(MeshDesc& m, const Vec3& pivot) {
     m.pivot = pivot;
 }
 
+CameraDesc CameraDesc::atTime(double t) const {
+    if (!worldLine) return *this;
+    CameraDesc c = *this;
+    const WorldLinePiece& p = worldLine->at(t);
+    c.worldLine.reset();
+    c.velocity = p.beta;
+    // Riding the body: its offset from the pivot is a rest-frame offset, contracted along β.
+    const double b2 = dot(p.beta, p.beta);
+    const Vec3 along = b2 > 0 ? p.beta * (dot(offset, p.beta) / b2) : Vec3();
+    c.position = p.pivotAtZero + (offset - along) + (b2 > 0 ? along / Boost(p.beta).gamma() : along);
+    return c;
+}
+
 void expandWorldLines(SceneDesc& scene) {
     std::vector<MeshDesc> out;
     for (MeshDesc& m : scene.meshes) {

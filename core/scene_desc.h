@@ -137,6 +137,11 @@ struct CameraDesc {
                               // --camera-velocity)
     Anchor anchor = Anchor::T0;
     Vec3 translation;         // the node's world translation, as authored
+    // An animated camera (physics.md 13): the world line of the body it rides and its offset
+    // from that body's pivot; atTime(t) is the uniform motion of the piece that holds t.
+    std::shared_ptr<const WorldLine> worldLine;
+    Vec3 offset;
+    CameraDesc atTime(double t) const;
     bool moving() const { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
     // Where the camera is at world time t (its anchor resolved).
     Vec3 positionAt(double t) const { return moving() ? position + velocity * t : position; }

@@ -81,12 +81,20 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
     r_.view = r_.view.empty() ? colour.defaultView() : colour.view(r_.view);
     r_.ocioConfig = colour.configPath();
     camera_ = chooseCamera(desc, r_.camera, true);
+    if (r_.cameraVelocity && camera_.worldLine)
+        throw InputError("--camera-velocity: the camera \"" + camera_.name +
+                         "\" is animated: its world line sets its velocity (physics.md 13)");
     if (r_.cameraVelocity) setCameraVelocity(camera_, *r_.cameraVelocity);
     if (!desc.stars.empty() && !camera_.perspective)
         throw InputError(r_.scene + ": extras.terrell.stars: stars need a perspective camera; camera \"" +
                          camera_.name + "\" is orthographic");
-    requireMovingObserverSupport(r_.model, camera_.velocity);
-    resolveApparentAnchors(desc, camera_, r_.time);
+    for (int k = 0; k < r_.frames; ++k) requireMovingObserverSupport(r_.model, cameraAt(r_.time + k * r_.frameDt).velocity);
+    if (camera_.worldLine) {
+        CameraDesc exposed = camera_.atTime(r_.time);  // the apparent anchors at the first exposure
+        resolveApparentAnchors(desc, exposed, r_.time);
+    } else {
+        resolveApparentAnchors(desc, camera_, r_.time);
+    }
     resolveResolution(camera_, &r_.width, &r_.height);
     if (!r_.crop.empty()) {
         const PixelBounds& c = r_.crop;
@@ -97,8 +105,7 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
     }
 
     // Groups whose motion cannot show are rendered at rest (core/motion_tolerance.h).
-    const Camera firstCamera(camera_, r_.width, r_.height, r_.time);
-    const ViewRange view = viewOf(firstCamera, r_.time, r_.time + (r_.frames - 1) * r_.frameDt);
+    const ViewRange view = viewOfFrames();
     atRest_ = applyMotionTolerance(desc, view, r_.tolerance);
 
     auto t0 = std::chrono::steady_clock::now();
@@ -155,9 +162,38 @@ Film RenderJob::resumedFilm(int k) const {
     return filmFromExr(part, path);
 }
 
+CameraDesc RenderJob::cameraAt(double time) const { return camera_.atTime(time); }
+
+// The events the frames' camera rays start from: for a camera in uniform motion the ball about
+// its world line over the frames (viewOf); for an animated one the union of each frame's.
+ViewRange RenderJob::viewOfFrames() const {
+    const double last = r_.time + (r_.frames - 1) * r_.frameDt;
+    if (!camera_.worldLine) return viewOf(Camera(camera_, r_.width, r_.height, r_.time), r_.time, last);
+    std::vector<ViewRange> views;
+    for (int k = 0; k < r_.frames; ++k) {
+        const double t = r_.time + k * r_.frameDt;
+        views.push_back(viewOf(Camera(cameraAt(t), r_.width, r_.height, t)));
+    }
+    Vec3 lo = views[0].camera, hi = views[0].camera;
+    ViewRange all = views[0];
+    for (const ViewRange& v : views) {
+        for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], v.camera[c] - v.apertureRadius);
+            hi[c] = std::max(hi[c], v.camera[c] + v.apertureRadius);
+        }
+        all.tMin = std::min(all.tMin, v.tMin);
+        all.tMax = std::max(all.tMax, v.tMax);
+        all.cameraSpeed = std::max(all.cameraSpeed, v.cameraSpeed);
+    }
+    all.camera = (lo + hi) * 0.5;
+    all.apertureRadius = 0;
+    for (const ViewRange& v : views) all.apertureRadius = std::max(all.apertureRadius, length(v.camera - all.camera) + v.apertureRadius);
+    return all;
+}
+
 RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const {
     const double time = r_.time + k * r_.frameDt;
-    Camera camera(camera_, r_.width, r_.height, time);
+    Camera camera(cameraAt(time), r_.width, r_.height, time);
     Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}, {}, false};
     resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
     auto start = std::chrono::steady_clock::now(), lastCheckpoint = start;
@@ -222,7 +258,7 @@ ImageOutput RenderJob::output(const Frame& frame, double previewExposure) const 
         out.doubles["terrell:smearedPixelShare"] = stats.smearedPixels / pixels;
     }
     out.strings["terrell:camera"] = camera_.name;
-    out.strings["terrell:cameraVelocity"] = formatVec(camera_.velocity);
+    out.strings["terrell:cameraVelocity"] = formatVec(cameraAt(frame.time).velocity);
     out.strings["terrell:aovs"] = r_.aovs.names();
     out.strings["terrell:ocioConfig"] = r_.ocioConfig;
     out.doubles["terrell:tolerance"] = r_.tolerance;

@@ -90,6 +90,8 @@ public:
         // With a target error: whether the estimate reached it before the cap.
         bool targetReached = false;
     };
+    // The camera at world time t: its uniform motion, or the piece of its world line then.
+    CameraDesc cameraAt(double time) const;
     // Renders frame k, continuing the --resume part when there is one.
     Frame render(int k, const ProgressCallback& progress, const std::atomic<bool>* cancel) const;
     // The files and metadata of a rendered frame; the film state for parts and renders cut short.
@@ -100,6 +102,7 @@ public:
     void write(const Frame& frame, double previewExposure) const;
 
 private:
+    ViewRange viewOfFrames() const;
     Film newFilm() const;
     Film resumedFilm(int k) const;
 

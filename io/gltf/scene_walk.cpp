@@ -346,9 +346,6 @@ void SceneWalker::walkScene() {
             addMesh(int(i), world, beta, pivot, anchor);
             for (size_t k = before; k < cx_.out.meshes.size(); ++k) cx_.out.meshes[k].worldLine = motion.worldLine;
         }
-        if (motion.worldLine && n.camera >= 0)
-            fail(nodePath(i) + ".camera", "an animated camera is not rendered yet (issue 23); give the camera "
-                                          "extras.velocity or no motion");
         if (motion.worldLine && n.extensions.count("KHR_lights_punctual"))
             fail(nodePath(i) + ".extensions.KHR_lights_punctual",
                  "a light must be at rest in the world frame; this node is animated");
@@ -381,7 +378,17 @@ void SceneWalker::walkScene() {
     cx_.nodes.sceneAnchor = sceneAnchor_;
     for (size_t k = 0; k < cx_.out.cameras.size(); ++k) {
         CameraDesc& c = cx_.out.cameras[k];
-        if (!placeCamera(c, cameraMotions_[k], cx_.nodes.nodes.at(c.node).translation, sceneAnchor_))
+        const NodeMotion& motion = cameraMotions_[k];
+        const Vec3 translation = cx_.nodes.nodes.at(c.node).translation;
+        if (motion.worldLine) {  // an accelerating observer: its motion per frame (physics.md 13)
+            c.worldLine = motion.worldLine;
+            c.offset = translation - motion.pivot;
+            c.position = translation;
+            c.velocity = Vec3();
+            c.anchor = Anchor::T0;
+            continue;
+        }
+        if (!placeCamera(c, motion, translation, sceneAnchor_))
             fail(cx_.nodes.cameraPaths[k], cameraOnApparentBodyMessage());
     }
     for (size_t k = 0; k < cx_.out.meshes.size(); ++k) {

@@ -1,0 +1,70 @@
+# glTF translation animations as world lines (docs/physics.md 13): an animation at constant
+# velocity renders as extras.velocity does, bit for bit, for a body and for the camera.
+import subprocess
+import sys
+
+import numpy as np
+
+import terrell
+from conftest import ROOT, cli
+
+sys.path.insert(0, str(ROOT / "data" / "scenes"))
+from gltf_builder import GltfBuilder, look_at, uv_sphere  # noqa: E402
+
+
+def scene(path, body_velocity=None, body_keys=None, camera_velocity=None, camera_keys=None):
+    b = GltfBuilder()
+    grey = b.add_material("Grey", terrell={"bsdf": "lambert", "reflectance": 0.6})
+    extras = {"velocity": list(body_velocity)} if body_velocity else None
+    b.add_node("Ball", mesh=b.add_mesh("Ball", uv_sphere(1.0, 48, 24), grey), translation=(-1, 0, -6),
+               extras=extras)
+    cam_extras = {"velocity": list(camera_velocity)} if camera_velocity else None
+    b.add_node("Camera", camera=b.add_camera("Camera", yfov=0.9, aspect=16 / 9), extras=cam_extras,
+               **look_at((0, 0, 0), (0, 0, -6)))
+    b.set_scene(camera="Camera", environment={"blackbody": 6500, "scale": 1e-3})
+    animations = []
+    for node, keys in ((0, body_keys), (1, camera_keys)):
+        if keys:
+            times = b.add_accessor([k[0] for k in keys], "SCALAR", target=None)
+            b.gltf["accessors"][times].update(min=[keys[0][0]], max=[keys[-1][0]])
+            values = b.add_accessor([k[1] for k in keys], "VEC3", target=None)
+            animations.append({"channels": [{"sampler": 0, "target": {"node": node, "path": "translation"}}],
+                               "samplers": [{"input": times, "output": values}]})
+    if animations:
+        b.gltf["animations"] = animations
+        b.gltf["scenes"][0]["extras"]["terrell"]["timeScale"] = 1.0
+    b.write(str(path))
+    return str(path)
+
+
+def render(path, out, time):
+    subprocess.run([cli(), "render", path, "--width", "48", "--height", "27", "--spp", "4", "--time", str(time),
+                    "-q", "-o", str(out)], check=True, timeout=300)
+    channels, attrs = terrell.read_exr(str(out))
+    return channels, attrs
+
+
+def test_a_body_animated_at_constant_velocity_renders_as_its_velocity(tmp_path):
+    # 2 m in 4 m of time, exactly 0.5 c; seen at t_c = 7 its light left at t ≈ 1, inside the keys.
+    uniform = scene(tmp_path / "uniform.gltf", body_velocity=(0.5, 0, 0))
+    keys = [(0.0, (-1, 0, -6)), (2.0, (0, 0, -6)), (4.0, (1, 0, -6))]
+    animated = scene(tmp_path / "animated.gltf", body_keys=keys)
+    a, _ = render(uniform, tmp_path / "u.exr", 7)
+    b, attrs = render(animated, tmp_path / "a.exr", 7)
+    for c in "RGB":
+        assert np.array_equal(a[c], b[c]), c
+    # Before the keys and after them the body is at rest at their ends: other pictures.
+    c, _ = render(animated, tmp_path / "late.exr", 30)
+    d, _ = render(uniform, tmp_path / "ulate.exr", 30)
+    assert not np.array_equal(c["R"], d["R"])
+
+
+def test_an_animated_camera_renders_as_its_velocity(tmp_path):
+    uniform = scene(tmp_path / "cu.gltf", camera_velocity=(0, 0, -0.5))
+    keys = [(0.0, (0, 0, 0)), (4.0, (0, 0, -2))]
+    animated = scene(tmp_path / "ca.gltf", camera_keys=keys)
+    a, ua = render(uniform, tmp_path / "cu.exr", 2)
+    b, ba = render(animated, tmp_path / "ca.exr", 2)
+    assert ba["terrell:cameraVelocity"] == ua["terrell:cameraVelocity"]
+    for c in "RGB":
+        assert np.array_equal(a[c], b[c]), c
