@@ -162,6 +162,25 @@ TEST(WorldLine, TheLightConeMeetsAMovingAndStoppingBoxWhereItsWorldLineIs) {
         }
     EXPECT_GT(seenMoving, 10);
     EXPECT_GT(seenStill, 10);
+
+    // The Doppler factor of the first hit is its piece's: D = 1/(γ (1 + β·d)) for the light that
+    // left the moving box towards the camera along −d, 1 for the box at rest; across the kink
+    // one image holds both.
+    for (double tc : {1.0, 5.4, 9.0})
+        for (int i = -120; i <= 40; i += 4) {
+            const Vec3 dir = normalize(Vec3(i * 0.01, 0.02, -1));
+            FirstHit first;
+            test::traceRay(scene, Event{tc, Vec3()}, dir, {550}, 1, &first);
+            ConeHit hit;
+            if (!q->intersect({{tc, Vec3()}, dir, -1, {}, 0, {}}, &hit)) {
+                EXPECT_FALSE(first.hit);
+                continue;
+            }
+            ASSERT_TRUE(first.hit);
+            const double expected =
+                scene.groups()[size_t(hit.group)].isMoving() ? 1 / (gamma * (1 + beta * dir.x)) : 1.0;
+            EXPECT_NEAR(first.doppler, expected, 1e-9) << "t_c " << tc << ", ray " << i;
+        }
 }
 
 }  // namespace
