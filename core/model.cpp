@@ -1,5 +1,6 @@
 #include "core/model.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "core/doppler_rule.h"
@@ -65,6 +66,15 @@ const char* name(DopplerModel m) {
     case DopplerModel::None: return "none";
     }
     return "?";
+}
+
+void requireWorldLineSupport(const ModelSettings& s, const SceneDesc& scene) {
+    if (s.geometry == GeometryModel::Exact) return;
+    for (const MeshDesc& m : scene.meshes)
+        if (std::isfinite(m.windowBegin) || std::isfinite(m.windowEnd))
+            throw InputError(std::string("--geometry ") + name(s.geometry) + ": \"" + m.nodeName +
+                             "\" is animated (its motion changes), which the exact model alone renders "
+                             "(--model lorentz)");
 }
 
 void requireMovingObserverSupport(const ModelSettings& s, const Vec3& cameraVelocity) {

@@ -57,6 +57,10 @@ struct Model {
 // no Doppler rule; the others place or shade bodies in the camera's frame, which is then not the
 // world's: InputError naming the option.
 void requireMovingObserverSupport(const ModelSettings& settings, const Vec3& cameraVelocity);
+// A body whose motion changes (pieces of a world line, physics.md 13) is met where the past
+// light cone crosses its world line: the exact geometry's question. InputError naming
+// --geometry for the others.
+void requireWorldLineSupport(const ModelSettings& settings, const SceneDesc& scene);
 
 // Parsing and naming of the switches (InputError names the option and value).
 GeometryModel parseGeometryModel(const std::string& option, const std::string& value);

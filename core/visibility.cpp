@@ -1,6 +1,7 @@
 #include "core/visibility.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/model.h"
 #include "core/scene.h"
@@ -65,10 +66,9 @@ std::unique_ptr<VisibilityStrategy> makeVisibility(const Scene& scene, const Mod
     // it: the exact model's question. The others place uniform bodies at one time or another.
     if (model.geometry != GeometryModel::Exact)
         for (const VelocityGroup& g : scene.groups())
-            if (g.windowed())
-                throw InputError(std::string("--geometry ") + name(model.geometry) +
-                                 ": a body whose motion changes (a glTF animation) is rendered by the "
-                                 "exact model only (--geometry exact)");
+            if (g.windowed())  // requireWorldLineSupport says so to the user first
+                throw std::invalid_argument(std::string("makeVisibility: --geometry ") + name(model.geometry) +
+                                            " with a world line of several pieces");
     switch (model.geometry) {
     case GeometryModel::Exact: return std::make_unique<LightConeVisibility>(scene, view);
     case GeometryModel::Snapshot: return std::make_unique<SnapshotVisibility>(scene, model, view);

@@ -89,6 +89,7 @@ RenderJob::RenderJob(RenderRequest request, SceneDesc desc, const ColorPipeline&
         throw InputError(r_.scene + ": extras.terrell.stars: stars need a perspective camera; camera \"" +
                          camera_.name + "\" is orthographic");
     for (int k = 0; k < r_.frames; ++k) requireMovingObserverSupport(r_.model, cameraAt(r_.time + k * r_.frameDt).velocity);
+    requireWorldLineSupport(r_.model, desc);
     if (camera_.worldLine) {
         CameraDesc exposed = camera_.atTime(r_.time);  // the apparent anchors at the first exposure
         resolveApparentAnchors(desc, exposed, r_.time);

@@ -129,6 +129,8 @@ class glTF2ExportUserExtension:
             sky = world_environment(blender_scene.world)
             if sky:
                 terrell["environment"] = sky
+        if "timeScale" not in terrell and settings is not None and settings.keyframed_motion:
+            terrell["timeScale"] = settings.time_scale
         if terrell:
             extras["terrell"] = terrell
         gltf2_scene.extras = extras or None

@@ -65,7 +65,13 @@ class SCENE_PT_terrell(bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         col = layout.column()
-        col.prop(settings, "camera_time")
+        col.prop(settings, "keyframed_motion")
+        if settings.keyframed_motion:
+            col.prop(settings, "time_scale")
+            col.label(text=f"Camera time {properties.keyframed_camera_time(context.scene):.4g} m "
+                           "(the current frame)")
+        else:
+            col.prop(settings, "camera_time")
         col.prop(settings, "model")
         col = layout.column(align=True)
         col.prop(settings, "spp")

@@ -28,6 +28,13 @@ AOVS = (
 )
 
 
+def keyframed_camera_time(scene):
+    """World time of the current frame when keyframes are world lines: the glTF exporter's
+    animation time (frame / fps, from frame 0) times the scene's time scale."""
+    fps = scene.render.fps / scene.render.fps_base
+    return scene.terrell_settings.time_scale * scene.frame_current / fps
+
+
 def speed(velocity):
     return math.sqrt(sum(c * c for c in velocity))
 
@@ -63,6 +70,16 @@ class TerrellMotion(bpy.types.PropertyGroup):
 
 
 class TerrellSettings(bpy.types.PropertyGroup):
+    keyframed_motion: BoolProperty(
+        name="Keyframed Motion",
+        description="Export location keyframes as world lines (docs/physics.md 13): bodies and the "
+                    "camera accelerate as animated, and the camera time is the current frame's",
+        default=False)
+    time_scale: FloatProperty(
+        name="Light per Second",
+        description="Metres of light-travel time per animation second (extras.terrell.timeScale): "
+                    "at 1.25, an object animated at 1 m/s moves at 0.8 c",
+        default=1.25, min=1e-6, soft_max=1e9, precision=4)
     camera_time: FloatProperty(
         name="Camera Time",
         description="Time at which the camera takes the picture, in scene units of length "

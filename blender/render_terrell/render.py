@@ -194,8 +194,9 @@ class TERRELL_OT_render(bpy.types.Operator):
                 filepath=scene_path, export_format='GLB', use_active_scene=True,
                 use_renderable=True, export_extras=True, export_cameras=True, export_lights=True,
                 export_apply=True, export_tangents=True, export_colors=False,
-                # terrell models uniform motion, not animation: the scene at the current frame.
-                export_animations=False, export_skins=False, export_morph=False,
+                # Location keyframes are world lines when asked for (docs/physics.md 13);
+                # otherwise the scene at the current frame, in uniform motion.
+                export_animations=settings.keyframed_motion, export_skins=False, export_morph=False,
                 will_save_settings=False)
         except RuntimeError as e:
             self.report({'ERROR'}, f"glTF export failed: {e}")
@@ -211,7 +212,9 @@ class TERRELL_OT_render(bpy.types.Operator):
                 "--width", str(width), "--height", str(height),
                 "--spp", str(settings.spp), "--wavelengths", str(settings.wavelengths),
                 "--max-depth", str(settings.max_depth), "--model", settings.model,
-                "--time", number(settings.camera_time), "--view", properties.VIEWS[settings.view],
+                "--time", number(properties.keyframed_camera_time(scene) if settings.keyframed_motion
+                                 else settings.camera_time),
+                "--view", properties.VIEWS[settings.view],
                 "--exposure", "auto" if settings.auto_exposure else number(settings.exposure)]
         aovs = [key for key, *_ in properties.AOVS if key in settings.aovs]
         if aovs:

@@ -68,3 +68,12 @@ def test_an_animated_camera_renders_as_its_velocity(tmp_path):
     assert ba["terrell:cameraVelocity"] == ua["terrell:cameraVelocity"]
     for c in "RGB":
         assert np.array_equal(a[c], b[c]), c
+
+
+def test_other_geometries_refuse_an_animated_body(tmp_path):
+    animated = scene(tmp_path / "animated.gltf", body_keys=[(0.0, (-1, 0, -6)), (4.0, (1, 0, -6))])
+    p = subprocess.run([cli(), "render", animated, "--model", "sfarti2009", "-o", str(tmp_path / "x.exr")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 1
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and '--geometry snapshot: "Ball" is animated' in lines[0], p.stderr

@@ -181,6 +181,33 @@ class AddonTest(unittest.TestCase):
         self.assertEqual([l for l in log if l.startswith("terrell: warning:")], [])
         self.assertEqual(log[-1], "exit status 0")
 
+    def test_keyframed_motion_is_exported_as_a_world_line(self):
+        # The cube keyed at frames 0 and 48 (2 s at 24 fps), 2 m along Blender's +Y, linearly:
+        # 1 m/s of animation, 0.8 c at 1.25 m of light-travel time per animation second.
+        scene, cube, cam = cube_scene()
+        settings = scene.terrell_settings
+        settings.keyframed_motion, settings.time_scale, settings.model = True, 1.25, 'lorentz'
+        scene.render.fps, scene.render.fps_base = 24, 1.0
+        scene.frame_start, scene.frame_end = 0, 48
+        for frame, y in ((0, -1.0), (48, 1.0)):
+            cube.location = (0.0, y, 0.5)
+            cube.keyframe_insert("location", frame=frame)
+        for fc in cube.animation_data.action.fcurves:
+            for k in fc.keyframe_points:
+                k.interpolation = 'LINEAR'
+        scene.frame_set(24)
+        self.assertEqual(render(), {'FINISHED'})
+        gltf = exported_scene()
+        self.assertEqual(gltf["scenes"][0]["extras"]["terrell"]["timeScale"], 1.25)
+        paths = [c["target"]["path"] for a in gltf.get("animations", []) for c in a["channels"]]
+        self.assertIn("translation", paths)
+        attributes, _, _, _ = exr.read(scene.terrell_settings.output)
+        self.assertAlmostEqual(attributes["terrell:cameraTime"], 1.25)
+        speeds = [math.sqrt(sum(c * c for c in b)) for b in moving_groups(attributes)]
+        self.assertTrue(any(abs(v - 0.8) < 1e-5 for v in speeds), speeds)
+        log = bpy.data.texts["terrell log"].as_string().splitlines()
+        self.assertEqual(log[-1], "exit status 0")
+
     def test_a_moving_camera_flies_through_the_scene_at_rest(self):
         # The camera's Relativistic motion panel: flying at 0.3 c along Blender's -X (glTF's -X)
         # towards the cube, with the lamps and the sky at rest in the scene. Seen from the moving
