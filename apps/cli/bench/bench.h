@@ -42,5 +42,7 @@ nlohmann::json benchEmbreeTutorial(const EmbreeTutorial& e, int repeat);
 // Many bodies, each with its own velocity: the cost of velocity groups (swarm.cpp),
 // k = 1, 4, ... up to maxBodies.
 nlohmann::json benchSwarm(int repeat, int maxBodies);
+// One body on a world line of 2, 16 and 128 pieces against uniform motion (swarm.cpp).
+nlohmann::json benchPieces(int repeat);
 
 }  // namespace terrell::cli

@@ -235,6 +235,7 @@ int benchCommand(const std::vector<std::string>& argv) {
                           {"threads", threads > 0 ? threads : tbb::info::default_concurrency()}};
     if (swarmOnly) {
         out["swarm"] = benchSwarm(repeat, swarmMax);
+        out["pieces"] = benchPieces(repeat);
         writeJson(jsonPath, out);
         return 0;
     }
@@ -298,7 +299,10 @@ int benchCommand(const std::vector<std::string>& argv) {
                                                   settings, repeat);
 
     // 5. Many velocity groups; Embree's tutorial.
-    if (swarmMax > 0) out["swarm"] = benchSwarm(repeat, swarmMax);
+    if (swarmMax > 0) {
+        out["swarm"] = benchSwarm(repeat, swarmMax);
+        out["pieces"] = benchPieces(repeat);
+    }
     if (!embree.replica.empty()) out["embree_tutorial"] = benchEmbreeTutorial(embree, repeat);
     writeJson(jsonPath, out);
     return 0;

@@ -80,7 +80,76 @@ SceneDesc swarm(int k, bool moving) {
     return d;
 }
 
+// One body 30 m away in view whose world line zig-zags through `pieces` uniform pieces over the
+// 60 m of time before the camera's exposure (every piece a velocity group with its window,
+// physics.md 13), or in uniform motion at the pieces' speed, seen at the same place.
+SceneDesc zigzag(int pieces) {
+    SceneDesc d = swarm(1, false);
+    const Vec3 q(0, 0, -30);
+    MeshDesc body = sphere(q, 3.0, kSegments);
+    if (pieces <= 1) {
+        const Vec3 beta(0.5, 0, 0);
+        body = sphere(pivotSeenAt(q, beta, Vec3(), 0.0), 3.0, kSegments);
+        body.velocity = beta;
+    } else {
+        std::vector<double> t;
+        std::vector<Vec3> x;
+        const double span = 60.0 / pieces, a = 0.25 * span;  // |β| = 2a/span = 0.5
+        for (int k = 0; k <= pieces; ++k) {
+            t.push_back(-60 + k * span);
+            x.push_back(q + Vec3(k % 2 ? a : -a, 0, 0));
+        }
+        body.worldLine = std::make_shared<const WorldLine>(WorldLine::linear(t, x, "zigzag"));
+    }
+    d.meshes[0] = std::move(body);
+    expandWorldLines(d);
+    return d;
+}
+
 }  // namespace
+
+// A world line of 2, 16 and 128 pieces against one uniform motion: what the pieces cost.
+nlohmann::json benchPieces(int repeat) {
+    std::printf("world lines: one body of %d triangles whose motion changes 2, 16 and 128 times over "
+                "the light it sends the camera, against uniform motion; 160 x 160, 8 spp, max depth 3, "
+                "median of %d, interleaved\n\n", kTrianglesPerBody, repeat);
+    CameraDesc cam;
+    cam.name = "pieces";
+    cam.yfov = 0.75;
+    const Camera camera(cam, 160, 160, 0.0);
+    RenderSettings s;
+    s.spp = 8;
+    s.integrator.maxDepth = 3;
+    struct Line {
+        int pieces;
+        std::unique_ptr<Scene> scene;
+        std::unique_ptr<Model> model;
+        int run = 0;
+    };
+    std::vector<Line> lines;
+    for (int p : {1, 2, 16, 128}) {
+        Line l{p, std::make_unique<Scene>(zigzag(p)), nullptr};
+        l.model = std::make_unique<Model>(*l.scene, ModelSettings{}, viewOf(camera));
+        lines.push_back(std::move(l));
+    }
+    Interleaved runs;
+    for (Line& l : lines)
+        l.run = runs.addTimed([&] {
+            Film film(160, 160, AovSet{});
+            return render(*l.scene, *l.model, camera, s, film).seconds;
+        });
+    runs.run(repeat);
+    std::printf("  %8s %8s %10s %16s\n", "pieces", "groups", "seconds", "time vs uniform");
+    nlohmann::json rows = nlohmann::json::array();
+    for (const Line& l : lines) {
+        const double t = runs.median(l.run), vs = runs.medianRatio(l.run, lines[0].run);
+        std::printf("  %8s %8zu %10.4f %16.2f\n", l.pieces == 1 ? "uniform" : std::to_string(l.pieces).c_str(),
+                    l.scene->groups().size(), t, vs);
+        rows.push_back({{"pieces", l.pieces}, {"groups", l.scene->groups().size()}, {"seconds", t}, {"vs_uniform", vs}});
+    }
+    std::printf("\n");
+    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles", kTrianglesPerBody}, {"rows", rows}};
+}
 
 nlohmann::json benchSwarm(int repeat, int maxBodies) {
     std::printf("many velocity groups: k spheres of %d triangles, each its own group, 160 x 160, "
