@@ -11,6 +11,40 @@ void moveBody(MeshDesc& m, const Vec3& pivot) {
     m.pivot = pivot;
 }
 
+CameraDesc CameraDesc::atTime(double t) const {
+    if (!worldLine) return *this;
+    CameraDesc c = *this;
+    const WorldLinePiece& p = worldLine->at(t);
+    c.worldLine.reset();
+    c.velocity = p.beta;
+    // Riding the body: its offset from the pivot is a rest-frame offset, contracted along β.
+    const double b2 = dot(p.beta, p.beta);
+    const Vec3 along = b2 > 0 ? p.beta * (dot(offset, p.beta) / b2) : Vec3();
+    c.position = p.pivotAtZero + (offset - along) + (b2 > 0 ? along / Boost(p.beta).gamma() : along);
+    return c;
+}
+
+void expandWorldLines(SceneDesc& scene) {
+    std::vector<MeshDesc> out;
+    for (MeshDesc& m : scene.meshes) {
+        if (!m.worldLine) {
+            out.push_back(std::move(m));
+            continue;
+        }
+        const std::shared_ptr<const WorldLine> line = m.worldLine;
+        m.worldLine.reset();
+        for (const WorldLinePiece& p : line->pieces()) {
+            MeshDesc piece = m;
+            moveBody(piece, p.pivotAtZero);
+            piece.velocity = p.beta;
+            piece.windowBegin = p.begin;
+            piece.windowEnd = p.end;
+            out.push_back(std::move(piece));
+        }
+    }
+    scene.meshes = std::move(out);
+}
+
 void resolveApparentAnchors(SceneDesc& scene, CameraDesc& cameraDesc, double cameraTime) {
     if (cameraDesc.anchor == Anchor::Apparent) {
         cameraDesc.position = cameraDesc.position - cameraDesc.velocity * cameraTime;

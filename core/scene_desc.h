@@ -4,10 +4,12 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "core/vecmath.h"
+#include "core/world_line.h"
 #include "spectral/spectrum.h"
 
 namespace terrell {
@@ -83,6 +85,13 @@ struct MeshDesc {
     int material = -1;        // into SceneDesc::materials; -1 = glTF default material
     Vec3 velocity;            // β in world axes, |β| < 1 (inherited or from --velocity)
     Vec3 pivot;               // world translation of the node that sets the velocity (the body's pivot)
+    // The world times [windowBegin, windowEnd) at which the body moves so: one piece of its
+    // world line (physics.md 13); always, for uniform motion.
+    double windowBegin = -std::numeric_limits<double>::infinity();
+    double windowEnd = std::numeric_limits<double>::infinity();
+    // The body's world line when an animation moves it (physics.md 13): expandWorldLines makes
+    // one mesh of each piece. Null for uniform motion (velocity, pivot).
+    std::shared_ptr<const WorldLine> worldLine;
     Anchor anchor = Anchor::T0;  // what `pivot` means until resolveApparentAnchors
     std::vector<float> positions;   // xyz per vertex, world axes
     std::vector<float> normals;     // xyz per vertex, or empty (flat shading)
@@ -128,6 +137,11 @@ struct CameraDesc {
                               // --camera-velocity)
     Anchor anchor = Anchor::T0;
     Vec3 translation;         // the node's world translation, as authored
+    // An animated camera (physics.md 13): the world line of the body it rides and its offset
+    // from that body's pivot; atTime(t) is the uniform motion of the piece that holds t.
+    std::shared_ptr<const WorldLine> worldLine;
+    Vec3 offset;
+    CameraDesc atTime(double t) const;
     bool moving() const { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
     // Where the camera is at world time t (its anchor resolved).
     Vec3 positionAt(double t) const { return moving() ? position + velocity * t : position; }
@@ -170,6 +184,11 @@ struct SceneDesc {
 // Moves body m, rest shape unchanged, so that its pivot is at `pivot`: every position shifts by
 // pivot − m.pivot.
 void moveBody(MeshDesc& m, const Vec3& pivot);
+
+// Each mesh with a world line becomes one mesh per piece (physics.md 13): the rest shape moved
+// to the piece's pivot at t = 0, its velocity and window; meshes without one are kept as they
+// are, in order.
+void expandWorldLines(SceneDesc& scene);
 
 // Resolves the anchors at the exposure, world time t_c: a camera anchored "apparent" was
 // authored where it is at t_c, so its position at t = 0 is q − β_c t_c; then every body anchored
