@@ -66,7 +66,9 @@ TEST(Study, SpeedAccuracyWritesItsTableAndReusesItsReference) {
         // (A series name may hold a quoted comma: count from the end.)
         const std::vector<std::string> row = cells(csv[i]);
         ASSERT_GE(row.size(), 16u) << csv[i];
-        if (row[row.size() - 11] != "1") EXPECT_GT(std::stod(row.back()), 0.0) << csv[i];
+        if (row[row.size() - 11] != "1") {
+            EXPECT_GT(std::stod(row.back()), 0.0) << csv[i];
+        }
     }
     // exact at 2 spp counts x 2 wavelength counts, then 8 ablation series (snapshot at one δ with
     // ε = δ/2, δ/8 and 2δ; contracted; galilean; paper and no Doppler; sfarti2009) at the coarse

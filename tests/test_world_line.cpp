@@ -87,7 +87,9 @@ TEST(WorldLine, CubicSplineIsSplitToItsTolerance) {
     }
     // A chord of a parabola errs most at its middle, by a (Δt)² / 8 with a = 0.8: Δt ≤ √(8 tol / a).
     for (const WorldLinePiece& p : w.pieces())
-        if (std::isfinite(p.begin) && std::isfinite(p.end)) EXPECT_LE(p.end - p.begin, std::sqrt(8 * tolerance / 0.8) + 1e-12);
+        if (std::isfinite(p.begin) && std::isfinite(p.end)) {
+            EXPECT_LE(p.end - p.begin, std::sqrt(8 * tolerance / 0.8) + 1e-12);
+        }
 }
 
 }  // namespace
