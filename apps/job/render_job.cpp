@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "apps/job/scene_setup.h"
@@ -198,10 +199,17 @@ RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, cons
     Frame f{k, time, resumed_ ? *resumed_ : newFilm(), {}, {}, {}, false};
     resetSpectrumLookupStats();  // each frame's metadata counts its own lookups
     auto start = std::chrono::steady_clock::now(), lastCheckpoint = start;
+    // The film's error estimate, made at most once between two passes (a checkpoint and the
+    // target may both want it) and, when the target stopped the render, kept as the frame's.
+    std::optional<ErrorEstimate> current;
+    auto estimate = [&]() -> const ErrorEstimate& {
+        if (!current) current = estimateError(f.film);
+        return *current;
+    };
     // A checkpoint is the film so far with its state, in place of the output: a task killed
     // without warning (a node lost) resumes from it and loses at most one interval.
     auto writeCheckpoint = [&] {
-        Frame so{k, time, f.film, {}, allSpectrumLookupStats(), estimateError(f.film), false};
+        Frame so{k, time, f.film, {}, allSpectrumLookupStats(), estimate(), false};
         so.stats.sppCompleted = int(f.film.minSamples());
         so.stats.seconds = seconds(start);
         ImageOutput out = output(so, 0);
@@ -213,16 +221,18 @@ RenderJob::Frame RenderJob::render(int k, const ProgressCallback& progress, cons
     PassCallback betweenPasses;
     if (r_.checkpointSeconds > 0 || r_.targetError > 0)
         betweenPasses = [&] {
+            current.reset();  // a pass has added samples since
             if (r_.checkpointSeconds > 0 && seconds(lastCheckpoint) >= r_.checkpointSeconds) writeCheckpoint();
             // Judged only on whole passes: a resumed film's pixels may hold more samples than
             // the passes that bring the others level with them.
             if (!(r_.targetError > 0) || f.film.minSamples() != f.film.maxSamples()) return false;
-            const ErrorEstimate e = estimateError(f.film);
+            const ErrorEstimate& e = estimate();
             return e.valid() && e.deltaE2000 < r_.targetError;
         };
     f.stats = terrell::render(*scene_, *model_, camera, r_.settings, f.film, progress, cancel, betweenPasses);
     f.lookups = allSpectrumLookupStats();
-    f.error = estimateError(f.film);
+    if (!f.stats.satisfied) current.reset();  // stopped by the target: the film it judged
+    f.error = estimate();
     // Reached: stopped at the target between passes, or below it at the cap. A render cut short
     // has not reached it, whatever its estimate: it stays a part, to be resumed.
     f.targetReached = r_.targetError > 0 &&
