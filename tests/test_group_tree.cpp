@@ -8,6 +8,8 @@
 #include <random>
 
 #include "core/scene.h"
+#include "core/scene_desc.h"
+#include "core/world_line.h"
 #include "core/visibility/group_tree.h"
 #include "core/visibility/light_cone.h"
 #include "fixtures.h"
@@ -75,12 +77,18 @@ TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
     // Groups without triangles: an inverted box, which no ray meets.
     const double inf = INFINITY;
     for (int i : {17, 140, 299}) groups[i] = {Vec3(inf, inf, inf), Vec3(-inf, -inf, -inf), Vec3()};
+    // Every third a piece of a world line with a window of world time, some open on one side.
+    for (int i = 0; i < 300; i += 3) {
+        const double begin = 6 * u(rng) - 8;
+        groups[i].windowBegin = i % 9 == 3 ? -inf : begin;
+        groups[i].windowEnd = i % 9 == 6 ? inf : begin + 3 * std::abs(u(rng));
+    }
     const auto kinds = GroupTree::fourTests();
     for (int kind = 0; kind < int(kinds.size()); ++kind) {
         // The groups' boxes are at time 0, where one group's range is exact; the eye only sets
         // the nodes' reference times.
         GroupTree tree(groups, Vec3(0.5, -0.2, 0.1), 12, kind);
-        int met = 0, lowered = 0;
+        int met = 0, lowered = 0, metInWindow = 0;
         for (int trial = 0; trial < 1000; ++trial) {
             Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), d = normalize(Vec3(u(rng), u(rng), -1.2));
             double t = 3 * u(rng), limit = 100;
@@ -95,18 +103,28 @@ TEST(GroupTree, TraversalFindsEveryGroupTheRayMeets) {
             });
             lowered += limit < 100;
             for (size_t g = 0; g < groups.size(); ++g) {
+                // The look-backs of the group's window, by hand: t − s ∈ [begin, end].
+                const double sLo = std::max(0.0, t - groups[g].windowEnd);
+                const double sHi = std::min(limit, t - groups[g].windowBegin);
                 double e, x;
                 bool meets = GroupTree::range(o, d, t, groups[g].lo, groups[g].hi, groups[g].beta,
-                                              groups[g].beta, 0, limit, &e, &x) &&
+                                              groups[g].beta, sLo, sHi, &e, &x) &&
                              e < limit;
+                // Each group's own test is exact (its window included), so a ray whose limit
+                // stays where it was visits exactly the groups it meets.
+                if (!lowering) {
+                    EXPECT_EQ(visited[g], meets) << kinds[kind].name << " trial " << trial << " group " << g;
+                }
                 if (meets) {
                     ++met;
+                    metInWindow += std::isfinite(groups[g].windowBegin) || std::isfinite(groups[g].windowEnd);
                     EXPECT_TRUE(visited[g]) << kinds[kind].name << " trial " << trial << " group " << g;
                 }
             }
         }
         EXPECT_GT(met, 1000) << kinds[kind].name;
         EXPECT_GT(lowered, 100) << kinds[kind].name;
+        EXPECT_GT(metInWindow, 100) << kinds[kind].name;
     }
 }
 
@@ -195,6 +213,11 @@ TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
                     r[k].lo = Vec3(INFINITY, INFINITY, INFINITY);
                     r[k].hi = -r[k].lo;
                 }
+                if ((trial + k) % 5 < 3) {  // a window of world time, some open on one side
+                    const double begin = 6 * u(rng) - 3;
+                    if ((trial + k) % 5 != 1) r[k].windowBegin = begin;
+                    if ((trial + k) % 5 != 2) r[k].windowEnd = begin + 4 * std::abs(u(rng));
+                }
                 four.set(k, r[k]);
             }
             const double t = 5 * u(rng), sHi = trial % 5 == 0 ? INFINITY : 60.0;
@@ -202,9 +225,10 @@ TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
             double entry[4];
             const unsigned hit = kind.test(o, d, t, four, oneVelocity, sLo, sHi, entry);
             for (int k = 0; k < 4; ++k) {
-                double e, x;
+                double e, x, lo = sLo, hi = sHi;
+                GroupTree::clipToWindow(t, r[k].windowBegin, r[k].windowEnd, &lo, &hi);
                 bool expected = GroupTree::range(o, d, t - r[k].reference, r[k].lo, r[k].hi,
-                                                 r[k].betaLo, r[k].betaHi, sLo, sHi, &e, &x);
+                                                 r[k].betaLo, r[k].betaHi, lo, hi, &e, &x);
                 ASSERT_EQ((hit >> k & 1) != 0, expected) << kind.name << " " << trial << " lane " << k;
                 if (expected) {
                     ++met;
@@ -214,7 +238,7 @@ TEST(GroupTree, FourTestsAgreeWithRangeBitForBit) {
                 }
             }
         }
-        EXPECT_GT(met, 4000) << kind.name;
+        EXPECT_GT(met, 3000) << kind.name;
         EXPECT_GT(zeroDenominators, 8000) << kind.name;
     }
 }
@@ -284,4 +308,116 @@ TEST(GroupTree, CulledQueryMatchesEveryBodyAlone) {
     }
     EXPECT_GT(hits, 500);
     EXPECT_GT(blocked, 300);
+}
+
+// End to end, the pieces of a world line: a body whose world line zig-zags through 24 pieces
+// (physics.md 13), queried through the tree, against each piece alone with no window, queried
+// by hand over its window only (the ray started where it enters the window, and stopped where
+// it leaves it): the same nearest hit and the same occlusion.
+TEST(GroupTree, PiecesOfAWorldLineMatchEachPieceAloneInItsWindow) {
+    using test::uvSphere;
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<double> times;
+    std::vector<Vec3> places;
+    Vec3 p(0, 0, -12);
+    for (int k = 0; k <= 24; ++k) {
+        times.push_back(-30 + 1.5 * k);
+        if (k > 0) p += normalize(Vec3(u(rng), u(rng), u(rng))) * (1.5 * 0.85 * std::abs(u(rng)));
+        places.push_back(p);
+    }
+    SceneDesc line;
+    line.materials.push_back(test::constantMaterial(BsdfKind::Lambert, 0.5));
+    MeshDesc body = uvSphere(Vec3(0, 0, -12), 1.0, 16, 8, true);
+    body.worldLine = std::make_shared<const WorldLine>(WorldLine::linear(times, places, "zigzag"));
+    line.meshes = {body};
+    expandWorldLines(line);
+    ASSERT_EQ(line.meshes.size(), 26u);  // at rest before and after, 24 pieces between
+    Scene scene(line);
+    ViewRange view;
+    view.camera = Vec3(0, 0, 0);
+    view.tMin = -10, view.tMax = 10;
+    LightConeVisibility tree(scene, view);
+    const VisibilityStrategy& culled = tree;
+    struct Alone {
+        std::unique_ptr<Scene> scene;
+        std::unique_ptr<VisibilityStrategy> query;
+        double begin, end;
+    };
+    std::vector<Alone> pieces;
+    for (MeshDesc m : line.meshes) {
+        SceneDesc d;
+        d.materials = line.materials;
+        const double begin = m.windowBegin, end = m.windowEnd;
+        m.windowBegin = -INFINITY;
+        m.windowEnd = INFINITY;
+        d.meshes = {m};
+        auto sc = std::make_unique<Scene>(d);
+        auto q = std::make_unique<LightConeVisibility>(*sc, view);
+        pieces.push_back({std::move(sc), std::move(q), begin, end});
+    }
+    // The look-backs [s0, s1] of a piece's window for a ray at time t, and the ray moved on to s0.
+    auto within = [](const WorldRay& ray, const Alone& a, double* s0, double* s1, WorldRay* moved) {
+        *s0 = std::max(0.0, ray.origin.t - a.end);
+        *s1 = ray.origin.t - a.begin;
+        *moved = WorldRay{{ray.origin.t - *s0, ray.origin.x + ray.direction * *s0}, ray.direction, -1, {}, 0};
+        return *s0 < *s1;
+    };
+    std::vector<int> piecesSeen(pieces.size());
+    int hits = 0, blocked = 0, severalMet = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        // Aimed, give or take the body's size, at where the world line is at a time te, from
+        // the camera's neighbourhood or from near the body, at the time light from there
+        // arrives: most rays meet a piece, some two or more.
+        const bool among = trial % 2 == 1;
+        const double te = -33 + 42 * 0.5 * (1 + u(rng));
+        const int k = std::clamp(int((te + 30) / 1.5), 0, 23);
+        const double f = std::clamp((te - times[k]) / 1.5, 0.0, 1.0);
+        const Vec3 at = places[k] + (places[k + 1] - places[k]) * f + Vec3(u(rng), u(rng), u(rng)) * 1.2;
+        const Vec3 o = among ? at + normalize(Vec3(u(rng), u(rng), u(rng))) * (3 + 3 * std::abs(u(rng)))
+                             : Vec3(u(rng), u(rng), 1 + u(rng));
+        const Vec3 d = normalize(at - o);
+        const WorldRay ray{{te + length(at - o), o}, d, -1, {}, 0};
+        ConeHit h;
+        const bool found = culled.intersect(ray, &h);
+        double nearest = INFINITY;
+        int which = -1, meeting = 0;
+        for (size_t k = 0; k < pieces.size(); ++k) {
+            double s0, s1;
+            WorldRay moved{{0, Vec3()}, d, -1, {}, 0};
+            if (!within(ray, pieces[k], &s0, &s1, &moved)) continue;
+            ConeHit one;
+            if (!pieces[k].query->intersect(moved, &one, s1 - s0)) continue;
+            ++meeting;
+            if (s0 + one.s < nearest) {
+                nearest = s0 + one.s;
+                which = int(k);
+            }
+        }
+        ASSERT_EQ(found, nearest < INFINITY) << "trial " << trial;
+        severalMet += meeting > 1;
+        if (found) {
+            ++hits;
+            ++piecesSeen[which];
+            // The piece alone is queried from another origin, so the hit differs by the
+            // rounding of the float vertices' rest-frame test, not of the same ray's.
+            EXPECT_NEAR(h.s, nearest, 2e-6 * (1 + nearest)) << "trial " << trial;
+        }
+        const double sMax = 30 * std::abs(u(rng));
+        bool any = false;
+        for (const Alone& a : pieces) {
+            double s0, s1;
+            WorldRay moved{{0, Vec3()}, d, -1, {}, 0};
+            if (within(ray, a, &s0, &s1, &moved) && s0 < sMax)
+                any |= a.query->occluded(moved, std::min(s1, sMax) - s0);
+        }
+        ASSERT_EQ(culled.occluded(ray, sMax), any) << "trial " << trial;
+        blocked += any;
+    }
+    EXPECT_GT(hits, 1000);
+    EXPECT_GT(blocked, 500);
+    EXPECT_GT(severalMet, 100);  // where the nearest piece is the tree's to find
+    int seen = 0;
+    for (int n : piecesSeen) seen += n > 0;
+    EXPECT_GT(seen, 20);  // of the 26 pieces
 }

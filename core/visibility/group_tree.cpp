@@ -126,6 +126,19 @@ struct RayLanes {
     }
 };
 
+// GroupTree::clipToWindow() on every lane: `a < b ? b : a` is std::max(a, b), `b < a ? b : a`
+// std::min(a, b).
+template <class V>
+__attribute__((always_inline)) inline void clipLanes(const V& t, const GroupTree::Four& f,
+                                                     int lane0, V& sLo, V& sHi) {
+    V begin, end;
+    load(begin, f.windowBegin + lane0);
+    load(end, f.windowEnd + lane0);
+    const V first = t - end, last = t - begin;
+    sLo = sLo < first ? first : sLo;
+    sHi = last < sHi ? last : sHi;
+}
+
 template <int N>
 __attribute__((always_inline)) inline unsigned rangeOfLanes(const RayLanes<N>& ray,
                                                             const GroupTree::Four& f,
@@ -133,7 +146,9 @@ __attribute__((always_inline)) inline unsigned rangeOfLanes(const RayLanes<N>& r
                                                             double* entry) {
     using V = typename Lanes<N>::V;
     using M = typename Lanes<N>::M;
-    const V one = splat<V>(1.0), SLO = splat<V>(sLo), SHI = splat<V>(sHi);
+    const V one = splat<V>(1.0);
+    V SLO = splat<V>(sLo), SHI = splat<V>(sHi);
+    clipLanes(ray.t, f, lane0, SLO, SHI);
     V W, lo[3], hi[3], bLo[3], bHi[3], invLo[3], invHi[3];
     load(W, f.reference + lane0);
     W = ray.t - W;
@@ -179,6 +194,7 @@ __attribute__((always_inline)) inline unsigned rangeOfLanesOneVelocity(
     using M = typename Lanes<N>::M;
     const V one = splat<V>(1.0);
     V W, e = splat<V>(sLo), x = splat<V>(sHi);
+    clipLanes(ray.t, f, lane0, e, x);
     load(W, f.reference + lane0);
     W = ray.t - W;
 #pragma GCC unroll 3
@@ -309,6 +325,8 @@ void GroupTree::Four::set(int lane, const Region& r) {
         betaHi[c][lane] = r.betaHi[c];
     }
     reference[lane] = r.reference;
+    windowBegin[lane] = r.windowBegin;
+    windowEnd[lane] = r.windowEnd;
 }
 
 std::vector<GroupTree::FourTestKind> GroupTree::fourTests() {
@@ -398,6 +416,18 @@ int GroupTree::build(Build& b, int first, int count) {
         meanBeta = meanBeta / double(solid);
         tau = b.eyeTime - length(apparentPosition(centre, meanBeta, b.eye, b.eyeTime) - b.eye);
     }
+    // The pieces of a world line (physics.md 13) extrapolated far outside their windows are far
+    // from where they are ever seen, so the reference is kept in the window of what the node
+    // holds, and each piece is placed, for the split, where it is at the nearest time of its own
+    // window. Groups without a window keep τ (clamp to ±∞ is the identity).
+    r.windowBegin = inf;
+    r.windowEnd = -inf;
+    for (int i = first; i < first + count; ++i) {
+        r.windowBegin = std::min(r.windowBegin, b.groups[b.order[i]].windowBegin);
+        r.windowEnd = std::max(r.windowEnd, b.groups[b.order[i]].windowEnd);
+    }
+    tau = std::clamp(tau, r.windowBegin, r.windowEnd);
+    auto nearestTime = [&](const Group& g) { return std::clamp(tau, g.windowBegin, g.windowEnd); };
     r.reference = tau;
     r.lo = r.betaLo = Vec3(inf, inf, inf);
     r.hi = r.betaHi = Vec3(-inf, -inf, -inf);
@@ -409,7 +439,7 @@ int GroupTree::build(Build& b, int first, int count) {
             r.hi[c] = std::max(r.hi[c], g.hi[c] + g.beta[c] * tau);
             r.betaLo[c] = std::min(r.betaLo[c], g.beta[c]);
             r.betaHi[c] = std::max(r.betaHi[c], g.beta[c]);
-            double centre = 0.5 * (g.lo[c] + g.hi[c]) + g.beta[c] * tau;
+            double centre = 0.5 * (g.lo[c] + g.hi[c]) + g.beta[c] * nearestTime(g);
             cLo[c] = std::min(cLo[c], centre);
             cHi[c] = std::max(cHi[c], centre);
         }
@@ -425,7 +455,7 @@ int GroupTree::build(Build& b, int first, int count) {
             if (cHi[c] - cLo[c] > cHi[axis] - cLo[axis]) axis = c;
         auto key = [&](int i) {
             const Group& g = b.groups[i];
-            const double k = g.lo[axis] + g.hi[axis] + 2 * g.beta[axis] * tau;
+            const double k = g.lo[axis] + g.hi[axis] + 2 * g.beta[axis] * nearestTime(g);
             return k == k ? k : 0.0;
         };
         int half = count / 2;

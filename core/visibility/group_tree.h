@@ -10,7 +10,14 @@
 // grows away from τ*, so each node has a τ* of its own: when the eye sees its centre, the time
 // near which the rays that reach it meet it. Nodes have four children, tested in four SIMD
 // lanes at once (docs/physics.md 4.1).
+//
+// A piece of a world line (physics.md 13) exists only for world times in its window [b, e):
+// the ray's look-backs s ∈ [t − e, t − b]. Every region carries the window around what it holds
+// and each test first narrows [sLo, sHi] to it, so that a piece the ray passes outside its
+// window is culled with its whole subtree, and a piece's entry is where its own window opens.
 #pragma once
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "core/vecmath.h"
@@ -22,6 +29,9 @@ public:
     struct Group {
         Vec3 lo, hi;  // world bounds at time 0
         Vec3 beta;
+        // The world times in which it exists (physics.md 13); all of them but for a piece.
+        double windowBegin = -std::numeric_limits<double>::infinity();
+        double windowEnd = std::numeric_limits<double>::infinity();
     };
     GroupTree() = default;
     // `eye` and `eyeTime` only choose the nodes' reference times; every ray is answered exactly.
@@ -33,20 +43,32 @@ public:
     static bool range(const Vec3& o, const Vec3& d, double w, const Vec3& lo, const Vec3& hi,
                       const Vec3& betaLo, const Vec3& betaHi, double sLo, double sHi,
                       double* entry, double* exit);
-    // A box at the time `reference` and the box of the velocities of what it holds.
+    // [sLo, sHi] narrowed to the look-backs of a ray at time t that fall in the window [begin,
+    // end] of world time: max(sLo, t − end), min(sHi, t − begin). An unbounded window leaves
+    // them as they are, bit for bit.
+    static void clipToWindow(double t, double begin, double end, double* sLo, double* sHi) {
+        *sLo = std::max(*sLo, t - end);
+        *sHi = std::min(*sHi, t - begin);
+    }
+    // A box at the time `reference`, the box of the velocities of what it holds, and the window
+    // of world time around their windows.
     struct Region {
         Vec3 lo, hi, betaLo, betaHi;
         double reference;
+        double windowBegin = -std::numeric_limits<double>::infinity();
+        double windowEnd = std::numeric_limits<double>::infinity();
     };
     // Four regions, one per SIMD lane (unused lanes repeat lane 0 and are masked off).
     struct Four {
         alignas(32) double lo[3][4], hi[3][4], betaLo[3][4], betaHi[3][4], reference[4];
+        alignas(32) double windowBegin[4], windowEnd[4];
         void set(int lane, const Region& r);
     };
     // range() for the four regions at once, for the ray at time t (w = t − reference of each),
-    // with the same arithmetic in the same order, so the same bits: a bit per lane that can be
-    // met, and the lanes' entries. `oneVelocity` says that every lane holds one velocity
-    // (betaLo = betaHi), which halves the work.
+    // each lane's [sLo, sHi] first clipped to its window (clipToWindow), with the same arithmetic
+    // in the same order, so the same bits: a bit per lane that can be met, and the lanes'
+    // entries. `oneVelocity` says that every lane holds one velocity (betaLo = betaHi), which
+    // halves the work.
     using FourTest = unsigned (*)(const Vec3& o, const Vec3& d, double t, const Four& f,
                                   bool oneVelocity, double sLo, double sHi, double entry[4]);
     // The ray as traverse() is given it, and the traversal with the four-lane test inlined,
@@ -106,9 +128,10 @@ template <class Visit>
 void GroupTree::traverse(const Vec3& o, const Vec3& d, double t, const double& limit,
                          Visit visit) const {
     if (single_) {
-        double e, x;
-        if (range(o, d, t - only_.reference, only_.lo, only_.hi, only_.betaLo, only_.betaHi, 0,
-                  limit, &e, &x) &&
+        double e, x, sLo = 0, sHi = limit;
+        clipToWindow(t, only_.windowBegin, only_.windowEnd, &sLo, &sHi);
+        if (range(o, d, t - only_.reference, only_.lo, only_.hi, only_.betaLo, only_.betaHi, sLo,
+                  sHi, &e, &x) &&
             e < limit)
             visit(0, e);
         return;

@@ -16,7 +16,8 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
     std::vector<GroupTree::Group> groups;
     for (const VelocityGroup& vg : scene.groups()) {
         const Boost& b = vg.boost();
-        GroupTree::Group g{Vec3(inf, inf, inf), Vec3(-inf, -inf, -inf), b.beta()};
+        GroupTree::Group g{Vec3(inf, inf, inf), Vec3(-inf, -inf, -inf), b.beta(),
+                           vg.windowBegin(), vg.windowEnd()};
         Vec3 u = b.isIdentity() ? Vec3() : b.beta() / length(b.beta());
         double squeeze = b.isIdentity() ? 0.0 : 1 - 1 / b.gamma();
         for (int mi : vg.meshes()) {

@@ -7,7 +7,8 @@
 // where o − β t₀ + s (d + β) is in B: a slab test, exact, against a static box with the
 // group's own direction. A tree over the groups (group_tree.h) applies it to whole sets of
 // groups at once; those that pass are queried in order of entry, each up to the nearest hit
-// so far, so a swarm of bodies costs a ray about the bodies on its way.
+// so far, so a swarm of bodies costs a ray about the bodies on its way. A piece of a world line
+// (physics.md 13) is a group with a window of world time, by which the tree culls as well.
 #pragma once
 #include "core/visibility.h"
 #include "core/visibility/group_tree.h"
