@@ -261,6 +261,60 @@ TEST(WorldLineLoader, MissingTimeScaleAndStepAreOneLineErrors) {
     EXPECT_NE(step.find("faster than light"), std::string::npos) << step;
 }
 
+// A CUBICSPLINE channel from a file: x = 0.2 t² (animation seconds t ∈ [0, 2]), from rest to
+// 0.8 m/s, as one Hermite segment (in-tangent, value, out-tangent per keyframe; glTF scales the
+// tangents by the keyframe interval). At timeScale 2 the world time is T = 2t, so
+// x = 0.05 T² and the speed at T = 4 is 0.4: the tangents must be divided by the time scale.
+TEST(WorldLineLoader, ACubicSplineIsPiecesWithinTheToleranceAtTheWorldTimeScale) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(TERRELL_TEST_OUT) / "worldline";
+    fs::create_directories(dir);
+    const std::vector<float> data = {0, 0, 0, 1, 0, 0, 0, 1, 0,  // the triangle
+                                     0, 2,                       // keyframe times
+                                     0, 0, 0, 0, 0, -5, 0, 0, 0,  // in, value, out at t = 0
+                                     0.8f, 0, 0, 0.8f, 0, -5, 0.8f, 0, 0};  // at t = 2
+    std::ofstream(dir / "cubic.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size() * sizeof(float)));
+    const std::string path = (dir / "cubic.gltf").string();
+    std::ofstream(path) << R"({"asset":{"version":"2.0"},"scene":0,
+"scenes":[{"nodes":[0],"extras":{"terrell":{"timeScale":2}}}],
+"nodes":[{"name":"Car","mesh":0,"translation":[0,0,-5]}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}],
+  "samplers":[{"input":1,"output":2,"interpolation":"CUBICSPLINE"}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+{"bufferView":1,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[2]},
+{"bufferView":2,"componentType":5126,"count":6,"type":"VEC3"}],
+"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":8},
+{"buffer":0,"byteOffset":44,"byteLength":72}],
+"buffers":[{"byteLength":116,"uri":"cubic.bin"}]})";
+    const SceneDesc d = loadGltf(path);
+    ASSERT_GT(d.meshes.size(), 6u);  // at rest before, split pieces, at rest after
+    // The loader's tolerance: 1e-4 of the keyframes' extent, 0.8 m.
+    const double tolerance = 1e-4 * 0.8;
+    double fastest = 0, last = -INFINITY;
+    for (const MeshDesc& m : d.meshes) {
+        EXPECT_GE(m.windowBegin, last);  // the windows in order, one after the other
+        last = m.windowBegin;
+        fastest = std::max(fastest, m.velocity.x);
+        EXPECT_NEAR(m.pivot.z, -5, 1e-6);
+        if (!std::isfinite(m.windowBegin) || !std::isfinite(m.windowEnd)) {
+            EXPECT_EQ(m.velocity.x, 0.0);  // at rest before the first keyframe and after the last
+            continue;
+        }
+        EXPECT_GE(m.windowBegin, 0.0);
+        EXPECT_LE(m.windowEnd, 4.0);
+        // The piece's pivot at world time T (its pivot at 0, moved on at its velocity) against
+        // the spline by hand.
+        for (double f : {0.0, 0.5, 1.0}) {
+            const double T = m.windowBegin + f * (m.windowEnd - m.windowBegin);
+            EXPECT_NEAR(m.pivot.x + m.velocity.x * T, 0.05 * T * T, tolerance + 1e-6) << T;
+        }
+    }
+    EXPECT_NEAR(fastest, 0.4, 0.02);  // the last piece's chord, just below the final 0.4
+    EXPECT_LT(fastest, 0.4 + 1e-6);
+}
+
 TEST(WorldLineLoader, RotationChannelsWarn) {
     const SceneDesc d = loadGltf(animatedScene("rot.gltf", R"({"terrell":{"timeScale":1}})", "LINEAR", true));
     bool warned = false;
