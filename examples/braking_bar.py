@@ -15,7 +15,7 @@ times = b.add_accessor([0.0, 20.0], "SCALAR", target=None)
 b.gltf["accessors"][times]["min"] = [0.0]; b.gltf["accessors"][times]["max"] = [20.0]
 moves = b.add_accessor([(-18, 0, -10), (0, 0, -10)], "VEC3", target=None)
 b.add_node("Bar", mesh=bar, translation=(-18, 0, -10))
-b.add_node("Camera", camera=b.add_camera("Camera", yfov=0.9, aspect=16 / 9), **look_at((0, 2, 4), (-2, 0.5, -10)))
+b.add_node("Camera", camera=b.add_camera("Camera", yfov=0.9, aspect=16 / 9), **look_at((8, 2, 2), (-1, 0.5, -10)))
 b.set_scene(camera="Camera", environment={"cie": "D65", "scale": 0.05})
 b.gltf["scenes"][0]["extras"]["terrell"]["timeScale"] = 1.0
 b.gltf["animations"] = [{"channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}],
