@@ -77,3 +77,24 @@ def test_other_geometries_refuse_an_animated_body(tmp_path):
     assert p.returncode == 1
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and '--geometry snapshot: "Ball" is animated' in lines[0], p.stderr
+
+
+def test_the_braking_bar_of_the_readme_shows_both_pieces_only_while_the_stop_is_seen(tmp_path):
+    # examples/braking_bar.py: the bar stops at t = 40; the light of the stop reaches the camera
+    # from its near end at t = 49.6 and from its far end at t = 52.8 (README, "Accelerated
+    # motion"). The first-hit Doppler factor on the bar: above 1 where a moving piece is seen,
+    # exactly 1 where the piece at rest is.
+    gltf = str(tmp_path / "brake.gltf")
+    subprocess.run([sys.executable, str(ROOT / "examples" / "braking_bar.py"), gltf], check=True, timeout=60)
+
+    def doppler_on_bar(time):
+        out = tmp_path / f"brake-{time}.exr"
+        subprocess.run([cli(), "render", gltf, "--width", "160", "--height", "90", "--spp", "1", "--time",
+                        str(time), "--aov", "doppler,object", "-q", "-o", str(out)], check=True, timeout=300)
+        channels, _ = terrell.read_exr(str(out))
+        return channels["doppler.D"][channels["object.id"] == 1]
+
+    before, during, after = doppler_on_bar(47), doppler_on_bar(50.3), doppler_on_bar(56)
+    assert before.size > 50 and np.all(before > 1.2)
+    assert np.sum(during > 1.2) > 20 and np.sum(during == 1.0) > 20
+    assert after.size > 50 and np.all(after == 1.0)
