@@ -49,8 +49,9 @@ LightConeVisibility::LightConeVisibility(const Scene& scene, const ViewRange& vi
 // interval of the ray's own parameter, so traversal needs no filter.
 bool LightConeVisibility::windowOnRay(int g, double t, double sMax, double* lo, double* hi) const {
     const VelocityGroup& vg = scene_.groups()[g];
-    *lo = std::max(0.0, t - vg.windowEnd());
-    *hi = std::min(sMax, t - vg.windowBegin());
+    *lo = 0;
+    *hi = sMax;
+    GroupTree::clipToWindow(t, vg.windowBegin(), vg.windowEnd(), lo, hi);
     return *lo < *hi;
 }
 
