@@ -7,6 +7,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/bsdf/bsdf.h"
@@ -36,15 +37,22 @@ void albedoTwoWays(const Bsdf& b, const Vec3& wo, double* uniform, double* impor
     *importance = si / n;
 }
 
+// The glTF model at (base, metallic, roughness), energy-conserving and as specified.
+std::vector<GltfPbrBsdf> bothForms(double base, double metallic, double roughness) {
+    GltfPbrBsdf specified{flat(base), metallic, roughness, 1.5, 0.0};
+    specified.compensation = nullptr;
+    return {GltfPbrBsdf{flat(base), metallic, roughness, 1.5, 0.0}, specified};
+}
+
 }  // namespace
 
 TEST(Bsdf, SampledPdfEqualsEvaluatedPdf) {
     std::mt19937_64 rng(2);
     std::uniform_real_distribution<double> u(0, 1);
-    std::vector<Bsdf> bsdfs = {Bsdf(LambertBsdf{flat(0.7)}),
-                               Bsdf(GltfPbrBsdf{flat(0.8), 0.0, 0.5, 1.5, 0.0}),
-                               Bsdf(GltfPbrBsdf{flat(0.9), 1.0, 0.2, 1.5, 0.0}),
-                               Bsdf(GltfPbrBsdf{flat(0.5), 0.4, 0.8, 1.5, 0.0})};
+    std::vector<Bsdf> bsdfs = {Bsdf(LambertBsdf{flat(0.7)})};
+    for (const auto& [base, metallic, roughness] :
+         {std::tuple{0.8, 0.0, 0.5}, std::tuple{0.9, 1.0, 0.2}, std::tuple{0.5, 0.4, 0.8}})
+        for (const GltfPbrBsdf& g : bothForms(base, metallic, roughness)) bsdfs.push_back(Bsdf(g));
     for (const Bsdf& b : bsdfs)
         for (double theta : {0.1, 0.7, 1.3}) {
             Vec3 wo = dirFromAngle(theta);
@@ -59,10 +67,11 @@ TEST(Bsdf, SampledPdfEqualsEvaluatedPdf) {
 
 TEST(Bsdf, ImportanceSamplingAgreesWithUniformHemisphere) {
     struct Case { Bsdf b; double expect; };  // expect < 0: only the two estimates are compared
-    std::vector<Case> cases = {{Bsdf(LambertBsdf{flat(0.7)}), 0.7},
-                               {Bsdf(GltfPbrBsdf{flat(0.8), 0.0, 0.5, 1.5, 0.0}), -1},
-                               {Bsdf(GltfPbrBsdf{flat(0.9), 1.0, 0.5, 1.5, 0.0}), -1},
-                               {Bsdf(GltfPbrBsdf{flat(0.5), 0.4, 0.8, 1.5, 0.0}), -1}};
+    std::vector<Case> cases = {{Bsdf(LambertBsdf{flat(0.7)}), 0.7}};
+    for (const auto& [base, metallic, roughness] :
+         {std::tuple{0.8, 0.0, 0.5}, std::tuple{0.9, 1.0, 0.5}, std::tuple{0.5, 0.4, 0.8},
+          std::tuple{1.0, 1.0, 1.0}})
+        for (const GltfPbrBsdf& g : bothForms(base, metallic, roughness)) cases.push_back({Bsdf(g), -1});
     for (const Case& c : cases)
         for (double theta : {0.2, 0.9}) {
             double uni, imp;
@@ -123,7 +132,7 @@ SampledSpectrum spectrum(double a, double b, double c, double d) {
 }
 
 // Every lobe type, and the glTF model over roughness (0 is clamped to α = 10⁻⁴), metallic,
-// transmission and KHR_materials_specular.
+// transmission and KHR_materials_specular, energy-conserving and as specified.
 std::vector<std::pair<std::string, Bsdf>> everyLobe() {
     std::vector<std::pair<std::string, Bsdf>> b = {
         {"lambert", Bsdf(LambertBsdf{spectrum(0.7, 0.5, 0.2, 0.9)})},
@@ -132,19 +141,22 @@ std::vector<std::pair<std::string, Bsdf>> everyLobe() {
     for (double roughness : {0.0, 0.03, 0.2, 0.5, 0.8, 1.0})
         for (double metallic : {0.0, 0.4, 1.0})
             for (double transmission : {0.0, 0.3})
-                for (bool specular : {false, true}) {
-                    GltfPbrBsdf pbr{spectrum(0.8, 0.6, 0.3, 0.05), metallic, roughness, 1.45,
-                                    transmission};
-                    if (specular) {
-                        pbr.hasSpecular = true;
-                        pbr.specularF0 = spectrum(0.02, 0.05, 0.1, 0.3);
-                        pbr.specularF90 = 0.7;
+                for (bool specular : {false, true})
+                    for (bool specified : {false, true}) {
+                        GltfPbrBsdf pbr{spectrum(0.8, 0.6, 0.3, 0.05), metallic, roughness, 1.45,
+                                        transmission};
+                        if (specular) {
+                            pbr.hasSpecular = true;
+                            pbr.specularF0 = spectrum(0.02, 0.05, 0.1, 0.3);
+                            pbr.specularF90 = 0.7;
+                        }
+                        if (specified) pbr.compensation = nullptr;
+                        b.push_back({"gltf roughness " + std::to_string(roughness) + " metallic " +
+                                         std::to_string(metallic) + " transmission " +
+                                         std::to_string(transmission) + (specular ? " specular" : "") +
+                                         (specified ? " specified" : ""),
+                                     Bsdf(pbr)});
                     }
-                    b.push_back({"gltf roughness " + std::to_string(roughness) + " metallic " +
-                                     std::to_string(metallic) + " transmission " +
-                                     std::to_string(transmission) + (specular ? " specular" : ""),
-                                 Bsdf(pbr)});
-                }
     return b;
 }
 
@@ -172,7 +184,7 @@ void gltfBefore(const GltfPbrBsdf& b, Vec3 wo, Vec3 wi, SampledSpectrum* f, doub
         double diffuse = (1 - b.metallic) * (1 - Fdiel) * b.baseColor[i] * kInvPi;
         (*f)[i] = (1 - b.transmission) * (diffuse + F * spec);
     }
-    double ps = b.specularProbability();
+    double ps = b.specularProbability(0);
     double pSpec = d.pdfVisible(wo, wm) / (4 * dot(wo, wm));
     double pDiff = wi.z * kInvPi;
     *pdf = (1 - b.transmission) * (ps * pSpec + (1 - ps) * pDiff);
@@ -206,6 +218,7 @@ TEST(Bsdf, GltfEvaluateIsTheModelAsItWas) {
         for (double metallic : {0.0, 0.4, 1.0})
             for (bool specular : {false, true}) {
                 GltfPbrBsdf pbr{spectrum(0.8, 0.6, 0.3, 0.05), metallic, roughness, 1.5, 0.2};
+                pbr.compensation = nullptr;  // the form as specified
                 if (specular) {
                     pbr.hasSpecular = true;
                     pbr.specularF0 = spectrum(0.02, 0.05, 0.1, 0.3);

@@ -3,8 +3,14 @@
 // KHR_materials_ior sets the dielectric F0, KHR_materials_specular scales and tints it (and sets
 // the dielectric F90), and KHR_materials_transmission blends in a smooth dielectric lobe (our
 // simplification: transmission is treated as perfectly smooth).
+//
+// By default in its energy-conserving form (physics.md 14): the GGX lobe completed by Kulla and
+// Conty's multiple-scattering lobe, and the base coupled to the whole specular albedo instead
+// of weighted by 1 − F at the half vector, so that a white furnace neither glows nor darkens.
+// Without the albedo table (compensation null) it is the form as specified, which does both.
 #pragma once
 #include "core/bsdf/dielectric.h"
+#include "core/bsdf/energy_compensation.h"
 #include "core/bsdf/microfacet.h"
 
 namespace terrell {
@@ -19,19 +25,22 @@ struct GltfPbrBsdf {
     bool hasSpecular = false;
     SampledSpectrum specularF0{};
     double specularF90 = 1;
+    // The single lobe's albedo, for the energy-conserving form; null: the form as specified.
+    const GgxAlbedoTable* compensation = &GgxAlbedoTable::get();
 
-    GgxDistribution ggx() const {
-        double a = roughness * roughness;
-        return {std::max(a, 1e-4)};
-    }
+    GgxDistribution ggx() const { return {ggxAlpha(roughness)}; }
     double iorF0() const {
         double r = (ior - 1) / (ior + 1);
         return r * r;
     }
     double dielectricF0(int i) const { return hasSpecular ? specularF0[i] : iorF0(); }
     double dielectricF90() const { return hasSpecular ? specularF90 : 1.0; }
-    // Probability of sampling the specular lobe (a heuristic; correctness does not depend on it).
-    double specularProbability() const { return 0.5 + 0.5 * metallic; }
+    // Probability of sampling the specular lobe (a heuristic; correctness does not depend on
+    // it). Energy-conserving, a metal's multiply scattered share 1 − E(μo) goes to the cosine
+    // lobe, which samples it; eo is E(μo), unused by the form as specified.
+    double specularProbability(double eo) const {
+        return compensation ? 0.5 * (1 - metallic) + metallic * eo : 0.5 + 0.5 * metallic;
+    }
 
     // Opaque part: two-sided (mirrored into the upper hemisphere of wo).
     SampledSpectrum f(Vec3 wo, Vec3 wi) const {
@@ -39,16 +48,18 @@ struct GltfPbrBsdf {
         if (wi.z <= 0 || wo.z <= 0) return SampledSpectrum(baseColor.size(), 0.0);
         const Half h(wo, wi);
         const GgxDistribution d = ggx();
-        return opaqueF(wo, wi, h, d.D(h.wm), d.lambda(wo), d.lambda(wi));
+        const Albedos e = albedos(wo, wi);
+        return opaqueF(wo, wi, h, d.D(h.wm), d.lambda(wo), d.lambda(wi), e);
     }
     double pdf(Vec3 wo, Vec3 wi) const {
         mirrorAbove(wo, wi);
         if (wi.z <= 0 || wo.z <= 0) return 0;
         const Half h(wo, wi);
         const GgxDistribution d = ggx();
-        return opaquePdf(wo, wi, h, d.D(h.wm), d.lambda(wo));
+        return opaquePdf(wo, wi, h, d.D(h.wm), d.lambda(wo), albedoOut(wo));
     }
-    // Both, sharing the half vector, D, Λ(wo) and the Fresnel weight: bit for bit f() and pdf().
+    // Both, sharing the half vector, D, Λ(wo), the albedos and the Fresnel weight: bit for bit
+    // f() and pdf().
     BsdfValue evaluate(Vec3 wo, Vec3 wi) const {
         mirrorAbove(wo, wi);
         return evaluateAbove(wo, wi);
@@ -68,8 +79,7 @@ struct GltfPbrBsdf {
         bool flip = wo.z < 0;
         if (flip) wo.z = -wo.z;
         Vec3 wi;
-        double ps = specularProbability();
-        if (ucOpaque < ps) {
+        if (ucOpaque < specularProbability(albedoOut(wo))) {
             Vec3 wm = ggx().sampleVisible(wo, u1, u2);
             wi = wm * (2 * dot(wo, wm)) - wo;
         } else {
@@ -95,14 +105,51 @@ private:
         Vec3 wm;      // the half vector
         double cosH;  // wo · wm
     };
+    // The single lobe's albedo seen from wo and from wi, and its hemispherical average (all
+    // zero for the form as specified, which does not use them).
+    struct Albedos {
+        GgxAlbedo o, i, avg;
+    };
+    Albedos albedos(const Vec3& wo, const Vec3& wi) const {
+        if (!compensation) return {};
+        const GgxAlbedoTable::Slice s = compensation->slice(roughness);
+        return {s.at(wo.z), s.at(wi.z), s.average()};
+    }
+    double albedoOut(const Vec3& wo) const {
+        return compensation ? compensation->slice(roughness).at(wo.z).e() : 0.0;
+    }
     // With wo.z, wi.z > 0; D = D(wm), lambdaO = Λ(wo), lambdaI = Λ(wi).
     SampledSpectrum opaqueF(const Vec3& wo, const Vec3& wi, const Half& h, double D,
-                            double lambdaO, double lambdaI) const {
+                            double lambdaO, double lambdaI, const Albedos& e) const {
         const double spec = D * (1 / (1 + lambdaO + lambdaI)) / (4 * wo.z * wi.z);
         const double m = schlickWeight(h.cosH);
+        const double f90d = dielectricF90();
+        if (compensation) {
+            // physics.md 14.3: f = (1 − metallic) f_dielectric + metallic f_metal, each GGX lobe
+            // completed by the multiple-scattering lobe of shape f_ms and colour F_ms, the base
+            // coupled to the dielectric's whole specular albedo E_s.
+            const double eAvg = e.avg.e(), lost = 1 - eAvg;
+            const double fms = lost > 1e-9 ? (1 - e.o.e()) * (1 - e.i.e()) / (kPi * lost) : 0.0;
+            auto value = [&](double f0d, double base) {
+                const double fmsD = multipleScatteringFresnel(schlickAverage(f0d, f90d), eAvg);
+                const double fmsM = multipleScatteringFresnel(schlickAverage(base, 1), eAvg);
+                auto specularAlbedo = [&](const GgxAlbedo& a, double single) {
+                    return f0d * a.a + f90d * a.b + (1 - single) * fmsD;
+                };
+                const double esAvg = specularAlbedo(e.avg, eAvg), kept = 1 - esAvg;
+                const double diffuse =
+                    kept > 1e-9 ? base * (1 - specularAlbedo(e.o, e.o.e())) *
+                                      (1 - specularAlbedo(e.i, e.i.e())) / (kPi * kept)
+                                : 0.0;
+                const double dielectric = (f0d + (f90d - f0d) * m) * spec + fmsD * fms + diffuse;
+                const double metal = (base + (1 - base) * m) * spec + fmsM * fms;
+                return (1 - transmission) * (dielectric + (metal - dielectric) * metallic);
+            };
+            return perWavelength(value);
+        }
         // Schlick's Fresnel of the dielectric (F0 per wavelength, F90) and of the metal (F0 the
         // base colour, F90 1), blended by metallic; the diffuse base under the dielectric.
-        const double f90d = dielectricF90(), f90 = f90d + (1 - f90d) * metallic;
+        const double f90 = f90d + (1 - f90d) * metallic;
         auto value = [&](double f0d, double base) {
             const double f0 = f0d + (base - f0d) * metallic;
             const double F = f0 + (f90 - f0) * m;
@@ -110,6 +157,11 @@ private:
             const double diffuse = (1 - metallic) * (1 - Fdiel) * base * kInvPi;
             return (1 - transmission) * (diffuse + F * spec);
         };
+        return perWavelength(value);
+    }
+    // value(F0 of the dielectric, base colour) at each wavelength.
+    template <class Value>
+    __attribute__((always_inline)) SampledSpectrum perWavelength(const Value& value) const {
         if (hasSpecular)
             return SampledSpectrum::generate(baseColor.size(), [&](int i) {
                 return value(specularF0[i], baseColor[i]);
@@ -119,9 +171,10 @@ private:
                                          [&](int i) { return value(f0d, baseColor[i]); });
     }
     // The specular lobe's visible-normal pdf G1(wo) max(0, wo·wm) D(wm) / wo.z over the
-    // reflection's Jacobian 4 wo·wm, mixed with the cosine lobe.
-    double opaquePdf(const Vec3& wo, const Vec3& wi, const Half& h, double D, double lambdaO) const {
-        const double ps = specularProbability();
+    // reflection's Jacobian 4 wo·wm, mixed with the cosine lobe; eo = E(μo).
+    double opaquePdf(const Vec3& wo, const Vec3& wi, const Half& h, double D, double lambdaO,
+                     double eo) const {
+        const double ps = specularProbability(eo);
         const double pSpec = (1 / (1 + lambdaO)) * std::max(0.0, h.cosH) * D / absCosTheta(wo) /
                              (4 * h.cosH);
         const double pDiff = wi.z * kInvPi;
@@ -134,7 +187,9 @@ private:
         const Half h(wo, wi);
         const GgxDistribution d = ggx();
         const double D = d.D(h.wm), lambdaO = d.lambda(wo);
-        return {opaqueF(wo, wi, h, D, lambdaO, d.lambda(wi)), opaquePdf(wo, wi, h, D, lambdaO)};
+        const Albedos e = albedos(wo, wi);
+        return {opaqueF(wo, wi, h, D, lambdaO, d.lambda(wi), e),
+                opaquePdf(wo, wi, h, D, lambdaO, e.o.e())};
     }
 };
 

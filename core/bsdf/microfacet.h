@@ -5,6 +5,10 @@
 
 namespace terrell {
 
+// glTF's α = roughness², held above 10⁻⁴: roughness 0 is a very narrow lobe, not a delta
+// (physics.md 5). The albedo table (energy_compensation.h) is indexed by roughness through it.
+inline double ggxAlpha(double roughness) { return std::max(roughness * roughness, 1e-4); }
+
 struct GgxDistribution {
     double alpha = 0.5;  // glTF: alpha = roughness²
 
