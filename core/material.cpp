@@ -47,6 +47,8 @@ Material::Material(const MaterialDesc& desc, const std::vector<TextureDesc>& col
     bool refracts = desc.bsdf == BsdfKind::Glass ||
                     (desc.bsdf == BsdfKind::Gltf && desc.transmission > 0);
     dispersive_ = refracts && !desc.ior.isConstant();
+    // Build the albedo table with the scene, not at the render's first glTF hit.
+    if (desc.bsdf == BsdfKind::Gltf && desc.energy == GltfEnergy::Conserving) GgxAlbedoTable::get();
 }
 
 SampledSpectrum Material::albedo(const Vec2& uv, const SampledWavelengths& l) const {
@@ -109,6 +111,7 @@ Bsdf Material::bsdf(const ShadingGeometry& g, SampledWavelengths& restLambda,
     double ior = desc_.ior(restLambda[0]);
     GltfPbrBsdf pbr{albedo(g.uv, restLambda), std::clamp(metallic, 0.0, 1.0), std::clamp(roughness, 0.0, 1.0),
                     ior, std::clamp(desc_.transmission, 0.0, 1.0)};
+    if (desc_.energy == GltfEnergy::Specified) pbr.compensation = nullptr;
     if (desc_.hasSpecular) {
         pbr.hasSpecular = true;
         pbr.specularF0 = specularF0_.sample(restLambda);

@@ -37,10 +37,13 @@ struct TextureRef {
 };
 
 enum class BsdfKind { Gltf, Lambert, Mirror, Glass };
+// The glTF model energy-conserving (physics.md 14) or as the glTF specification writes it.
+enum class GltfEnergy { Conserving, Specified };
 
 struct MaterialDesc {
     std::string name;
     BsdfKind bsdf = BsdfKind::Gltf;
+    GltfEnergy energy = GltfEnergy::Conserving;  // extras.terrell.energy, for BsdfKind::Gltf
 
     // Spectral albedo from extras.terrell.reflectance; when set it replaces baseColor.
     bool hasSpectralReflectance = false;

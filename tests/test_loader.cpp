@@ -672,5 +672,36 @@ TEST(Loader, ShippedScenesLoad) {
     EXPECT_EQ(emissive, 1);
 }
 
+// extras.terrell.energy chooses the glTF model's form (physics.md 14): energy-conserving by
+// default, "specified" for glTF's formulas as written; anything else is a one-line error naming
+// file, key and value.
+TEST(Loader, EnergyKeyChoosesTheGltfForm) {
+    std::ifstream in(dataFile("loader_texture.gltf"));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string name = "\"name\":\"Textured\"";
+    ASSERT_NE(text.find(name), std::string::npos);
+    std::filesystem::create_directories(TERRELL_TEST_OUT);
+    auto withEnergy = [&](const std::string& value, const std::string& file) {
+        std::string t = text;
+        t.insert(t.find(name) + name.size(), R"(,"extras":{"terrell":{"energy":)" + value + "}}");
+        const std::string path = std::string(TERRELL_TEST_OUT) + "/" + file;
+        std::ofstream(path) << t;
+        return path;
+    };
+    EXPECT_EQ(loadGltf(dataFile("loader_texture.gltf")).materials.at(0).energy, GltfEnergy::Conserving);
+    SceneDesc specified = loadGltf(withEnergy("\"specified\"", "energy_specified.gltf"));
+    EXPECT_EQ(specified.materials.at(0).energy, GltfEnergy::Specified);
+    EXPECT_TRUE(specified.warnings.empty()) << specified.warnings.front();
+    EXPECT_EQ(loadGltf(withEnergy("\"conserving\"", "energy_conserving.gltf")).materials.at(0).energy,
+              GltfEnergy::Conserving);
+    for (const std::string bad : {"\"maximal\"", "1"}) {
+        const std::string e = loadError(withEnergy(bad, "energy_bad.gltf"));
+        EXPECT_NE(e.find("energy_bad.gltf"), std::string::npos) << e;
+        EXPECT_NE(e.find("materials[0](Textured).extras.terrell.energy: " + bad), std::string::npos) << e;
+        EXPECT_NE(e.find("\"conserving\" or \"specified\""), std::string::npos) << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    }
+}
+
 }  // namespace
 }  // namespace terrell

@@ -157,3 +157,28 @@ TEST(Material, SpecularExtensionScalesTheDielectricFresnel) {
     const double fHalf = halved.bsdf(g, rest, camera).f(n, n)[0];
     EXPECT_NEAR(fHalf / f0, 0.02 / 0.04, 1e-6);
 }
+
+// extras.terrell.energy reaches the BSDF: a white rough dielectric material is the glTF model
+// with its albedo table by default and without it when "specified" (physics.md 14), the same f
+// as the lobes built by hand — which differ by a few per cent at a grazing view.
+TEST(Material, EnergyFormReachesTheBsdf) {
+    MaterialDesc d;
+    d.hasSpectralReflectance = true;
+    d.reflectance = Spectrum::constant(1.0);
+    d.metallic = 0;
+    d.roughness = 0.5;
+    MaterialDesc s = d;
+    s.energy = GltfEnergy::Specified;
+    const std::vector<TextureDesc> none;  // must outlive the materials
+    const Material conserving(d, none, none), specified(s, none, none);
+    GltfPbrBsdf byHand{SampledSpectrum(4, 1.0), 0, 0.5, 1.5, 0};
+    GltfPbrBsdf byHandSpecified = byHand;
+    byHandSpecified.compensation = nullptr;
+    const ShadingGeometry g{{0, 0, 1}, {0, 0, 1}, {1, 0, 0}, 1, {0.5, 0.5}};
+    const Vec3 wo(std::sin(1.4), 0, std::cos(1.4)), wi(-0.3, 0.2, std::sqrt(1 - 0.13));
+    for (const auto& [m, b] : {std::pair{&conserving, &byHand}, std::pair{&specified, &byHandSpecified}}) {
+        SampledWavelengths rest = SampledWavelengths::sampleUniform(0.3, 4, 400, 700), camera = rest;
+        EXPECT_NEAR(m->bsdf(g, rest, camera).f(wo, wi)[0], b->f(wo, wi)[0], 1e-6);
+    }
+    EXPECT_GT(std::abs(byHand.f(wo, wi)[0] / byHandSpecified.f(wo, wi)[0] - 1), 0.02);
+}

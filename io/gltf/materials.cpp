@@ -262,6 +262,12 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
                     else
                         fail(kp, quoted(b) + ": unknown bsdf (\"gltf\", \"lambert\", "
                                              "\"mirror\" or \"glass\")");
+                } else if (kv.first == "energy") {
+                    const std::string e = kv.second.isString() ? kv.second.asString() : "";
+                    if (e == "conserving") d.energy = GltfEnergy::Conserving;
+                    else if (e == "specified") d.energy = GltfEnergy::Specified;
+                    else
+                        fail(kp, toJson(kv.second) + ": must be \"conserving\" or \"specified\"");
                 } else if (kv.first == "reflectance") {
                     d.reflectance = extras.spectrum(kv.second, kp, SpectrumRole::Reflectance);
                     d.hasSpectralReflectance = true;
