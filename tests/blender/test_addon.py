@@ -313,6 +313,58 @@ class AddonTest(unittest.TestCase):
         env = exported_scene()["scenes"][0]["extras"]["terrell"]["environment"]
         self.assertAlmostEqual(env["scale"] * per_y, 683.0 * sky["Strength"].default_value, delta=0.1)
 
+    def test_a_white_principled_bsdf_in_a_white_furnace_has_no_grazing_glow(self):
+        # Blender's default Principled BSDF (roughness 0.5, specular 0.5), made white, on a floor
+        # seen up to 89° from its normal at its far edge and on a ball, under a white World and
+        # no lights: in terrell's energy-conserving glTF form every pixel of them is the sky's,
+        # within the noise (docs/physics.md 14). The form as specified, asked for by the
+        # material's custom property, glows at the floor's far rows (1.1 to 1.15 there).
+        scene = empty_scene()
+        scene.terrell_settings.spp = 64
+        scene.terrell_settings.aovs = {'object'}
+        white = bpy.data.materials.new("White")
+        white.use_nodes = True
+        white.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (1, 1, 1, 1)
+        add_mesh(bpy.ops.mesh.primitive_plane_add, "Floor", white, size=40.0)
+        add_mesh(bpy.ops.mesh.primitive_uv_sphere_add, "Ball", white, radius=0.5,
+                 location=(0.0, 3.0, 1.2))
+        sky = scene.world.node_tree.nodes["Background"].inputs
+        sky["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        sky["Strength"].default_value = 1.0
+        add_camera((0.0, -2.0, 0.4), (0.0, 6.0, 0.6))
+
+        def ratios():
+            """The sky-relative luminance of each floor row (far rows first) and of the ball."""
+            self.assertEqual(render(), {'FINISHED'})
+            _, width, height, channels = exr.read(scene.terrell_settings.output)
+            nodes = [n["name"] for n in exported_scene()["nodes"]]
+            floor, ball = nodes.index("Floor"), nodes.index("Ball")
+            y = [0.2126 * r + 0.7152 * g + 0.0722 * b
+                 for r, g, b in zip(channels["R"], channels["G"], channels["B"])]
+            ids = channels["object.id"]
+            sky_pixels = [y[k] for k in range(width * height) if ids[k] == -1]
+            sky_y = sum(sky_pixels) / len(sky_pixels)
+            rows = []
+            for j in range(height):
+                row = [y[j * width + i] for i in range(width) if ids[j * width + i] == floor]
+                if len(row) == width:  # whole rows only: no pixel shares the sky's edge
+                    rows.append(sum(row) / len(row) / sky_y)
+            ball_y = [y[k] for k in range(width * height) if ids[k] == ball]
+            return rows, sum(ball_y) / len(ball_y) / sky_y
+
+        rows, ball = ratios()
+        print("furnace, energy-conserving: floor rows far to near " +
+              " ".join(f"{r:.3f}" for r in rows) + f", ball {ball:.3f}")
+        self.assertGreater(len(rows), 8)
+        for r in rows:
+            self.assertAlmostEqual(r, 1.0, delta=0.02)
+        self.assertAlmostEqual(ball, 1.0, delta=0.02)
+
+        white["terrell"] = {"energy": "specified"}
+        rows, _ = ratios()
+        print("furnace, as specified: floor rows far to near " + " ".join(f"{r:.3f}" for r in rows))
+        self.assertGreater(max(rows[:3]), 1.05)
+
     def test_an_emissive_mesh_has_blenders_emission_strength_at_683_cd_per_m2_per_unit(self):
         # Blender's exporter writes emission strength as it is; the add-on makes it cd/m² as it
         # makes the World's: a panel of strength 5 seen head-on, no lights, no sky.
