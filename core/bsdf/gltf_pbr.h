@@ -130,22 +130,22 @@ private:
             // coupled to the dielectric's whole specular albedo E_s.
             const double eAvg = e.avg.e(), lost = 1 - eAvg;
             const double fms = lost > 1e-9 ? (1 - e.o.e()) * (1 - e.i.e()) / (kPi * lost) : 0.0;
-            auto value = [&](double f0d, double base) {
-                const double fmsD = multipleScatteringFresnel(schlickAverage(f0d, f90d), eAvg);
+            auto value = [&](double f0d, double base, const DielectricTerms& t) {
+                const double dielectric = (f0d + (f90d - f0d) * m) * spec + t.fms * fms + base * t.base;
+                if (metallic == 0) return (1 - transmission) * dielectric;
                 const double fmsM = multipleScatteringFresnel(schlickAverage(base, 1), eAvg);
-                auto specularAlbedo = [&](const GgxAlbedo& a, double single) {
-                    return f0d * a.a + f90d * a.b + (1 - single) * fmsD;
-                };
-                const double esAvg = specularAlbedo(e.avg, eAvg), kept = 1 - esAvg;
-                const double diffuse =
-                    kept > 1e-9 ? base * (1 - specularAlbedo(e.o, e.o.e())) *
-                                      (1 - specularAlbedo(e.i, e.i.e())) / (kPi * kept)
-                                : 0.0;
-                const double dielectric = (f0d + (f90d - f0d) * m) * spec + fmsD * fms + diffuse;
                 const double metal = (base + (1 - base) * m) * spec + fmsM * fms;
                 return (1 - transmission) * (dielectric + (metal - dielectric) * metallic);
             };
-            return perWavelength(value);
+            if (hasSpecular)
+                return SampledSpectrum::generate(baseColor.size(), [&](int i) {
+                    return value(specularF0[i], baseColor[i], dielectricTerms(specularF0[i], e));
+                });
+            // F0 from the IOR alone: the dielectric's terms are the same at every wavelength.
+            const double f0d = iorF0();
+            const DielectricTerms t = dielectricTerms(f0d, e);
+            return SampledSpectrum::generate(baseColor.size(),
+                                             [&](int i) { return value(f0d, baseColor[i], t); });
         }
         // Schlick's Fresnel of the dielectric (F0 per wavelength, F90) and of the metal (F0 the
         // base colour, F90 1), blended by metallic; the diffuse base under the dielectric.
@@ -157,11 +157,6 @@ private:
             const double diffuse = (1 - metallic) * (1 - Fdiel) * base * kInvPi;
             return (1 - transmission) * (diffuse + F * spec);
         };
-        return perWavelength(value);
-    }
-    // value(F0 of the dielectric, base colour) at each wavelength.
-    template <class Value>
-    __attribute__((always_inline)) SampledSpectrum perWavelength(const Value& value) const {
         if (hasSpecular)
             return SampledSpectrum::generate(baseColor.size(), [&](int i) {
                 return value(specularF0[i], baseColor[i]);
@@ -169,6 +164,21 @@ private:
         const double f0d = iorF0();
         return SampledSpectrum::generate(baseColor.size(),
                                          [&](int i) { return value(f0d, baseColor[i]); });
+    }
+    // The dielectric's multiple-scattering colour F_ms(F̄_d) and its coupled base per unit base
+    // colour, (1 − E_s(μo)) (1 − E_s(μi)) / (π (1 − Ē_s)), for its F0 (physics.md 14.3).
+    struct DielectricTerms {
+        double fms, base;
+    };
+    DielectricTerms dielectricTerms(double f0d, const Albedos& e) const {
+        const double f90d = dielectricF90(), eAvg = e.avg.e();
+        const double fms = multipleScatteringFresnel(schlickAverage(f0d, f90d), eAvg);
+        auto specularAlbedo = [&](const GgxAlbedo& a) {
+            return f0d * a.a + f90d * a.b + (1 - a.e()) * fms;
+        };
+        const double kept = 1 - specularAlbedo(e.avg);
+        if (kept <= 1e-9) return {fms, 0.0};
+        return {fms, (1 - specularAlbedo(e.o)) * (1 - specularAlbedo(e.i)) / (kPi * kept)};
     }
     // The specular lobe's visible-normal pdf G1(wo) max(0, wo·wm) D(wm) / wo.z over the
     // reflection's Jacobian 4 wo·wm, mixed with the cosine lobe; eo = E(μo).
