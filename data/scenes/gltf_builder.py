@@ -4,7 +4,7 @@ Writes a .gltf with one embedded base64 ``data:`` buffer (or a .glb). Everything
 or spectral goes into ``extras`` exactly as docs/scene-format.md defines:
 
     node extras:      {"velocity": [bx, by, bz]}
-    material extras:  {"terrell": {"bsdf": ..., "reflectance": ..., "emission": ..., "ior": ...}}
+    material extras:  {"terrell": {"bsdf": ..., "energy": ..., "reflectance": ..., "emission": ..., "ior": ...}}
     light extras:     {"terrell": {"spectrum": ...}}
     scene extras:     {"terrell": {"environment": ..., "camera": "NodeName", "stars": {...}}}
 
