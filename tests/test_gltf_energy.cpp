@@ -31,13 +31,14 @@ double ggxHalfVectorDensity(double alpha, double cosM) {
     return a2 / (kPi * t * t) * cosM;
 }
 
-// ∫ f(wo, wi)[0] cos θi dωi over the upper hemisphere, wo.z > 0: n × n midpoints of a grid over
-// the half vector (tan²θm = α² u / (1 − u), φm = 2π v: D cos θm dωm = du dv), reflected; n × n of
-// a cosine-weighted grid (cos θi = √u), which resolves the base around a narrow lobe; and n × n
-// of a grid dense at the horizon (cos θi = u², density 1 / (4π √cos θi)), where a grazing view's
-// lobe lies flat. Each point is weighted f cos / (N Σ p): the balance heuristic.
-double albedo(const GltfPbrBsdf& b, const Vec3& wo, int n = 160) {
-    const double alpha = std::max(b.roughness * b.roughness, 1e-4);
+// ∫ g(wi) dωi over the upper hemisphere, for wo.z > 0 and a lobe of GGX's α: n × n midpoints of
+// a grid over the half vector (tan²θm = α² u / (1 − u), φm = 2π v: D cos θm dωm = du dv),
+// reflected; n × n of a cosine-weighted grid (cos θi = √u), which resolves a base around a
+// narrow lobe; and n × n of a grid dense at the horizon (cos θi = u², density 1 / (4π √cos θi)),
+// where a grazing view's lobe lies flat. Each point is weighted g / (N Σ p): the balance
+// heuristic.
+template <class G>
+double hemisphere(const Vec3& wo, double alpha, int n, const G& g) {
     auto densities = [&](const Vec3& wi) {
         const Vec3 wm = normalize(wo + wi);
         const double pHalf = ggxHalfVectorDensity(alpha, wm.z) / (4 * dot(wo, wm));
@@ -52,15 +53,22 @@ double albedo(const GltfPbrBsdf& b, const Vec3& wo, int n = 160) {
             const double sinM = std::sqrt(1 - cosM * cosM);
             const Vec3 wm(sinM * std::cos(phi), sinM * std::sin(phi), cosM);
             const Vec3 wi = wm * (2 * dot(wo, wm)) - wo;
-            if (dot(wo, wm) > 0 && wi.z > 0) sum += b.f(wo, wi)[0] * wi.z / densities(wi);
+            if (dot(wo, wm) > 0 && wi.z > 0) sum += g(wi) / densities(wi);
             // The cosine and the horizon grids.
             for (const double cosI : {std::sqrt(u), u * u}) {
                 const double sinI = std::sqrt(1 - cosI * cosI);
                 const Vec3 wc(sinI * std::cos(phi), sinI * std::sin(phi), cosI);
-                sum += b.f(wo, wc)[0] * wc.z / densities(wc);
+                sum += g(wc) / densities(wc);
             }
         }
     return sum / (double(n) * n);
+}
+
+double alphaOf(const GltfPbrBsdf& b) { return std::max(b.roughness * b.roughness, 1e-4); }
+
+// The directional albedo ∫ f(wo, wi)[0] cos θi dωi.
+double albedo(const GltfPbrBsdf& b, const Vec3& wo, int n = 160) {
+    return hemisphere(wo, alphaOf(b), n, [&](const Vec3& wi) { return b.f(wo, wi)[0] * wi.z; });
 }
 
 GltfPbrBsdf material(double base, double metallic, double roughness, bool specified = false) {
@@ -205,6 +213,22 @@ TEST(GltfEnergy, BothFormsAreReciprocal) {
                     EXPECT_NEAR(fa, fc, 2e-6 * std::max(fa, 1.0)) << specified << " " << r;
                 }
             }
+}
+
+// The sampling density integrates to at most 1 over the hemisphere (what the specular lobe's
+// reflections send below the horizon is lost, never more), in both forms: it is a density.
+TEST(GltfEnergy, PdfIntegratesToAtMostOne) {
+    for (bool specified : {false, true})
+        for (double r : {0.0, 0.3, 1.0})
+            for (double metallic : {0.0, 1.0})
+                for (double deg : {0.0, 60.0, 85.0}) {
+                    const GltfPbrBsdf b = material(0.7, metallic, r, specified);
+                    const Vec3 wo = dirFromDegrees(deg);
+                    const double total =
+                        hemisphere(wo, alphaOf(b), 160, [&](const Vec3& wi) { return b.pdf(wo, wi); });
+                    EXPECT_LE(total, 1 + 1e-3) << specified << " " << r << " " << metallic << " " << deg;
+                    EXPECT_GT(total, 0.5) << specified << " " << r << " " << metallic << " " << deg;
+                }
 }
 
 // Schlick's hemispherical average 2∫ F μ dμ = F0 + (F90 − F0)/21, against a midpoint sum.
