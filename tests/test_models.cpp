@@ -7,7 +7,9 @@
 #include <cmath>
 #include <string>
 
+#include "core/bvh_pool.h"
 #include "core/sfarti2009.h"
+#include "core/visibility.h"
 #include "fixtures.h"
 
 using namespace terrell;
@@ -510,6 +512,60 @@ TEST(Models, SnapshotFusionHolesPersistOnRecedingSurfaces) {
     // A wide enough window closes them: ε = δ(1 + β)/2 ≥ δ |S' − 1| / 2 on the sphere's face.
     SnapshotRun wide = snapshot(0.05, 0.05 * 1.8, exact, across);
     EXPECT_LT(wide.stats.lostPixels, fine.stats.lostPixels / 3);
+}
+
+// The share of pixels that lost their hit needs the exact model's hit on each camera ray; the
+// snapshots' own BVHs give it (the contracted shape at t is the body's world slice at t), so
+// building the snapshot model builds one BVH per velocity group and no rest-shape BVHs.
+SceneDesc movingSphereOverFloor(double epsilon, ModelSettings* m) {
+    SceneDesc d = movingSphere(Vec3(0.8, 0, 0));
+    MeshDesc wall = uvSphere(Vec3(0, 0, -30), 10, 48, 24, true);  // a static group behind it
+    d.meshes.push_back(wall);
+    *m = combination(GeometryModel::Snapshot, DopplerModel::None);
+    m->sliceDt = 0.4;
+    m->epsilon = epsilon;
+    return d;
+}
+
+TEST(Models, SnapshotModelBuildsOnlyItsOwnBvhs) {
+    ModelSettings m;
+    SceneDesc d = movingSphereOverFloor(0.01, &m);
+    auto pool = std::make_shared<BvhPool>();
+    Scene scene(std::move(d), 0, pool);
+    ASSERT_EQ(scene.groups().size(), 2u);
+    std::unique_ptr<VisibilityStrategy> q = makeVisibility(scene, m, viewAt(Vec3()));
+    EXPECT_EQ(pool->built(), 2);
+}
+
+// A hole is a camera ray on which the exact model sees a moving body and no snapshot was
+// accepted there: the same rays as the light cone's own answer, up to float rounding at the
+// silhouettes (the rest and the contracted triangles are rounded apart).
+TEST(Models, SnapshotHolesAreWhereTheExactModelSeesAMovingBody) {
+    for (double epsilon : {0.01, 0.2}) {
+        ModelSettings m;
+        Scene scene(movingSphereOverFloor(epsilon, &m));
+        std::unique_ptr<VisibilityStrategy> snap = makeVisibility(scene, m, viewAt(Vec3()));
+        std::unique_ptr<VisibilityStrategy> exact = makeVisibility(scene, ModelSettings{}, viewAt(Vec3()));
+        int lost = 0, expected = 0, differ = 0;
+        const int n = 120;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                Vec3 dir = normalize(Vec3((i - n / 2) * 0.006, (j - n / 2) * 0.006, -1));
+                WorldRay ray{{0, Vec3()}, dir, -1, {}, 0, {}};
+                SnapshotCoverage c;
+                ConeHit hs, he;
+                bool found = snap->intersect(ray, &hs, std::numeric_limits<double>::infinity(), 0, &c);
+                bool exactMoving = exact->intersect(ray, &he) && scene.groups()[he.group].isMoving();
+                bool hole = exactMoving && (!found || !scene.groups()[hs.group].isMoving());
+                lost += c.lost;
+                expected += hole;
+                differ += c.lost != hole;
+            }
+        if (epsilon < 0.1) {
+            EXPECT_GT(expected, 200);
+        }
+        EXPECT_LE(differ, expected / 50 + 2) << epsilon << ": " << lost << " lost, " << expected << " expected";
+    }
 }
 
 // β = 0.9999 (γ ≈ 70.7) head-on and across, under every combination: every channel finite.

@@ -26,8 +26,7 @@ double lookBackReach(const Vec3& centre, double r, const Boost& boost, const Vie
 
 SnapshotVisibility::SnapshotVisibility(const Scene& scene, const ModelSettings& model,
                                        const ViewRange& view)
-    : VisibilityStrategy(scene, false), shape_(scene, true),
-      reference_(std::make_unique<LightConeVisibility>(scene, view)) {
+    : VisibilityStrategy(scene, false), shape_(scene, true) {
     bvhs_ = buildGroupBvhs(scene, [this](const RestMesh& m, const Vec3& p) { return shape_.point(m, p); });
     // Snapshots reach the farthest body a camera ray can meet, plus two crossings of the scene
     // for the bounces after it.
@@ -110,13 +109,27 @@ bool SnapshotVisibility::intersect(const WorldRay& ray, ConeHit* hit, double sMa
                             return false;
                         });
     }
-    if (coverage) {
-        ConeHit exact;
-        bool exactMoving = reference_->intersect(ray, &exact, sMax, S, nullptr) &&
-                           scene_.groups()[exact.group].isMoving();
-        coverage->lost = exactMoving && (!found || !scene_.groups()[hit->group].isMoving());
-    }
+    if (coverage)
+        coverage->lost = exactHitMoves(ray, sMax) && (!found || !scene_.groups()[hit->group].isMoving());
     return found;
+}
+
+bool SnapshotVisibility::exactHitMoves(const WorldRay& ray, double sMax) const {
+    // The contracted shape placed at t is the body's world-frame slice at t, so the backward
+    // ray (t0 − s, o + s d) meets the body where o − β t0 + s (d + β) meets the BVH at t = 0:
+    // the exact model's hit, s itself the line's parameter, with no BVH of the rest shapes.
+    double best = sMax;
+    int nearest = -1;
+    for (int g = 0; g < int(bvhs_.size()); ++g) {
+        const Vec3& beta = scene_.groups()[g].boost().beta();
+        BvhHit b;
+        if (bvhs_[g].intersect(shape_.origin(ray, g, ray.origin.t), ray.direction + beta, 0.0,
+                               best, &b)) {
+            best = b.sigma;
+            nearest = g;
+        }
+    }
+    return nearest >= 0 && scene_.groups()[nearest].isMoving();
 }
 
 bool SnapshotVisibility::occluded(const WorldRay& ray, double sMax, double S) const {

@@ -3,9 +3,6 @@
 // a hit on slice j counts only when the cumulative light path S from the camera satisfies
 // |S − jδ| < ε (sfarti2009::acceptSlice); the nearest accepted hit wins.
 #pragma once
-#include <memory>
-
-#include "core/visibility/light_cone.h"
 #include "core/visibility/placed.h"
 
 namespace terrell {
@@ -31,12 +28,12 @@ private:
                          bool pastLimit, Visit visit) const;
     // Snapshot indices [jLo, jHi] whose window can meet group g's bounds; false if none.
     bool sliceRange(const WorldRay& ray, int g, double pathLength, int* jLo, int* jHi) const;
+    // Whether the exact model's nearest hit (s < sMax) is on a moving body: what the snapshots
+    // should have shown, for the share of pixels that lost their hit (holes).
+    bool exactHitMoves(const WorldRay& ray, double sMax) const;
 
     WorldShape shape_;
     SnapshotParameters params_;
-    // The exact model's view of the same rays: what the snapshots should have shown, for the
-    // share of pixels that lost their hit (holes).
-    std::unique_ptr<LightConeVisibility> reference_;
 };
 
 // The largest world look-back s at which the backward light cone from the camera events of
