@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "io/environment_image.h"
@@ -139,9 +140,11 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
         }
         s = Spectrum::table(std::move(nm), std::move(val), role, path);
     } else {  // file
-        std::string full = dataFile(x, kp);
+        const std::string* bytes = nullptr;
+        std::string full = dataFile(x, kp, &bytes);
         try {
-            s = Spectrum::fromCsv(full, role, path);
+            std::istringstream text(*bytes);
+            s = Spectrum::fromCsv(text, full, role, path);
         } catch (const std::exception& e) {
             d_.fail(kp, toJson(x) + ": " + e.what());
         }
@@ -157,8 +160,8 @@ Spectrum ExtrasParser::spectrumKind(const JsonValue& v, const std::string& path,
     return s;
 }
 
-std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp, std::string* bytes,
-                                   uintmax_t maxBytes) {
+std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp,
+                                   const std::string** bytes, uintmax_t maxBytes) {
     if (!x.isString()) d_.fail(kp, toJson(x) + ": must be a file name");
     std::string full = folder_.resolve(x.asString(), kp, d_);
     std::error_code ec;
@@ -166,13 +169,16 @@ std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp, st
         d_.fail(kp, toJson(x) + ": file too large (more than " +
                         (maxBytes >= uintmax_t(1) << 30 ? std::to_string(maxBytes >> 30) + " GiB"
                                                         : std::to_string(maxBytes >> 20) + " MiB") + ")");
-    if (content_ || bytes) {
+    auto known = read_.find(full);
+    if (known == read_.end()) {
         std::ifstream in(full, std::ios::binary);
+        if (!in) d_.fail(kp, toJson(x) + ": cannot open the file");
         std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         if (!in.good() && !in.eof()) d_.fail(kp, toJson(x) + ": cannot read the file");
         if (content_) content_->add(all.data(), all.size());
-        if (bytes) *bytes = std::move(all);
+        known = read_.emplace(full, std::move(all)).first;
     }
+    if (bytes) *bytes = &known->second;
     return full;
 }
 
@@ -189,11 +195,11 @@ EnvironmentMapDesc ExtrasParser::environmentMap(const JsonValue& v, const std::s
                                    -std::numeric_limits<double>::infinity(),
                                    std::numeric_limits<double>::infinity());
     const std::string kp = path + ".image";
-    std::string bytes;
+    const std::string* bytes = nullptr;
     const std::string full = dataFile(v["image"], kp, &bytes);
     RgbImage image;
     try {
-        image = decodeEnvironmentImage(bytes, full);
+        image = decodeEnvironmentImage(*bytes, full);
     } catch (const std::exception& e) {
         d_.fail(kp, toJson(v["image"]) + ": " + e.what());
     }

@@ -4,6 +4,7 @@
 // the loader converts its JSON once (io/gltf/json.h), and a Python module or a Blender add-on
 // that builds a JsonValue gets exactly the checks and messages `terrell render` gives.
 #pragma once
+#include <map>
 #include <string>
 #include <utility>
 
@@ -28,10 +29,12 @@ public:
     const Diagnostics& diagnostics() const { return d_; }
 
     // The data file the string `name` (at `path`) names, in the scene's folder under its rule:
-    // its full path, and its bytes added to the content hash (and to *bytes when given). A file
-    // of more than maxBytes is an error at `path`.
-    std::string dataFile(const JsonValue& name, const std::string& path, std::string* bytes = nullptr,
-                         uintmax_t maxBytes = kMaxDataFileBytes);
+    // its full path, and its bytes added to the content hash and pointed to by *bytes when
+    // given (kept as long as the parser). A file of more than maxBytes is an error at `path`.
+    // Each file is read once per parser, however many values name it: the scene is one reading
+    // of its files, and its hash counts each once.
+    std::string dataFile(const JsonValue& name, const std::string& path,
+                         const std::string** bytes = nullptr, uintmax_t maxBytes = kMaxDataFileBytes);
     static constexpr uintmax_t kMaxDataFileBytes = uintmax_t(2) << 30;  // as for the scene file
 
     // A finite number with lo <= x <= hi, or lo < x when loOpen.
@@ -62,6 +65,7 @@ private:
     Diagnostics d_;
     SceneFolder folder_;
     ContentHash* content_;
+    std::map<std::string, std::string> read_;  // the bytes of each file read, by full path
 };
 
 }  // namespace terrell

@@ -133,10 +133,10 @@ std::vector<StarDesc> parseStars(const JsonValue& v, const std::string& path, Ex
     const double scale = v.has("scale") ? extras.number(v["scale"], path + ".scale", 0.0,
                                                         std::numeric_limits<double>::max())
                                         : 1.0;
-    std::string bytes;
+    const std::string* bytes = nullptr;
     const std::string full = extras.dataFile(name, fp, &bytes, uintmax_t(kMaxStarListBytes));
     try {
-        return parseStarCsv(bytes, full, scale);
+        return parseStarCsv(*bytes, full, scale);
     } catch (const InputError& e) {
         d.fail(fp, toJson(name) + ": " + e.what());
     }

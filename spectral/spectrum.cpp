@@ -610,6 +610,11 @@ Spectrum Spectrum::table(std::vector<double> nm, std::vector<double> values, Spe
 Spectrum Spectrum::fromCsv(const std::string& path, SpectrumRole role, std::string name) {
     std::ifstream in(path);
     if (!in) throw InputError("cannot open spectrum file '" + path + "'");
+    return fromCsv(in, path, role, std::move(name));
+}
+
+Spectrum Spectrum::fromCsv(std::istream& in, const std::string& path, SpectrumRole role,
+                           std::string name) {
     std::vector<double> nm, values;
     bool firstRow = true;
     csv::Reader reader(in);

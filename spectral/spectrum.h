@@ -6,6 +6,7 @@
 // data; every lookup outside is counted so the render can report extrapolation.
 #pragma once
 #include <atomic>
+#include <istream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -49,6 +50,9 @@ public:
     // InputError naming the file (and line) on a missing file or bad content. An empty name
     // becomes the path.
     static Spectrum fromCsv(const std::string& path, SpectrumRole role, std::string name);
+    // The same, from the file's text already read (`path` names it in messages).
+    static Spectrum fromCsv(std::istream& text, const std::string& path, SpectrumRole role,
+                            std::string name);
     // BK7 glass IOR by its Sellmeier formula, valid 300–2500 nm; clamped (and counted) outside.
     static Spectrum sellmeierBK7();
 

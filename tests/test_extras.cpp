@@ -160,6 +160,22 @@ TEST_F(Extras, FileIsReadFromTheFolderAndHashed) {
     EXPECT_EQ(content.hex(), expected.hex());
 }
 
+// Materials that name the same file share one reading of it: a file changed between two of
+// them is not seen changed (the first reading holds), and the content hash counts it once.
+TEST_F(Extras, FileNamedTwiceIsReadOnce) {
+    const std::string first = "nm,value\n400,0.2\n700,0.2\n";
+    writeFile("extras_shared.csv", first);
+    const JsonValue v = obj({{"file", str("extras_shared.csv")}});
+    Spectrum a = parser.spectrum(v, "A", SpectrumRole::Reflectance);
+    writeFile("extras_shared.csv", "nm,value\n400,0.7\n700,0.7\n");
+    Spectrum b = parser.spectrum(v, "B", SpectrumRole::Emission);
+    EXPECT_NEAR(a(550.0), 0.2, 1e-12);
+    EXPECT_NEAR(b(550.0), 0.2, 1e-12);
+    ContentHash expected;
+    expected.add(first.data(), first.size());
+    EXPECT_EQ(content.hex(), expected.hex());
+}
+
 TEST_F(Extras, IndexOfRefraction) {
     EXPECT_DOUBLE_EQ(parser.spectrum(num(1.7), "P", SpectrumRole::Unitless)(550.0), 1.7);
     // Schott N-BK7 at the helium d line, 587.56 nm: n_d = 1.5168.
