@@ -9,7 +9,7 @@
 //   accessors    accessor decoding with its bounds
 //   materials    materials and textures
 //   scene_walk   nodes, meshes, lights, cameras, scene extras
-//   json         tinygltf values -> JsonValue, for the extras parser
+//   json         the extras and extensions as written -> JsonValue, for the extras parser
 //
 // Message shape: "FILE: JSON.path: value: reason" (io/messages.h).
 #include "io/gltf_loader.h"
@@ -51,6 +51,8 @@ void parseContainer(const std::string& path, const gltf::SceneFile& file,
 
     tinygltf::TinyGLTF gltf;
     gltf.SetFsCallbacks(gltf::sandboxedFs(fs));
+    // extras and extensions are read from the text they were written as (io/gltf/json.h).
+    gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
     gltf.SetImageLoader(&gltf::loadImageChecked, &images);
 
     const std::vector<unsigned char>& bytes = file.bytes;

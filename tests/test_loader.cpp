@@ -318,6 +318,38 @@ TEST(Loader, UnknownGltfPropertiesAreWarningsWithTheOneMeant) {
     for (const auto& w : d.warnings) EXPECT_EQ(w.find("extras"), std::string::npos) << w;
 }
 
+// Numbers are checked as the numbers written: tinygltf's Value tree cuts an integer-valued
+// number to a 32-bit int, so 4294967296 (2^32) would be read as 0 — a velocity of c at rest,
+// light 4294967296 as light 0 — and pass every check.
+TEST(Loader, IntegerValuedNumbersAreNotTruncated) {
+    std::string m = loadError(triangleScene(
+        "velocity_2_32.gltf", R"([{"name":"Car","mesh":0,"extras":{"velocity":[4294967296,0,0]}}])", "[0]"));
+    EXPECT_NE(m.find("nodes[0](Car).extras.velocity"), std::string::npos) << m;
+    EXPECT_NE(m.find("[4294967296,0,0]"), std::string::npos) << m;
+    EXPECT_NE(m.find("|beta| must be < 1"), std::string::npos) << m;
+
+    m = loadError(triangleScene(
+        "time_scale_2_32.gltf", R"([{"name":"Car","mesh":0}])", "[0]",
+        R"({"terrell":{"environment":{"rgb":[0.2,0.2,0.2],"scale":-4294967295}}})"));
+    EXPECT_NE(m.find("scenes[0].extras.terrell.environment.scale"), std::string::npos) << m;
+    EXPECT_NE(m.find("-4294967295"), std::string::npos) << m;
+}
+
+// An authored null or empty array where a value is expected is an error naming its key, not
+// a value left out (tinygltf's Value tree drops both).
+TEST(Loader, NullOrEmptyExtrasValuesAreErrors) {
+    std::string m = loadError(triangleScene(
+        "velocity_null.gltf", R"([{"name":"Car","mesh":0,"extras":{"velocity":null}}])", "[0]"));
+    EXPECT_NE(m.find("nodes[0](Car).extras.velocity: null"), std::string::npos) << m;
+    m = loadError(triangleScene(
+        "velocity_empty.gltf", R"([{"name":"Car","mesh":0,"extras":{"velocity":[]}}])", "[0]"));
+    EXPECT_NE(m.find("nodes[0](Car).extras.velocity: []"), std::string::npos) << m;
+    m = loadError(triangleScene("environment_null.gltf", R"([{"name":"Car","mesh":0}])", "[0]",
+                                R"({"terrell":{"environment":null}})"));
+    EXPECT_NE(m.find("scenes[0].extras.terrell.environment: null"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 // Blender's spots: blend 0 writes innerConeAngle = outerConeAngle (glTF wants inner < outer), a
 // 180° spot writes outerConeAngle = π/2 rounded up to float32. Both are read as meant — a hard
 // edge (with a warning), the π/2 limit — while an inner cone wider than the outer stays an error.

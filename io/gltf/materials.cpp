@@ -11,8 +11,6 @@
 namespace terrell::gltf {
 namespace {
 
-using tinygltf::Value;
-
 // The materials of one model, in order; textureMap_ decodes a texture shared by several
 // materials once.
 class MaterialLoader {
@@ -30,7 +28,7 @@ private:
         cx_.diag.warn(where, what);
     }
 
-    TextureRef textureRef(int index, int texCoord, const Value::Object* extensions,
+    TextureRef textureRef(int index, int texCoord, const std::string& extensionsJson,
                           const std::string& path);
     int loadTexture(int index, const std::string& path);
 
@@ -99,7 +97,7 @@ int MaterialLoader::loadTexture(int index, const std::string& path) {
     return textureMap_[size_t(index)];
 }
 
-TextureRef MaterialLoader::textureRef(int index, int texCoord, const Value::Object* extensions,
+TextureRef MaterialLoader::textureRef(int index, int texCoord, const std::string& extensionsJson,
                                       const std::string& path) {
     TextureRef r;
     if (index < 0) return r;
@@ -108,33 +106,33 @@ TextureRef MaterialLoader::textureRef(int index, int texCoord, const Value::Obje
     if (texCoord != 0)
         warn(path + ".texCoord", std::to_string(texCoord) +
                                      ": only TEXCOORD_0 is loaded; the texture uses it instead");
-    if (extensions)
-        for (const auto& kv : *extensions) {
+    const JsonValue extensions = jsonOf(extensionsJson);
+    if (extensions.isObject())
+        for (const auto& kv : extensions.asObject()) {
             const std::string ep = path + ".extensions." + kv.first;
             if (kv.first != "KHR_texture_transform") {
                 warn(ep, "extension not supported, ignored");
                 continue;
             }
-            const Value& e = kv.second;
-            if (!e.IsObject()) fail(ep, "must be an object");
+            const JsonValue& e = kv.second;
+            if (!e.isObject()) fail(ep, toJson(e) + ": must be an object");
             auto pair = [&](const char* key, double fallback, double out[2]) {
                 out[0] = out[1] = fallback;
-                if (!e.Has(key)) return;
-                const Value& v = e.Get(key);
-                if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
-                    fail(ep + "." + key, toJson(jsonOf(v)) + ": must be two numbers");
-                for (int k = 0; k < 2; ++k) {
-                    out[k] = v.Get(k).GetNumberAsDouble();
-                    if (!std::isfinite(out[k])) fail(ep + "." + key, fmtNum(out[k]) + ": must be finite");
-                }
+                if (!e.has(key)) return;
+                const JsonValue& v = e[key];
+                if (!v.isArray() || v.size() != 2 || !v[0].isNumber() || !v[1].isNumber())
+                    fail(ep + "." + key, toJson(v) + ": must be two numbers");
+                for (size_t k = 0; k < 2; ++k)
+                    out[k] = cx_.extras.number(v[k], ep + "." + key, -std::numeric_limits<double>::infinity(),
+                                               std::numeric_limits<double>::infinity());
             };
             double offset[2], scale[2], rotation = 0;
             pair("offset", 0.0, offset);
             pair("scale", 1.0, scale);
-            if (e.Has("rotation"))
-                rotation = cx_.extras.number(jsonOf(e.Get("rotation")), ep + ".rotation", -1e9, 1e9);
-            if (e.Has("texCoord")) {
-                int tc = int(cx_.extras.number(jsonOf(e.Get("texCoord")), ep + ".texCoord", 0, 64));
+            if (e.has("rotation"))
+                rotation = cx_.extras.number(e["rotation"], ep + ".rotation", -1e9, 1e9);
+            if (e.has("texCoord")) {
+                int tc = int(cx_.extras.number(e["texCoord"], ep + ".texCoord", 0, 64));
                 if (tc != 0)
                     warn(ep + ".texCoord", std::to_string(tc) + ": only TEXCOORD_0 is loaded; the texture uses it instead");
             }
@@ -163,7 +161,7 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
         d.baseColor[c] = std::min(x, 1.0);
     }
     d.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                    &pbr.baseColorTexture.extensions, pp + ".baseColorTexture");
+                                    pbr.baseColorTexture.extensions_json_string, pp + ".baseColorTexture");
     d.metallic = pbr.metallicFactor;
     d.roughness = pbr.roughnessFactor;
     if (!std::isfinite(d.metallic) || d.metallic < 0 || d.metallic > 1)
@@ -172,7 +170,7 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
         fail(pp + ".roughnessFactor", fmtNum(d.roughness) + ": must be in [0, 1]");
     d.metallicRoughnessTexture =
         textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                   &pbr.metallicRoughnessTexture.extensions, pp + ".metallicRoughnessTexture");
+                   pbr.metallicRoughnessTexture.extensions_json_string, pp + ".metallicRoughnessTexture");
 
     if (!m.emissiveFactor.empty()) {
         if (m.emissiveFactor.size() != 3) fail(mp + ".emissiveFactor", "must have 3 numbers");
@@ -184,9 +182,9 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
         }
     }
     d.emissiveTexture = textureRef(m.emissiveTexture.index, m.emissiveTexture.texCoord,
-                                   &m.emissiveTexture.extensions, mp + ".emissiveTexture");
+                                   m.emissiveTexture.extensions_json_string, mp + ".emissiveTexture");
     d.normalTexture = textureRef(m.normalTexture.index, m.normalTexture.texCoord,
-                                 &m.normalTexture.extensions, mp + ".normalTexture");
+                                 m.normalTexture.extensions_json_string, mp + ".normalTexture");
     d.normalScale = m.normalTexture.scale;
     if (!std::isfinite(d.normalScale)) fail(mp + ".normalTexture.scale", fmtNum(d.normalScale));
     d.doubleSided = m.doubleSided;
@@ -195,18 +193,21 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
 
     ExtrasParser& extras = cx_.extras;
     bool hasKhrIor = false;
-    for (const auto& kv : m.extensions) {
+    const JsonValue extensions = jsonOf(m.extensions_json_string);
+    for (const auto& kv : extensions.asObject()) {
         const std::string ep = mp + ".extensions." + kv.first;
-        const Value& e = kv.second;
+        const JsonValue& e = kv.second;
+        if (kv.first.compare(0, 14, "KHR_materials_") == 0 && !e.isObject())
+            fail(ep, toJson(e) + ": must be an object");
         if (kv.first == "KHR_materials_emissive_strength") {
-            if (e.IsObject() && e.Has("emissiveStrength"))
+            if (e.has("emissiveStrength"))
                 d.emissiveStrength =
-                    extras.number(jsonOf(e.Get("emissiveStrength")), ep + ".emissiveStrength", 0,
+                    extras.number(e["emissiveStrength"], ep + ".emissiveStrength", 0,
                                   std::numeric_limits<double>::infinity());
         } else if (kv.first == "KHR_materials_ior") {
             double ior = 1.5;
-            if (e.IsObject() && e.Has("ior"))
-                ior = extras.number(jsonOf(e.Get("ior")), ep + ".ior", 0,
+            if (e.has("ior"))
+                ior = extras.number(e["ior"], ep + ".ior", 0,
                                     std::numeric_limits<double>::infinity());
             if (ior != 0 && ior < 1) fail(ep + ".ior", fmtNum(ior) + ": must be >= 1 (or 0)");
             // ior 0 is the extension's "infinitely reflective" limit: keep a very large index.
@@ -214,23 +215,23 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
             hasKhrIor = true;
         } else if (kv.first == "KHR_materials_specular") {
             d.hasSpecular = true;
-            if (e.IsObject() && e.Has("specularFactor"))
-                d.specular = extras.number(jsonOf(e.Get("specularFactor")), ep + ".specularFactor", 0, 1);
-            if (e.IsObject() && e.Has("specularColorFactor")) {
-                const Value& c = e.Get("specularColorFactor");
-                if (!c.IsArray() || c.ArrayLen() != 3)
-                    fail(ep + ".specularColorFactor", toJson(jsonOf(c)) + ": must be three numbers");
+            if (e.has("specularFactor"))
+                d.specular = extras.number(e["specularFactor"], ep + ".specularFactor", 0, 1);
+            if (e.has("specularColorFactor")) {
+                const JsonValue& c = e["specularColorFactor"];
+                if (!c.isArray() || c.size() != 3)
+                    fail(ep + ".specularColorFactor", toJson(c) + ": must be three numbers");
                 for (int k = 0; k < 3; ++k)
-                    d.specularColor[k] = extras.number(jsonOf(c.Get(k)), ep + ".specularColorFactor", 0,
+                    d.specularColor[k] = extras.number(c[size_t(k)], ep + ".specularColorFactor", 0,
                                                        std::numeric_limits<double>::infinity());
             }
             for (const char* tex : {"specularTexture", "specularColorTexture"})
-                if (e.IsObject() && e.Has(tex)) warn(ep + "." + tex, "not supported, the factor alone is used");
+                if (e.has(tex)) warn(ep + "." + tex, "not supported, the factor alone is used");
         } else if (kv.first == "KHR_materials_transmission") {
-            if (e.IsObject() && e.Has("transmissionFactor"))
-                d.transmission = extras.number(jsonOf(e.Get("transmissionFactor")),
+            if (e.has("transmissionFactor"))
+                d.transmission = extras.number(e["transmissionFactor"],
                                                ep + ".transmissionFactor", 0, 1);
-            if (e.IsObject() && e.Has("transmissionTexture"))
+            if (e.has("transmissionTexture"))
                 warn(ep + ".transmissionTexture", "not supported, the factor alone is used");
         } else {
             warn(ep, "extension not supported, ignored");
@@ -239,7 +240,7 @@ MaterialDesc MaterialLoader::loadMaterial(size_t i) {
 
     // extras.terrell
     bool hasIor = false;
-    const JsonValue mx = jsonOf(m.extras);
+    const JsonValue mx = jsonOf(m.extras_json_string);
     if (mx.isObject()) {
         for (const auto& kv : mx.asObject()) {
             if (kv.first != "terrell") warn(mp + ".extras." + kv.first, "unknown key, ignored");

@@ -18,7 +18,6 @@
 namespace terrell::gltf {
 namespace {
 
-using tinygltf::Value;
 
 // One walk over the nodes; the vertex total across all meshes, which the accessor limit needs,
 // is its own state.
@@ -135,7 +134,7 @@ bool SceneWalker::nodeVelocity(size_t i, Vec3* beta, int* anchor) {
     const std::string np = nodePath(i);
     bool own = false;
     *anchor = kAnchorUnset;
-    const JsonValue extras = jsonOf(n.extras);
+    const JsonValue extras = jsonOf(n.extras_json_string);
     if (extras.isObject()) {
         for (const auto& kv : extras.asObject()) {
             if (kv.first == "velocity") {
@@ -196,7 +195,7 @@ void SceneWalker::readAnimations(int sceneIndex) {
     // The time scale: metres of light-travel time per animation second.
     double scale = 0;
     if (sceneIndex >= 0) {
-        const JsonValue extras = jsonOf(model_.scenes[size_t(sceneIndex)].extras);
+        const JsonValue extras = jsonOf(model_.scenes[size_t(sceneIndex)].extras_json_string);
         if (extras.isObject() && extras.has("terrell") && extras["terrell"].isObject() &&
             extras["terrell"].has("timeScale")) {
             const JsonValue& v = extras["terrell"]["timeScale"];
@@ -346,27 +345,27 @@ void SceneWalker::walkScene() {
             addMesh(int(i), world, beta, pivot, anchor);
             for (size_t k = before; k < cx_.out.meshes.size(); ++k) cx_.out.meshes[k].worldLine = motion.worldLine;
         }
-        if (motion.worldLine && n.extensions.count("KHR_lights_punctual"))
+        const JsonValue extensions = jsonOf(n.extensions_json_string);
+        if (motion.worldLine && extensions.has("KHR_lights_punctual"))
             fail(nodePath(i) + ".extensions.KHR_lights_punctual",
                  "a light must be at rest in the world frame; this node is animated");
         else if (n.mesh < -1) fail(nodePath(i) + ".mesh", std::to_string(n.mesh) + ": no such mesh");
         if (n.camera >= 0) addCamera(int(i), world, motion);
-        auto le = n.extensions.find("KHR_lights_punctual");
-        if (le != n.extensions.end()) {
+        if (extensions.has("KHR_lights_punctual")) {
             const std::string lp = nodePath(i) + ".extensions.KHR_lights_punctual";
-            const Value& v = le->second;
-            if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
-                fail(lp, toJson(jsonOf(v)) + ": must be {\"light\": index}");
-            // Read as a double and checked before any conversion: tinygltf's int would truncate
-            // 0.5 to light 0, and converting 1e300 to int is undefined.
-            const Value& index = v.Get("light");
-            const double k = index.GetNumberAsDouble();
+            const JsonValue& v = extensions["KHR_lights_punctual"];
+            if (!v.isObject() || !v["light"].isNumber())
+                fail(lp, toJson(v) + ": must be {\"light\": index}");
+            // The number as written, checked before any conversion: an int would have cut
+            // 4294967296 to light 0 and 0.5 to light 0, and converting 1e300 to int is undefined.
+            const JsonValue& index = v["light"];
+            const double k = index.asNumber();
             if (!(k >= 0 && k < double(model_.lights.size())) || k != std::floor(k))
-                fail(lp + ".light", toJson(jsonOf(index)) + ": no such light (" +
+                fail(lp + ".light", toJson(index) + ": no such light (" +
                                         std::to_string(model_.lights.size()) + " defined)");
             addLight(int(i), int(k), world, beta, lp);
         }
-        for (const auto& kv : n.extensions)
+        for (const auto& kv : extensions.asObject())
             if (kv.first != "KHR_lights_punctual")
                 warn(nodePath(i) + ".extensions." + kv.first, "extension not supported, ignored");
         if (n.skin >= 0) warn(nodePath(i) + ".skin", "skinning is not supported, rest pose used");
@@ -564,11 +563,11 @@ void SceneWalker::addMesh(int nodeIndex, const Mat4& world, const Vec3& velocity
         cx_.out.meshes.push_back(std::move(d));
         meshAnchors_.push_back(anchor);
     }
-    if (mesh.extras.IsObject())
-        for (const auto& kv : mesh.extras.Get<Value::Object>())
-            if (kv.first == "velocity" || kv.first == "terrell")
-                warn(mp + ".extras." + kv.first,
-                     "ignored here: velocity belongs on the node, terrell on the material");
+    const JsonValue extras = jsonOf(mesh.extras_json_string);
+    for (const auto& kv : extras.asObject())
+        if (kv.first == "velocity" || kv.first == "terrell")
+            warn(mp + ".extras." + kv.first,
+                 "ignored here: velocity belongs on the node, terrell on the material");
 }
 
 // KHR_lights_punctual intensity is photometric: candela (point, spot) or lux (directional).
@@ -631,7 +630,7 @@ void SceneWalker::addLight(int nodeIndex, int lightIndex, const Mat4& world, con
     }
 
     bool hasSpectrum = false;
-    const JsonValue extras = jsonOf(l.extras);
+    const JsonValue extras = jsonOf(l.extras_json_string);
     if (extras.isObject()) {
         for (const auto& kv : extras.asObject())
             if (kv.first != "terrell") warn(lp + ".extras." + kv.first, "unknown key, ignored");
@@ -717,7 +716,7 @@ void SceneWalker::addCamera(int nodeIndex, const Mat4& world, const NodeMotion& 
 void SceneWalker::loadSceneExtras(int sceneIndex) {
     const auto& sc = model_.scenes[size_t(sceneIndex)];
     const std::string sp = indexed("scenes", size_t(sceneIndex), sc.name);
-    const JsonValue extras = jsonOf(sc.extras);
+    const JsonValue extras = jsonOf(sc.extras_json_string);
     if (!extras.isObject()) return;
     for (const auto& kv : extras.asObject())
         if (kv.first != "terrell") warn(sp + ".extras." + kv.first, "unknown key, ignored");
