@@ -118,9 +118,25 @@ add_library(terrell_spectral STATIC ${TERRELL_SPECTRAL_SOURCES})
 terrell_on_floor(terrell_spectral spectral)
 target_link_libraries(terrell_spectral PUBLIC terrell_cie)
 
+# The energy-conserving glTF model's albedo table (physics.md 14.2), computed by quadrature at
+# build time (a tenth of a second) and compiled into the library, instead of at every start.
+set(TERRELL_GGX_ALBEDO_QUADRATURE ${CMAKE_SOURCE_DIR}/core/bsdf/ggx_albedo_quadrature.cpp)
+add_executable(ggx_albedo_table apps/ggx_albedo_table.cpp ${TERRELL_GGX_ALBEDO_QUADRATURE})
+terrell_on_floor(ggx_albedo_table core)
+target_link_libraries(ggx_albedo_table PRIVATE TBB::tbb)
+set(TERRELL_GENERATED_SOURCES ${CMAKE_BINARY_DIR}/generated)
+set(TERRELL_GGX_ALBEDO_TABLE ${TERRELL_GENERATED_SOURCES}/ggx_albedo_table.inc)
+add_custom_command(OUTPUT ${TERRELL_GGX_ALBEDO_TABLE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${TERRELL_GENERATED_SOURCES}
+  COMMAND ggx_albedo_table ${TERRELL_GGX_ALBEDO_TABLE}
+  DEPENDS ggx_albedo_table
+  COMMENT "Tabulating the GGX lobe's albedo")
+
 file(GLOB TERRELL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp ${CMAKE_SOURCE_DIR}/core/*/*.cpp)
-add_library(terrell_core STATIC ${TERRELL_CORE_SOURCES})
+list(REMOVE_ITEM TERRELL_CORE_SOURCES ${TERRELL_GGX_ALBEDO_QUADRATURE})
+add_library(terrell_core STATIC ${TERRELL_CORE_SOURCES} ${TERRELL_GGX_ALBEDO_TABLE})
 terrell_on_floor(terrell_core core)
+target_include_directories(terrell_core PRIVATE ${TERRELL_GENERATED_SOURCES})
 target_link_libraries(terrell_core PUBLIC terrell_spectral embree TBB::tbb)
 # The group tree's SIMD tests promise the bits of its scalar test; a fused multiply-add (which
 # GCC forms wherever the target has FMA, e.g. -march=native) in one but not the other breaks it.
@@ -181,7 +197,7 @@ if(TERRELL_TESTS)
   enable_testing()
   include(GoogleTest)
   file(GLOB TERRELL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
-  add_executable(terrell_tests ${TERRELL_TEST_SOURCES})
+  add_executable(terrell_tests ${TERRELL_TEST_SOURCES} ${TERRELL_GGX_ALBEDO_QUADRATURE})
   # The tests reach every floor, from the source tree.
   target_include_directories(terrell_tests PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(terrell_tests PRIVATE terrell_job GTest::gtest GTest::gtest_main)

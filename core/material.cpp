@@ -47,8 +47,6 @@ Material::Material(const MaterialDesc& desc, const std::vector<TextureDesc>& col
     bool refracts = desc.bsdf == BsdfKind::Glass ||
                     (desc.bsdf == BsdfKind::Gltf && desc.transmission > 0);
     dispersive_ = refracts && !desc.ior.isConstant();
-    // Build the albedo table with the scene, not at the render's first glTF hit.
-    if (desc.bsdf == BsdfKind::Gltf && desc.energy == GltfEnergy::Conserving) GgxAlbedoTable::get();
 }
 
 SampledSpectrum Material::albedo(const Vec2& uv, const SampledWavelengths& l) const {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/bsdf/bsdf.h"
+#include "core/bsdf/ggx_albedo_quadrature.h"
 
 using namespace terrell;
 
@@ -276,4 +277,22 @@ TEST(GltfEnergy, AlbedoTableIsTheSingleLobesAlbedo) {
     EXPECT_NEAR(t.slice(1).at(1).e(), 1 - std::log(2.0), 1e-5);
     EXPECT_NEAR(t.slice(0).average().a, 20.0 / 21, 1e-4);
     EXPECT_NEAR(t.slice(0).average().b, 1.0 / 21, 1e-4);
+}
+
+// The table compiled into the library is what the quadrature gives on this machine, bit for bit
+// (the build wrote it in hexadecimal, apps/ggx_albedo_table.cpp): no stale or rounded table.
+TEST(GltfEnergy, CompiledTableIsTheQuadratureBitForBit) {
+    const GgxAlbedoNodes q = ggxAlbedoByQuadrature();
+    const GgxAlbedoTable& t = GgxAlbedoTable::get();
+    constexpr int kMu = GgxAlbedoTable::kMu, kRoughness = GgxAlbedoTable::kRoughness;
+    ASSERT_EQ(q.nodes.size(), size_t(kMu * kRoughness));
+    ASSERT_EQ(q.averages.size(), size_t(kRoughness));
+    for (int i = 0; i < kRoughness; ++i) {
+        EXPECT_EQ(t.average(i).a, q.averages[i].a) << i;
+        EXPECT_EQ(t.average(i).b, q.averages[i].b) << i;
+        for (int j = 0; j < kMu; ++j) {
+            ASSERT_EQ(t.node(i, j).a, q.nodes[i * kMu + j].a) << i << " " << j;
+            ASSERT_EQ(t.node(i, j).b, q.nodes[i * kMu + j].b) << i << " " << j;
+        }
+    }
 }

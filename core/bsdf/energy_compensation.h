@@ -2,7 +2,7 @@
 // terms of the glTF model built from it (physics.md 14): Kulla and Conty's (2017) multiple-
 // scattering lobe and the coupled diffuse base of Kelemen and Szirmay-Kalos (2001).
 #pragma once
-#include <vector>
+#include <algorithm>
 
 #include "core/bsdf/microfacet.h"
 
@@ -16,14 +16,21 @@ struct GgxAlbedo {
     double e() const { return a + b; }
 };
 
-// a and b at 64 × 64 nodes over √μ and roughness, by deterministic quadrature at first use
-// (physics.md 14.2); between nodes bilinear. The hemispherical averages 2∫ · μ dμ are those of
+// a and b at 64 × 64 nodes over √μ and roughness, by deterministic quadrature when terrell is
+// built (physics.md 14.2; ggx_albedo_quadrature.h), compiled in; between nodes bilinear. The hemispherical averages 2∫ · μ dμ are those of
 // the interpolated functions, exactly: the multiple-scattering and diffuse terms normalised by
 // them then conserve the energy the table says the single lobe loses, to rounding.
 class GgxAlbedoTable {
 public:
     static constexpr int kMu = 64, kRoughness = 64;
     static const GgxAlbedoTable& get();
+    // The μ of node j (i/63 is the roughness of row i); the node itself and the row's average.
+    static double muOfNode(int j) {
+        const double x = double(j) / (kMu - 1);
+        return std::max(x * x, 1e-4);  // the edge node, θ = 90°, just inside
+    }
+    const GgxAlbedo& node(int i, int j) const { return nodes_[i * kMu + j]; }
+    const GgxAlbedo& average(int i) const { return averages_[i]; }
 
     // The table at one roughness: the row pair and weight found once per BSDF evaluation.
     class Slice {
@@ -42,8 +49,8 @@ public:
 
 private:
     GgxAlbedoTable();
-    std::vector<GgxAlbedo> nodes_;     // [i kMu + j]
-    std::vector<GgxAlbedo> averages_;  // [i]
+    const GgxAlbedo* nodes_;     // [i kMu + j]
+    const GgxAlbedo* averages_;  // [i]
 };
 
 // Kulla and Conty's colour of the multiply scattered energy for a Fresnel whose hemispherical
