@@ -169,14 +169,18 @@ std::string ExtrasParser::dataFile(const JsonValue& x, const std::string& kp,
         d_.fail(kp, toJson(x) + ": file too large (more than " +
                         (maxBytes >= uintmax_t(1) << 30 ? std::to_string(maxBytes >> 30) + " GiB"
                                                         : std::to_string(maxBytes >> 20) + " MiB") + ")");
-    auto known = read_.find(full);
+    // Keyed by the file itself, not by how it was named: "a.csv", "./a.csv" and a link to it
+    // are one file, read and hashed once.
+    std::string key = std::filesystem::weakly_canonical(full, ec).string();
+    if (ec) key = full;  // cannot be resolved: then it cannot be opened either, below
+    auto known = read_.find(key);
     if (known == read_.end()) {
         std::ifstream in(full, std::ios::binary);
         if (!in) d_.fail(kp, toJson(x) + ": cannot open the file");
         std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         if (!in.good() && !in.eof()) d_.fail(kp, toJson(x) + ": cannot read the file");
         if (content_) content_->add(all.data(), all.size());
-        known = read_.emplace(full, std::move(all)).first;
+        known = read_.emplace(key, std::move(all)).first;
     }
     if (bytes) *bytes = &known->second;
     return full;

@@ -169,8 +169,11 @@ TEST_F(Extras, FileNamedTwiceIsReadOnce) {
     Spectrum a = parser.spectrum(v, "A", SpectrumRole::Reflectance);
     writeFile("extras_shared.csv", "nm,value\n400,0.7\n700,0.7\n");
     Spectrum b = parser.spectrum(v, "B", SpectrumRole::Emission);
+    // The same file by another name is still the file read.
+    Spectrum c = parser.spectrum(obj({{"file", str("./extras_shared.csv")}}), "C", SpectrumRole::Emission);
     EXPECT_NEAR(a(550.0), 0.2, 1e-12);
     EXPECT_NEAR(b(550.0), 0.2, 1e-12);
+    EXPECT_NEAR(c(550.0), 0.2, 1e-12);
     ContentHash expected;
     expected.add(first.data(), first.size());
     EXPECT_EQ(content.hex(), expected.hex());

@@ -296,3 +296,44 @@ TEST(GltfEnergy, CompiledTableIsTheQuadratureBitForBit) {
         }
     }
 }
+
+// A grey metal's furnace against its parts, each found another way: the single lobe as
+// specified (this file's quadrature, F0 = base, F90 = 1) plus the multiply scattered energy the
+// white single lobe loses, 1 − E(μo) by the same quadrature, coloured by Kulla and Conty's F_ms
+// of the metal's own average Fresnel F̄ = base + (1 − base)/21 (physics.md 14.3). A white metal
+// or a dielectric with base 1 cannot tell a wrong F_ms: F_ms(1) = 1 whatever its form, and the
+// dielectric's cancels against its coupled base. F_ms(base) instead of F_ms(F̄) is off here by
+// 0.002 to 0.012 (tried: 9 of the 9 cases fail).
+TEST(GltfEnergy, GreyMetalsMultipleScatteringHasItsAverageFresnelsColour) {
+    const double base = 0.5;
+    for (double r : {0.5, 0.8, 1.0})
+        for (double deg : {0.0, 40.0, 70.0}) {
+            const Vec3 wo = dirFromDegrees(deg);
+            const double single = albedo(material(base, 1, r, true), wo);
+            const double lost = 1 - albedo(material(1, 1, r, true), wo);
+            const double eAvg = GgxAlbedoTable::get().slice(r).average().e();
+            const double fAvg = base + (1 - base) / 21;
+            const double expected = single + fAvg * fAvg * eAvg / (1 - fAvg * (1 - eAvg)) * lost;
+            EXPECT_NEAR(albedo(material(base, 1, r), wo), expected, tolerance(deg)) << r << " " << deg;
+        }
+}
+
+// A dielectric whose specular layer reflects everything (KHR_materials_specular F0 = F90 = 1,
+// as an IOR of 1e300 gives): the base receives nothing, its normalisation 1 − Ē_s is 0 and
+// guarded, and the furnace reads 1 from the specular lobes alone, finite everywhere.
+TEST(GltfEnergy, ASpecularLayerThatReflectsEverythingLeavesTheBaseNothing) {
+    for (double r : {0.0, 0.3, 1.0}) {
+        GltfPbrBsdf b = material(0.8, 0, r);
+        b.hasSpecular = true;
+        b.specularF0 = flat(1);
+        b.specularF90 = 1;
+        for (double deg : {0.0, 60.0, 85.0}) {
+            const Vec3 wo = dirFromDegrees(deg);
+            for (double di : {0.0, 45.0, 80.0}) {
+                const Vec3 wi(-std::sin(di * kPi / 180), 0, std::cos(di * kPi / 180));
+                EXPECT_TRUE(std::isfinite(b.f(wo, wi)[0])) << r << " " << deg << " " << di;
+            }
+            EXPECT_NEAR(albedo(b, wo), 1.0, tolerance(deg)) << r << " " << deg;
+        }
+    }
+}

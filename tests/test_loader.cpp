@@ -329,7 +329,7 @@ TEST(Loader, IntegerValuedNumbersAreNotTruncated) {
     EXPECT_NE(m.find("|beta| must be < 1"), std::string::npos) << m;
 
     m = loadError(triangleScene(
-        "time_scale_2_32.gltf", R"([{"name":"Car","mesh":0}])", "[0]",
+        "scale_minus_2_32.gltf", R"([{"name":"Car","mesh":0}])", "[0]",
         R"({"terrell":{"environment":{"rgb":[0.2,0.2,0.2],"scale":-4294967295}}})"));
     EXPECT_NE(m.find("scenes[0].extras.terrell.environment.scale"), std::string::npos) << m;
     EXPECT_NE(m.find("-4294967295"), std::string::npos) << m;
@@ -654,6 +654,13 @@ TEST(Loader, TextureTransformIsTheExtensionsMatrix) {
     const double want[6] = {0, 3, 0.5, -2, 0, 0};
     for (int k = 0; k < 6; ++k) EXPECT_NEAR(m[k], want[k], 1e-12) << k;
     for (const auto& w : s.warnings) EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
+    // Its texCoord names a set: a fraction is an error, not set 0.
+    std::string fractional = text;
+    fractional.insert(fractional.find(R"("scale":[2,3])"), R"("texCoord":0.7,)");
+    const std::string bad = std::string(TERRELL_TEST_OUT) + "/texture_transform_texcoord.gltf";
+    std::ofstream(bad) << fractional;
+    const std::string e = loadError(bad);
+    EXPECT_NE(e.find("KHR_texture_transform.texCoord: 0.7: must be a whole number"), std::string::npos) << e;
 }
 
 // KHR_materials_specular as Blender writes it (specularColorFactor above 1 is allowed): read,

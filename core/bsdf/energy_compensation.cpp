@@ -25,7 +25,8 @@ const GgxAlbedoTable& GgxAlbedoTable::get() {
 }
 
 GgxAlbedoTable::Slice GgxAlbedoTable::slice(double roughness) const {
-    const double y = std::clamp(roughness, 0.0, 1.0) * (kRoughness - 1);
+    // !(r > 0) also takes a NaN to row 0: int(NaN) would index outside the table.
+    const double y = (roughness > 0 ? std::min(roughness, 1.0) : 0.0) * (kRoughness - 1);
     const int i = std::min(int(y), kRoughness - 2);
     Slice s;
     s.row0_ = &nodes_[i * kMu];
@@ -37,7 +38,9 @@ GgxAlbedoTable::Slice GgxAlbedoTable::slice(double roughness) const {
 }
 
 GgxAlbedo GgxAlbedoTable::Slice::at(double mu) const {
-    const double x = std::sqrt(std::clamp(mu, 0.0, 1.0)) * (kMu - 1);
+    // A NaN μ (a NaN direction upstream) reads node 0, as the form as specified would give NaN
+    // rather than an index outside the table.
+    const double x = std::sqrt(mu > 0 ? std::min(mu, 1.0) : 0.0) * (kMu - 1);
     const int j = std::min(int(x), kMu - 2);
     const double f = x - j;
     auto lerp = [f](const GgxAlbedo* row, int j) {

@@ -132,7 +132,10 @@ TextureRef MaterialLoader::textureRef(int index, int texCoord, const std::string
             if (e.has("rotation"))
                 rotation = cx_.extras.number(e["rotation"], ep + ".rotation", -1e9, 1e9);
             if (e.has("texCoord")) {
-                int tc = int(cx_.extras.number(e["texCoord"], ep + ".texCoord", 0, 64));
+                const double k = cx_.extras.number(e["texCoord"], ep + ".texCoord", 0, 64);
+                if (k != std::floor(k))
+                    fail(ep + ".texCoord", toJson(e["texCoord"]) + ": must be a whole number (a TEXCOORD_n set)");
+                const int tc = int(k);
                 if (tc != 0)
                     warn(ep + ".texCoord", std::to_string(tc) + ": only TEXCOORD_0 is loaded; the texture uses it instead");
             }
