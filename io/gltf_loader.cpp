@@ -9,6 +9,7 @@
 //   accessors    accessor decoding with its bounds
 //   materials    materials and textures
 //   scene_walk   nodes, meshes, lights, cameras, scene extras
+//   schema       the JSON text against glTF's schema: integer properties, unknown properties
 //   json         the extras and extensions as written -> JsonValue, for the extras parser
 //
 // Message shape: "FILE: JSON.path: value: reason" (io/messages.h).
@@ -124,9 +125,12 @@ void load(const std::string& path, const LoadOptions& options, SceneDesc& out, S
 
     out.path = path;
     const gltf::SceneFile file = gltf::readSceneFile(path, content);
+    // Before tinygltf, which would cast a bad integer property; the warnings wait for its parse,
+    // so that a malformed file is its parse error alone.
+    const std::vector<gltf::UnknownProperty> unknown = gltf::scanSchema(file, diag);
     parseContainer(path, file, folder, content, model, out);
     checkExtensions(model, diag);
-    gltf::warnUnknownProperties(file, diag);
+    for (const gltf::UnknownProperty& u : unknown) diag.warn(u.where, u.what);
 
     ExtrasParser extras(diag, folder, &content);
     gltf::LoadContext cx{model, options, diag, extras, out, nodes};

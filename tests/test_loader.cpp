@@ -3,6 +3,7 @@
 // lights, cameras and warnings. Test data: data/scenes/make_scenes.py writes tests/data/.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -333,6 +334,82 @@ TEST(Loader, IntegerValuedNumbersAreNotTruncated) {
         R"({"terrell":{"environment":{"rgb":[0.2,0.2,0.2],"scale":-4294967295}}})"));
     EXPECT_NE(m.find("scenes[0].extras.terrell.environment.scale"), std::string::npos) << m;
     EXPECT_NE(m.find("-4294967295"), std::string::npos) << m;
+}
+
+// triangleScene's file with `from` replaced by `to` in its JSON text (once, where it must be).
+std::string rewritten(const std::string& path, const std::string& from, const std::string& to) {
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const size_t at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error(path + ": no " + from);
+    text.replace(at, from.size(), to);
+    std::ofstream(path) << text;
+    return path;
+}
+
+// glTF's own integer properties are checked as the numbers written, before tinygltf casts
+// them: it cuts "mesh": 4294967296 to mesh 0, drops 1.5 and 1e30 (the node has no mesh, the
+// children list goes) and reads a negative count as none. Each is one line naming file, path
+// (with the item's name, even when the JSON gives it last) and the value as written.
+TEST(Loader, GltfIntegerPropertiesAreCheckedAsWritten) {
+    auto expectError = [](const std::string& path, const std::string& where, const std::string& what) {
+        EXPECT_EQ(loadError(path), path + ": " + where + ": " + what);
+    };
+    const std::string index = "must be an integer index from 0 to 2147483647";
+    expectError(triangleScene("mesh_2_32.gltf", R"([{"mesh":4294967296,"name":"Ship"}])", "[0]"),
+                "nodes[0](Ship).mesh", "4294967296: " + index);
+    expectError(triangleScene("mesh_fraction.gltf", R"([{"mesh":1.5,"name":"Ship"}])", "[0]"),
+                "nodes[0](Ship).mesh", "1.5: " + index);
+    expectError(triangleScene("children_huge.gltf",
+                              R"([{"name":"Ship","mesh":0,"children":[1,1e30]},{"name":"Hull","mesh":0}])", "[0]"),
+                "nodes[0](Ship).children[1]", "1e30: " + index);
+    expectError(rewritten(triangleScene("count_negative.gltf", R"([{"name":"Ship","mesh":0}])", "[0]"),
+                          R"("count":3)", R"("count":-1)"),
+                "accessors[0].count", "-1: must be an integer from 0 to 9007199254740991");
+    // 1.0 is an integer, but not to tinygltf, which reads only what is written as one.
+    expectError(triangleScene("mesh_1_0.gltf", R"([{"name":"Ship","mesh":0.0}])", "[0]"),
+                "nodes[0](Ship).mesh",
+                "0.0: " + index + ", written without a fraction or exponent (tinygltf reads no other)");
+    expectError(triangleScene("mesh_string.gltf", R"([{"name":"Ship","mesh":"0"}])", "[0]"),
+                "nodes[0](Ship).mesh", "\"0\": " + index);
+    expectError(rewritten(triangleScene("attribute_huge.gltf", R"([{"name":"Ship","mesh":0}])", "[0]"),
+                          R"("POSITION":0)", R"("POSITION":2147483648)"),
+                "meshes[0].primitives[0].attributes.POSITION", "2147483648: " + index);
+    // The largest of each still loads as far as its own checks: an index past the end is the
+    // loader's "out of range", not a cast's wrap-around.
+    std::string m = loadError(triangleScene("mesh_max.gltf", R"([{"name":"Ship","mesh":2147483647}])", "[0]"));
+    EXPECT_EQ(m.find("must be an integer"), std::string::npos) << m;
+    // A malformed file is tinygltf's parse error, whatever bad number precedes the fault: one
+    // in the objects read, one in text skipped (a string's escape), one after the end.
+    for (const auto& [name, from, to] : std::vector<std::array<std::string, 3>>{
+             {"malformed_key.gltf", R"("meshes":)", R"("meshes"::)"},
+             {"malformed_escape.gltf", R"("uri":"data:)", R"("uri":"\xdata:)"},
+             {"malformed_end.gltf", R"("}]})", R"("}]} x)"}}) {
+        m = loadError(rewritten(triangleScene(name, R"([{"name":"Ship","mesh":4294967296}])", "[0]"), from, to));
+        EXPECT_NE(m.find("invalid glTF: JSON:"), std::string::npos) << m;
+        EXPECT_EQ(m.find("must be an integer"), std::string::npos) << m;
+    }
+}
+
+// The warnings of an array item carry its name wherever the JSON writes it, nested ones too, in
+// the order they always came (keys sorted, depth first).
+TEST(Loader, UnknownPropertyWarningsNameTheItemWrittenAfterThem) {
+    const std::string path = rewritten(
+        triangleScene("typos_name_last.gltf", R"([{"translate":[0,0,1],"mesh":0,"Scale":[1,1,1],"name":"Body"}])", "[0]"),
+        R"("buffers":)",
+        R"("materials":[{"pbrMetallicRoughness":{"roughness":0.3},"name":"Paint"}],"buffers":)");
+    SceneDesc d = loadGltf(path);
+    std::vector<std::string> unknown;
+    for (const auto& w : d.warnings)
+        if (w.find("unknown glTF property") != std::string::npos) unknown.push_back(w);
+    const std::vector<std::string> expected = {
+        path + ": materials[0](Paint).pbrMetallicRoughness.roughness: unknown glTF property, ignored "
+               "(did you mean \"roughnessFactor\"?)",
+        path + ": nodes[0](Body).Scale: unknown glTF property, ignored (did you mean \"scale\"?)",
+        path + ": nodes[0](Body).translate: unknown glTF property, ignored (did you mean \"translation\"?)",
+    };
+    EXPECT_EQ(unknown, expected);
 }
 
 // An authored null or empty array where a value is expected is an error naming its key, not
