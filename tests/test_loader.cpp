@@ -379,7 +379,7 @@ TEST(Loader, GltfIntegerPropertiesAreCheckedAsWritten) {
     // The largest of each still loads as far as its own checks: an index past the end is the
     // loader's "out of range", not a cast's wrap-around.
     std::string m = loadError(triangleScene("mesh_max.gltf", R"([{"name":"Ship","mesh":2147483647}])", "[0]"));
-    EXPECT_EQ(m.find("must be an integer"), std::string::npos) << m;
+    EXPECT_NE(m.find("nodes[0](Ship).mesh: 2147483647: no such mesh"), std::string::npos) << m;
     // A malformed file is tinygltf's parse error, whatever bad number precedes the fault: one
     // in the objects read, one in text skipped (a string's escape), one after the end.
     for (const auto& [name, from, to] : std::vector<std::array<std::string, 3>>{
