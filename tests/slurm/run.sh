@@ -122,7 +122,9 @@ merge)
     ;;
 requeue)
     CORNELL=$SRC/tests/data/cornell.gltf
-    OPTS=(--width 96 --height 72 --spp 128 --aov alpha,object)
+    # 512 spp: each task renders for about 3 s, long enough to be requeued mid-render after its
+    # first checkpoint (at 128 spp a task took 0.7 s, and the requeue could come after it ended).
+    OPTS=(--width 96 --height 72 --spp 512 --aov alpha,object)
     "$TERRELL" render "$CORNELL" "${OPTS[@]}" -o single.exr -q || fail "single-process render"
     "$TERRELL" farm slurm "$CORNELL" "${OPTS[@]}" -o farm/c.exr --tasks 2 --split tiles --checkpoint 0.2 \
         || fail "farm slurm"
