@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/one_line.h"
 #include "util/error.h"
 
 namespace terrell {
@@ -78,12 +79,14 @@ std::string indexed(const char* array, size_t i, const std::string& name) {
     return s;
 }
 
+// Names and keys come from the file as written, and JSON allows a line break in either: the
+// message is made one line here, where every message of a scene file is made.
 void Diagnostics::fail(const std::string& where, const std::string& what) const {
-    throw InputError(file_ + ": " + where + ": " + what);
+    throw InputError(oneLine(file_ + ": " + where + ": " + what));
 }
 
 void Diagnostics::warn(const std::string& where, const std::string& what) const {
-    warnings_->push_back(file_ + ": " + where + ": " + what);
+    warnings_->push_back(oneLine(file_ + ": " + where + ": " + what));
 }
 
 }  // namespace terrell

@@ -412,6 +412,23 @@ TEST(Loader, UnknownPropertyWarningsNameTheItemWrittenAfterThem) {
     EXPECT_EQ(unknown, expected);
 }
 
+// A name or key may hold a line break (JSON allows "\n" in both): the error and the warning
+// that quote them are still one line each.
+TEST(Loader, NamesAndKeysWithLineBreaksStillMakeOneLineMessages) {
+    const std::string m = loadError(triangleScene(
+        "line_break_name.gltf", R"([{"name":"Fast\nCar","mesh":0,"extras":{"velocity":[2,0,0]}}])", "[0]"));
+    EXPECT_NE(m.find("Fast Car"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    const SceneDesc d = loadGltf(triangleScene(
+        "line_break_key.gltf", R"([{"name":"Car","mesh":0,"extras":{"velo\ncity":[0.2,0,0]}}])", "[0]"));
+    bool warned = false;
+    for (const std::string& w : d.warnings) {
+        EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+        warned = warned || w.find("velo city") != std::string::npos;
+    }
+    EXPECT_TRUE(warned);
+}
+
 // An authored null or empty array where a value is expected is an error naming its key, not
 // a value left out (tinygltf's Value tree drops both).
 TEST(Loader, NullOrEmptyExtrasValuesAreErrors) {
