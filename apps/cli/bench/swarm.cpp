@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "apps/cli/bench/bench.h"
 #include "apps/cli/bench/timing.h"
@@ -22,6 +23,39 @@ namespace {
 
 constexpr int kSegments = 32;
 constexpr int kTrianglesPerBody = 2 * kSegments * (kSegments / 2 - 1);  // 960
+
+// The render both sections time: 160 x 160 pixels, 8 spp, at most 3 bounces, from the origin.
+struct BenchRender {
+    static constexpr int kSide = 160, kSpp = 8, kMaxDepth = 3;
+    Camera camera;
+    RenderSettings settings;
+
+    explicit BenchRender(const char* name) : camera(cameraNamed(name), kSide, kSide, 0.0) {
+        settings.spp = kSpp;
+        settings.integrator.maxDepth = kMaxDepth;
+    }
+    // One render on a fresh film: its statistics.
+    RenderStats operator()(const Scene& scene, const Model& model) const {
+        Film film(kSide, kSide, AovSet{});
+        return render(scene, model, camera, settings, film);
+    }
+    // The header's description and the JSON's, beside the section's own.
+    static std::string description() {
+        return std::to_string(kSide) + " x " + std::to_string(kSide) + ", " + std::to_string(kSpp) +
+               " spp, max depth " + std::to_string(kMaxDepth);
+    }
+    static nlohmann::json json() {
+        return {{"image", {kSide, kSide}}, {"spp", kSpp}, {"max_depth", kMaxDepth}};
+    }
+
+private:
+    static CameraDesc cameraNamed(const char* name) {
+        CameraDesc cam;
+        cam.name = name;
+        cam.yfov = 0.75;
+        return cam;
+    }
+};
 
 // A UV sphere of 2·seg·(seg/2 − 1) triangles, rest shape at `centre`.
 MeshDesc sphere(const Vec3& centre, double radius, int seg) {
@@ -111,15 +145,9 @@ SceneDesc zigzag(int pieces) {
 // A world line of 2, 16 and 128 pieces against one uniform motion: what the pieces cost.
 nlohmann::json benchPieces(int repeat) {
     std::printf("world lines: one body of %d triangles whose motion changes 2, 16 and 128 times over "
-                "the light it sends the camera, against uniform motion; 160 x 160, 8 spp, max depth 3, "
-                "median of %d, interleaved\n\n", kTrianglesPerBody, repeat);
-    CameraDesc cam;
-    cam.name = "pieces";
-    cam.yfov = 0.75;
-    const Camera camera(cam, 160, 160, 0.0);
-    RenderSettings s;
-    s.spp = 8;
-    s.integrator.maxDepth = 3;
+                "the light it sends the camera, against uniform motion; %s, median of %d, "
+                "interleaved\n\n", kTrianglesPerBody, BenchRender::description().c_str(), repeat);
+    const BenchRender bench("pieces");
     struct Line {
         int pieces;
         std::unique_ptr<Scene> scene;
@@ -129,15 +157,12 @@ nlohmann::json benchPieces(int repeat) {
     std::vector<Line> lines;
     for (int p : {1, 2, 16, 128}) {
         Line l{p, std::make_unique<Scene>(zigzag(p)), nullptr};
-        l.model = std::make_unique<Model>(*l.scene, ModelSettings{}, viewOf(camera));
+        l.model = std::make_unique<Model>(*l.scene, ModelSettings{}, viewOf(bench.camera));
         lines.push_back(std::move(l));
     }
     Interleaved runs;
     for (Line& l : lines)
-        l.run = runs.addTimed([&] {
-            Film film(160, 160, AovSet{});
-            return render(*l.scene, *l.model, camera, s, film).seconds;
-        });
+        l.run = runs.addTimed([&] { return bench(*l.scene, *l.model).seconds; });
     runs.run(repeat);
     std::printf("  %8s %8s %10s %16s\n", "pieces", "groups", "seconds", "time vs uniform");
     nlohmann::json rows = nlohmann::json::array();
@@ -148,20 +173,17 @@ nlohmann::json benchPieces(int repeat) {
         rows.push_back({{"pieces", l.pieces}, {"groups", l.scene->groups().size()}, {"seconds", t}, {"vs_uniform", vs}});
     }
     std::printf("\n");
-    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles", kTrianglesPerBody}, {"rows", rows}};
+    nlohmann::json out = BenchRender::json();
+    out["triangles"] = kTrianglesPerBody;
+    out["rows"] = rows;
+    return out;
 }
 
 nlohmann::json benchSwarm(int repeat, int maxBodies) {
-    std::printf("many velocity groups: k spheres of %d triangles, each its own group, 160 x 160, "
-                "8 spp, max depth 3, median of %d, every k and both kinds interleaved; ratios are "
-                "medians of same-round ratios\n\n", kTrianglesPerBody, repeat);
-    CameraDesc cam;
-    cam.name = "swarm";
-    cam.yfov = 0.75;
-    const Camera camera(cam, 160, 160, 0.0);
-    RenderSettings s;
-    s.spp = 8;
-    s.integrator.maxDepth = 3;
+    std::printf("many velocity groups: k spheres of %d triangles, each its own group, %s, median "
+                "of %d, every k and both kinds interleaved; ratios are medians of same-round "
+                "ratios\n\n", kTrianglesPerBody, BenchRender::description().c_str(), repeat);
+    const BenchRender bench("swarm");
     // Every k's scenes are built first and all renders run in one interleaved set, so that the
     // ratio to k = 1 compares renders made in the same round, as the ratio to the bodies at
     // rest does.
@@ -176,21 +198,17 @@ nlohmann::json benchSwarm(int repeat, int maxBodies) {
     for (int k = 1; k <= maxBodies; k *= 4) {
         Swarm w{k, std::make_unique<Scene>(swarm(k, true)), std::make_unique<Scene>(swarm(k, false)),
                 nullptr, nullptr, {}};
-        w.movingModel = std::make_unique<Model>(*w.moving, ModelSettings{}, viewOf(camera));
-        w.stillModel = std::make_unique<Model>(*w.still, ModelSettings{}, viewOf(camera));
+        w.movingModel = std::make_unique<Model>(*w.moving, ModelSettings{}, viewOf(bench.camera));
+        w.stillModel = std::make_unique<Model>(*w.still, ModelSettings{}, viewOf(bench.camera));
         swarms.push_back(std::move(w));
     }
     Interleaved runs;
     for (Swarm& w : swarms) {
         w.inMotion = runs.addTimed([&] {
-            Film film(160, 160, AovSet{});
-            w.stats = render(*w.moving, *w.movingModel, camera, s, film);
+            w.stats = bench(*w.moving, *w.movingModel);
             return w.stats.seconds;
         });
-        w.atRest = runs.addTimed([&] {
-            Film film(160, 160, AovSet{});
-            return render(*w.still, *w.stillModel, camera, s, film).seconds;
-        });
+        w.atRest = runs.addTimed([&] { return bench(*w.still, *w.stillModel).seconds; });
     }
     runs.run(repeat);
     std::printf("  %6s %10s %12s %14s %16s\n", "k", "seconds", "M samples/s", "time vs k = 1",
@@ -211,7 +229,10 @@ nlohmann::json benchSwarm(int repeat, int maxBodies) {
                         {"vs_at_rest", vsRest}});
     }
     std::printf("\n");
-    return {{"image", {160, 160}}, {"spp", 8}, {"max_depth", 3}, {"triangles_per_body", kTrianglesPerBody}, {"rows", rows}};
+    nlohmann::json out = BenchRender::json();
+    out["triangles_per_body"] = kTrianglesPerBody;
+    out["rows"] = rows;
+    return out;
 }
 
 }  // namespace terrell::cli
